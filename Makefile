@@ -1,0 +1,37 @@
+# scan2grasp: `make run` runs the default experiment, `make test` the test suite, `make bench` the benchmarks.
+BUILD_DIR ?= build
+RELEASE_DIR ?= build-release
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: deps configure build run test bench release clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD_DIR)/build.ninja: | deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+
+build: deps $(BUILD_DIR)/build.ninja
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+$(RELEASE_DIR)/build.ninja: | deps
+	cmake -S . -B $(RELEASE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DS2G_BUILD_TESTS=OFF -DS2G_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+
+release: deps $(RELEASE_DIR)/build.ninja
+	cmake --build $(RELEASE_DIR) -j $(JOBS) --target s2g
+
+run: release
+	$(RELEASE_DIR)/s2g run -o out
+	@echo "report: $(abspath out/report/index.html)"
+
+bench: deps $(RELEASE_DIR)/build.ninja
+	cmake -S . -B $(RELEASE_DIR) -DS2G_BUILD_BENCH=ON
+	cmake --build $(RELEASE_DIR) -j $(JOBS) --target s2g_bench
+	$(RELEASE_DIR)/bench/s2g_bench
+
+clean:
+	rm -rf $(BUILD_DIR) $(RELEASE_DIR)

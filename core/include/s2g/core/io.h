@@ -1,0 +1,39 @@
+#pragma once
+/// File IO: PCD (through PCL's reader and writer), PLY/OBJ/STL meshes, and atomic writes.
+/// Every reader returns a Result whose failure message names the file and the problem; every writer
+/// writes to a temporary file beside the target and renames it, so no partial output is left behind.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::core {
+
+enum class PcdEncoding { kAscii, kBinary, kBinaryCompressed };
+
+/// Reads a PCD file: fields x y z (required), label (any integer type, optional; also read from a
+/// field named "label"), view (optional), normal_x/y/z (optional); WIDTH/HEIGHT/VIEWPOINT kept.
+Result<PointCloud> ReadPcd(const std::filesystem::path& path);
+/// Writes fields x y z [label] [view] [normal_x normal_y normal_z] with the cloud's width, height and
+/// VIEWPOINT (= X_WS). Labels are 4-byte unsigned ("U 4").
+Status WritePcd(const std::filesystem::path& path, const PointCloud& cloud,
+                PcdEncoding encoding = PcdEncoding::kBinaryCompressed);
+
+/// Reads a mesh by extension: .ply (ASCII or binary little-endian), .obj, .stl (ASCII or binary).
+/// Polygons are fan-triangulated.
+Result<TriangleMesh> ReadMesh(const std::filesystem::path& path);
+/// Writes a mesh by extension: .ply (binary little-endian), .obj, .stl (binary).
+Status WriteMesh(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+/// Runs `write(tmp)` on a temporary path beside `target`, then renames tmp to target. If writing fails
+/// (returns a failed Status or throws), the temporary is removed and the target is left untouched.
+Status WriteAtomically(const std::filesystem::path& target,
+                       const std::function<Status(const std::filesystem::path& tmp)>& write);
+/// Writes text to a file atomically.
+Status WriteTextFile(const std::filesystem::path& path, const std::string& text);
+/// Reads a whole text file.
+Result<std::string> ReadTextFile(const std::filesystem::path& path);
+
+}  // namespace s2g::core

@@ -1,0 +1,65 @@
+#pragma once
+/// Mesh construction for primitives, surface sampling and an AABB tree for closest-point and ray
+/// queries on triangle meshes (pure Eigen; used by grasping and evaluation, which must not depend on
+/// the simulator's Embree scene).
+#include <memory>
+#include <optional>
+
+#include "s2g/core/rng.h"
+#include "s2g/core/types.h"
+
+namespace s2g::core {
+
+/// Closed box mesh (12 triangles).
+TriangleMesh MakeBoxMesh(const Box& box);
+/// Closed cylinder mesh with `segments` sides (flat caps).
+TriangleMesh MakeCylinderMesh(const Cylinder& cylinder, int segments = 64);
+/// Closed UV sphere mesh.
+TriangleMesh MakeSphereMesh(const Sphere& sphere, int segments = 48, int rings = 24);
+/// Closed mesh of a surface of revolution. The profile runs from the axis (or a bottom rim) up; when
+/// `thickness` > 0 the profile is a thin wall (a bowl or mug) and the mesh is the closed shell between
+/// the profile and its inward offset; otherwise the profile is closed to the axis at both ends.
+TriangleMesh MakeRotationalMesh(const Rotational& shape, double thickness = 0.0, int segments = 64);
+
+/// `n` points uniformly distributed over the surface (area-weighted), seeded.
+Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng);
+
+/// Bounding-volume hierarchy over a mesh's triangles. Immutable once built; queries are thread-safe.
+class AabbTree {
+ public:
+  explicit AabbTree(TriangleMesh mesh);
+  ~AabbTree();
+  AabbTree(AabbTree&&) noexcept;
+  AabbTree& operator=(AabbTree&&) noexcept;
+
+  struct Closest {
+    Eigen::Vector3d point;
+    double distance = 0.0;
+    int face = -1;
+  };
+  /// Closest point on the surface to p.
+  Closest ClosestPoint(const Eigen::Vector3d& p) const;
+
+  struct Hit {
+    double t = 0.0;  ///< distance along the (unit) direction
+    int face = -1;
+    Eigen::Vector3d point;
+    Eigen::Vector3d normal;  ///< geometric normal of the hit face (outward for CCW faces)
+  };
+  /// First hit of the ray origin + t dir, t in (t_min, t_max]. `dir` must be unit length.
+  std::optional<Hit> Raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                             double t_min = 0.0,
+                             double t_max = std::numeric_limits<double>::infinity()) const;
+  /// True when p is inside the closed mesh (parity of ray crossings).
+  bool Contains(const Eigen::Vector3d& p) const;
+
+  const TriangleMesh& mesh() const;
+  /// Unit outward normal of a face.
+  Eigen::Vector3d FaceNormal(int face) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace s2g::core

@@ -1,0 +1,97 @@
+#pragma once
+/// Value types shared by every module. World frame, metres, unless a name says otherwise
+/// (DESIGN.md "Frames in names": X_WS is the pose of S in W, p_WQ a point in W).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace s2g::core {
+
+using Pose = Eigen::Isometry3d;
+
+/// Label values shared by scans, segmentations and ground truth (DESIGN.md, scan contract).
+constexpr std::uint32_t kLabelNone = 0;     ///< no return or background
+constexpr std::uint32_t kLabelSupport = 1;  ///< the support surface
+constexpr std::uint32_t kFirstObjectLabel = 2;
+
+/// A point cloud as a struct of arrays. Organized clouds (cameras, scanners) have height > 1 and
+/// width * height points in row-major order, with NaN coordinates for cells without a return.
+struct PointCloud {
+  Eigen::Matrix3Xf xyz;               ///< 3 x N, world frame, metres; NaN = no return
+  std::vector<std::uint32_t> label;   ///< N labels, or empty
+  std::vector<std::uint32_t> view;    ///< N view indices (multi-view scans), or empty
+  Eigen::Matrix3Xf normals;           ///< 3 x N unit normals, or empty (0 columns)
+  int width = 0;                      ///< columns (organized) or N (unorganized)
+  int height = 1;                     ///< rows; 1 for unorganized clouds
+  Pose X_WS = Pose::Identity();       ///< sensor pose in the world (PCD VIEWPOINT)
+
+  std::size_t size() const { return static_cast<std::size_t>(xyz.cols()); }
+  bool organized() const { return height > 1; }
+  bool has_labels() const { return label.size() == size(); }
+  bool has_normals() const { return static_cast<std::size_t>(normals.cols()) == size() && size() > 0; }
+  /// True when the point has finite coordinates.
+  bool valid(std::size_t i) const { return xyz.col(static_cast<Eigen::Index>(i)).allFinite(); }
+  /// Makes an unorganized cloud of n points (coordinates uninitialised).
+  static PointCloud Unorganized(std::size_t n);
+  /// Throws core::Error when the arrays disagree in size.
+  void CheckConsistent() const;
+  /// The points with the given indices, as an unorganized cloud (labels/normals carried along).
+  PointCloud Select(const std::vector<int>& indices) const;
+};
+
+/// A triangle mesh, counter-clockwise faces seen from outside.
+struct TriangleMesh {
+  Eigen::Matrix3Xd vertices;  ///< 3 x V, metres
+  Eigen::Matrix3Xi faces;     ///< 3 x F vertex indices
+
+  std::size_t num_vertices() const { return static_cast<std::size_t>(vertices.cols()); }
+  std::size_t num_faces() const { return static_cast<std::size_t>(faces.cols()); }
+  bool empty() const { return faces.cols() == 0; }
+  /// Throws core::Error when a face index is out of range.
+  void CheckConsistent() const;
+  double SurfaceArea() const;
+  /// Signed volume (positive for a closed, outward-oriented mesh).
+  double Volume() const;
+  Eigen::AlignedBox3d Bounds() const;
+  /// The mesh moved by X (vertices p -> X p).
+  TriangleMesh Transformed(const Pose& X) const;
+  /// Appends another mesh.
+  void Append(const TriangleMesh& other);
+  /// True when every edge is shared by exactly two faces with opposite orientation.
+  bool IsWatertight() const;
+};
+
+/// Primitive shapes in the world frame (the parameters world.json stores).
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();       ///< full edge lengths along the box axes
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< columns = box axes in the world
+};
+struct Cylinder {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< midpoint of the axis segment
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit
+  double radius = 0.0;
+  double height = 0.0;
+};
+struct Sphere {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+/// A surface of revolution: profile [radius, height] pairs revolved about `axis` through `base`.
+struct Rotational {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector2d> profile;  ///< (radius, height above base)
+};
+/// The plane n.p + d = 0, n unit.
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+  double SignedDistance(const Eigen::Vector3d& p) const { return normal.dot(p) + d; }
+};
+
+/// A unit vector orthogonal to v (v need not be unit).
+Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& v);
+
+}  // namespace s2g::core

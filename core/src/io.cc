@@ -1,0 +1,477 @@
+#include "s2g/core/io.h"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace s2g::core {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Quote(const fs::path& p) { return p.string(); }
+
+Status CheckReadable(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status::Fail(Quote(path) + ": no such file");
+  if (fs::is_directory(path, ec)) return Status::Fail(Quote(path) + ": is a directory, expected a file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Status::Fail(Quote(path) + ": cannot open for reading");
+  return Status::Ok();
+}
+
+// ------------------------------------------------------------------------------------------ PCD
+double FieldValue(const std::uint8_t* p, std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::UINT8: { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
+    default: return std::nan("");
+  }
+}
+
+// The expected size of the data section of a binary PCD, from its header; -1 if not binary.
+// PCL 1.13 reads a truncated binary body without complaint, so we check the size ourselves.
+Status CheckPcdBody(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line, data_kind;
+  std::size_t points = 0, point_bytes = 0;
+  std::vector<std::size_t> sizes, counts;
+  while (std::getline(f, line)) {
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key == "SIZE") { std::size_t v; while (ss >> v) sizes.push_back(v); }
+    if (key == "COUNT") { std::size_t v; while (ss >> v) counts.push_back(v); }
+    if (key == "POINTS") ss >> points;
+    if (key == "DATA") { ss >> data_kind; break; }
+  }
+  if (data_kind.empty()) return Status::Fail(Quote(path) + ": not a PCD file (no DATA line in the header)");
+  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  const std::streamoff body_start = f.tellg();
+  f.seekg(0, std::ios::end);
+  const std::streamoff body = f.tellg() - body_start;
+  if (data_kind == "binary") {
+    if (static_cast<std::size_t>(body) < points * point_bytes)
+      return Status::Fail(Quote(path) + ": truncated PCD: header says " + std::to_string(points) + " points (" +
+                          std::to_string(points * point_bytes) + " bytes) but the binary data holds " +
+                          std::to_string(body) + " bytes");
+  } else if (data_kind == "binary_compressed") {
+    if (body < 8) return Status::Fail(Quote(path) + ": truncated PCD: binary_compressed data missing its size header");
+    f.seekg(body_start);
+    std::uint32_t compressed = 0;
+    f.read(reinterpret_cast<char*>(&compressed), 4);
+    if (static_cast<std::uint64_t>(body) < 8ull + compressed)
+      return Status::Fail(Quote(path) + ": truncated PCD: compressed data is " + std::to_string(compressed) +
+                          " bytes but only " + std::to_string(body - 8) + " are present");
+  } else if (data_kind != "ascii") {
+    return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind + "'");
+  }
+  return Status::Ok();
+}
+}  // namespace
+
+Result<PointCloud> ReadPcd(const fs::path& path) {
+  if (Status s = CheckReadable(path); !s) return s;
+  if (Status s = CheckPcdBody(path); !s) return s;
+  pcl::PCLPointCloud2 c2;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  pcl::PCDReader reader;
+  int rc;
+  try {
+    rc = reader.read(path.string(), c2, origin, orientation, version);
+  } catch (const std::exception& e) {
+    return Status::Fail(Quote(path) + ": cannot parse PCD: " + e.what());
+  }
+  if (rc < 0) return Status::Fail(Quote(path) + ": cannot parse PCD (PCL reader error " + std::to_string(rc) + ")");
+  std::map<std::string, const pcl::PCLPointField*> fields;
+  for (const auto& f : c2.fields) fields[f.name] = &f;
+  for (const char* k : {"x", "y", "z"})
+    if (!fields.count(k)) return Status::Fail(Quote(path) + ": PCD has no field '" + k + "'");
+  const std::size_t n = static_cast<std::size_t>(c2.width) * c2.height;
+  if (c2.data.size() < n * c2.point_step)
+    return Status::Fail(Quote(path) + ": truncated PCD: " + std::to_string(c2.data.size()) + " bytes for " +
+                        std::to_string(n) + " points");
+  PointCloud cloud;
+  cloud.width = static_cast<int>(c2.width);
+  cloud.height = static_cast<int>(c2.height);
+  cloud.xyz.resize(3, static_cast<Eigen::Index>(n));
+  const bool has_label = fields.count("label") > 0, has_view = fields.count("view") > 0;
+  const bool has_normals = fields.count("normal_x") && fields.count("normal_y") && fields.count("normal_z");
+  if (has_label) cloud.label.resize(n);
+  if (has_view) cloud.view.resize(n);
+  if (has_normals) cloud.normals.resize(3, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* pt = c2.data.data() + i * c2.point_step;
+    auto get = [&](const char* name) {
+      const auto* f = fields.at(name);
+      return FieldValue(pt + f->offset, f->datatype);
+    };
+    const auto col = static_cast<Eigen::Index>(i);
+    cloud.xyz.col(col) << static_cast<float>(get("x")), static_cast<float>(get("y")), static_cast<float>(get("z"));
+    if (has_label) {
+      const double l = get("label");
+      cloud.label[i] = std::isfinite(l) && l >= 0 ? static_cast<std::uint32_t>(l) : 0u;
+    }
+    if (has_view) cloud.view[i] = static_cast<std::uint32_t>(get("view"));
+    if (has_normals)
+      cloud.normals.col(col) << static_cast<float>(get("normal_x")), static_cast<float>(get("normal_y")),
+          static_cast<float>(get("normal_z"));
+  }
+  cloud.X_WS = Pose::Identity();
+  cloud.X_WS.linear() = orientation.cast<double>().normalized().toRotationMatrix();
+  cloud.X_WS.translation() = origin.head<3>().cast<double>();
+  return cloud;
+}
+
+Status WritePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encoding) {
+  cloud.CheckConsistent();
+  pcl::PCLPointCloud2 c2;
+  c2.width = static_cast<std::uint32_t>(cloud.width);
+  c2.height = static_cast<std::uint32_t>(cloud.height);
+  std::uint32_t offset = 0;
+  auto add = [&](const char* name, std::uint8_t type) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = offset;
+    f.datatype = type;
+    f.count = 1;
+    c2.fields.push_back(f);
+    offset += 4;
+  };
+  for (const char* k : {"x", "y", "z"}) add(k, pcl::PCLPointField::FLOAT32);
+  const bool has_label = cloud.has_labels(), has_view = cloud.view.size() == cloud.size(),
+             has_normals = cloud.has_normals();
+  if (has_label) add("label", pcl::PCLPointField::UINT32);
+  if (has_view) add("view", pcl::PCLPointField::UINT32);
+  if (has_normals)
+    for (const char* k : {"normal_x", "normal_y", "normal_z"}) add(k, pcl::PCLPointField::FLOAT32);
+  c2.point_step = offset;
+  c2.row_step = c2.point_step * c2.width;
+  c2.is_dense = true;
+  const std::size_t n = cloud.size();
+  c2.data.resize(n * c2.point_step);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t* pt = c2.data.data() + i * c2.point_step;
+    const auto col = static_cast<Eigen::Index>(i);
+    std::memcpy(pt, cloud.xyz.col(col).data(), 12);
+    if (!cloud.valid(i)) c2.is_dense = false;
+    std::size_t o = 12;
+    if (has_label) { std::memcpy(pt + o, &cloud.label[i], 4); o += 4; }
+    if (has_view) { std::memcpy(pt + o, &cloud.view[i], 4); o += 4; }
+    if (has_normals) std::memcpy(pt + o, cloud.normals.col(col).data(), 12);
+  }
+  Eigen::Vector4f origin;
+  origin << cloud.X_WS.translation().cast<float>(), 0.0f;
+  const Eigen::Quaternionf orientation(cloud.X_WS.linear().cast<float>());
+  return WriteAtomically(path, [&](const fs::path& tmp) {
+    pcl::PCDWriter writer;
+    int rc;
+    switch (encoding) {
+      case PcdEncoding::kAscii: rc = writer.writeASCII(tmp.string(), c2, origin, orientation, 8); break;
+      case PcdEncoding::kBinary: rc = writer.writeBinary(tmp.string(), c2, origin, orientation); break;
+      default: rc = writer.writeBinaryCompressed(tmp.string(), c2, origin, orientation); break;
+    }
+    return rc < 0 ? Status::Fail(Quote(path) + ": PCL could not write the PCD (error " + std::to_string(rc) + ")")
+                  : Status::Ok();
+  });
+}
+
+// ------------------------------------------------------------------------------------------ meshes
+namespace {
+
+std::string Ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+TriangleMesh FromLists(const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {
+  TriangleMesh m;
+  m.vertices.resize(3, static_cast<Eigen::Index>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) m.vertices.col(static_cast<Eigen::Index>(i)) = v[i];
+  m.faces.resize(3, static_cast<Eigen::Index>(f.size()));
+  for (std::size_t i = 0; i < f.size(); ++i) m.faces.col(static_cast<Eigen::Index>(i)) = f[i];
+  return m;
+}
+
+void Fan(const std::vector<int>& poly, std::vector<Eigen::Vector3i>& faces) {
+  for (std::size_t k = 1; k + 1 < poly.size(); ++k) faces.emplace_back(poly[0], poly[k], poly[k + 1]);
+}
+
+Result<TriangleMesh> ReadObj(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> faces;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    std::istringstream ss(line);
+    std::string tag;
+    ss >> tag;
+    if (tag == "v") {
+      Eigen::Vector3d p;
+      if (!(ss >> p.x() >> p.y() >> p.z()))
+        return Status::Fail(Quote(path) + ":" + std::to_string(lineno) + ": vertex needs three numbers");
+      v.push_back(p);
+    } else if (tag == "f") {
+      std::vector<int> poly;
+      std::string tok;
+      while (ss >> tok) {
+        int idx = 0;
+        try {
+          idx = std::stoi(tok.substr(0, tok.find('/')));
+        } catch (const std::exception&) {
+          return Status::Fail(Quote(path) + ":" + std::to_string(lineno) + ": bad face index '" + tok + "'");
+        }
+        idx = idx < 0 ? static_cast<int>(v.size()) + idx : idx - 1;
+        if (idx < 0 || idx >= static_cast<int>(v.size()))
+          return Status::Fail(Quote(path) + ":" + std::to_string(lineno) + ": face index '" + tok + "' out of range");
+        poly.push_back(idx);
+      }
+      if (poly.size() < 3) return Status::Fail(Quote(path) + ":" + std::to_string(lineno) + ": face with fewer than 3 vertices");
+      Fan(poly, faces);
+    }
+  }
+  if (faces.empty()) return Status::Fail(Quote(path) + ": OBJ has no faces");
+  return FromLists(v, faces);
+}
+
+Result<TriangleMesh> ReadPly(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, format;
+  struct Prop { std::string type, count_type; bool list = false; };
+  struct Element { std::string name; std::size_t count = 0; std::vector<std::pair<std::string, Prop>> props; };
+  std::vector<Element> elements;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) return Status::Fail(Quote(path) + ": not a PLY file (no 'ply' magic)");
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key == "format") ss >> format;
+    else if (key == "element") { Element e; ss >> e.name >> e.count; elements.push_back(e); }
+    else if (key == "property") {
+      if (elements.empty()) return Status::Fail(Quote(path) + ": PLY property before any element");
+      Prop p; std::string a, name;
+      ss >> a;
+      if (a == "list") { p.list = true; ss >> p.count_type >> p.type >> name; } else { p.type = a; ss >> name; }
+      elements.back().props.emplace_back(name, p);
+    } else if (key == "end_header") break;
+  }
+  if (format != "ascii" && format != "binary_little_endian")
+    return Status::Fail(Quote(path) + ": unsupported PLY format '" + format + "'");
+  const bool ascii = format == "ascii";
+  auto type_size = [](const std::string& t) -> std::size_t {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "double" || t == "float64") return 8;
+    return 4;
+  };
+  auto read_value = [&](const std::string& t, double& out) -> bool {
+    if (ascii) return static_cast<bool>(in >> out);
+    std::array<std::uint8_t, 8> b{};
+    if (!in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(type_size(t)))) return false;
+    if (t == "char" || t == "int8") out = static_cast<std::int8_t>(b[0]);
+    else if (t == "uchar" || t == "uint8") out = b[0];
+    else if (t == "short" || t == "int16") { std::int16_t v; std::memcpy(&v, b.data(), 2); out = v; }
+    else if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, b.data(), 2); out = v; }
+    else if (t == "int" || t == "int32") { std::int32_t v; std::memcpy(&v, b.data(), 4); out = v; }
+    else if (t == "uint" || t == "uint32") { std::uint32_t v; std::memcpy(&v, b.data(), 4); out = v; }
+    else if (t == "float" || t == "float32") { float v; std::memcpy(&v, b.data(), 4); out = v; }
+    else { double v; std::memcpy(&v, b.data(), 8); out = v; }
+    return true;
+  };
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> faces;
+  for (const auto& e : elements) {
+    for (std::size_t i = 0; i < e.count; ++i) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (const auto& [name, prop] : e.props) {
+        double val;
+        if (prop.list) {
+          if (!read_value(prop.count_type, val))
+            return Status::Fail(Quote(path) + ": truncated PLY in element '" + e.name + "' " + std::to_string(i));
+          std::vector<int> poly(static_cast<std::size_t>(val));
+          for (auto& idx : poly) {
+            if (!read_value(prop.type, val))
+              return Status::Fail(Quote(path) + ": truncated PLY in element '" + e.name + "' " + std::to_string(i));
+            idx = static_cast<int>(val);
+          }
+          if (e.name == "face" && (name == "vertex_indices" || name == "vertex_index")) {
+            for (int idx : poly)
+              if (idx < 0 || idx >= static_cast<int>(v.size()))
+                return Status::Fail(Quote(path) + ": face " + std::to_string(i) + " has vertex index " +
+                                    std::to_string(idx) + " out of range");
+            Fan(poly, faces);
+          }
+        } else {
+          if (!read_value(prop.type, val))
+            return Status::Fail(Quote(path) + ": truncated PLY in element '" + e.name + "' " + std::to_string(i));
+          if (e.name == "vertex") {
+            if (name == "x") p.x() = val;
+            if (name == "y") p.y() = val;
+            if (name == "z") p.z() = val;
+          }
+        }
+      }
+      if (e.name == "vertex") v.push_back(p);
+    }
+  }
+  if (faces.empty()) return Status::Fail(Quote(path) + ": PLY has no faces");
+  return FromLists(v, faces);
+}
+
+Result<TriangleMesh> ReadStl(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(5, '\0');
+  in.read(head.data(), 5);
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> faces;
+  const auto file_size = fs::file_size(path);
+  in.seekg(80);
+  std::uint32_t nf = 0;
+  in.read(reinterpret_cast<char*>(&nf), 4);
+  if (head != "solid" || file_size == 84ull + 50ull * nf) {
+    if (file_size < 84ull + 50ull * nf)
+      return Status::Fail(Quote(path) + ": truncated binary STL (" + std::to_string(nf) + " facets declared)");
+    for (std::uint32_t f = 0; f < nf; ++f) {
+      float buf[12];
+      in.read(reinterpret_cast<char*>(buf), 48);
+      in.ignore(2);
+      for (int k = 0; k < 3; ++k) v.emplace_back(buf[3 + 3 * k], buf[4 + 3 * k], buf[5 + 3 * k]);
+      const int b = static_cast<int>(v.size()) - 3;
+      faces.emplace_back(b, b + 1, b + 2);
+    }
+  } else {
+    in.seekg(0);
+    std::string tok;
+    while (in >> tok) {
+      if (tok == "vertex") { Eigen::Vector3d p; in >> p.x() >> p.y() >> p.z(); v.push_back(p); }
+      if (tok == "endfacet") {
+        if (v.size() % 3 != 0) return Status::Fail(Quote(path) + ": ASCII STL facet without 3 vertices");
+        const int b = static_cast<int>(v.size()) - 3;
+        faces.emplace_back(b, b + 1, b + 2);
+      }
+    }
+  }
+  if (faces.empty()) return Status::Fail(Quote(path) + ": STL has no facets");
+  return FromLists(v, faces);
+}
+
+}  // namespace
+
+Result<TriangleMesh> ReadMesh(const fs::path& path) {
+  if (Status s = CheckReadable(path); !s) return s;
+  const std::string ext = Ext(path);
+  if (ext == ".obj") return ReadObj(path);
+  if (ext == ".ply") return ReadPly(path);
+  if (ext == ".stl") return ReadStl(path);
+  return Status::Fail(Quote(path) + ": unknown mesh extension '" + ext + "' (expected .ply, .obj or .stl)");
+}
+
+Status WriteMesh(const fs::path& path, const TriangleMesh& mesh) {
+  mesh.CheckConsistent();
+  const std::string ext = Ext(path);
+  if (ext != ".ply" && ext != ".obj" && ext != ".stl")
+    return Status::Fail(Quote(path) + ": unknown mesh extension '" + ext + "' (expected .ply, .obj or .stl)");
+  return WriteAtomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (ext == ".ply") {
+      out << "ply\nformat binary_little_endian 1.0\ncomment scan2grasp, metres, world frame\nelement vertex "
+          << mesh.num_vertices() << "\nproperty float x\nproperty float y\nproperty float z\nelement face "
+          << mesh.num_faces() << "\nproperty list uchar int vertex_indices\nend_header\n";
+      for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i) {
+        const Eigen::Vector3f p = mesh.vertices.col(i).cast<float>();
+        out.write(reinterpret_cast<const char*>(p.data()), 12);
+      }
+      for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+        const std::uint8_t three = 3;
+        out.write(reinterpret_cast<const char*>(&three), 1);
+        out.write(reinterpret_cast<const char*>(mesh.faces.col(f).data()), 12);
+      }
+    } else if (ext == ".obj") {
+      out << "# scan2grasp, metres, world frame\n";
+      out.precision(9);
+      for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i)
+        out << "v " << mesh.vertices(0, i) << ' ' << mesh.vertices(1, i) << ' ' << mesh.vertices(2, i) << '\n';
+      for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f)
+        out << "f " << mesh.faces(0, f) + 1 << ' ' << mesh.faces(1, f) + 1 << ' ' << mesh.faces(2, f) + 1 << '\n';
+    } else {
+      char header[80] = "scan2grasp binary STL, metres";
+      out.write(header, 80);
+      const auto nf = static_cast<std::uint32_t>(mesh.num_faces());
+      out.write(reinterpret_cast<const char*>(&nf), 4);
+      for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+        const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),
+                              c = mesh.vertices.col(mesh.faces(2, f));
+        Eigen::Vector3d n = (b - a).cross(c - a);
+        if (n.norm() > 0) n.normalize();
+        for (const Eigen::Vector3d& q : {n, a, b, c}) {
+          const Eigen::Vector3f qf = q.cast<float>();
+          out.write(reinterpret_cast<const char*>(qf.data()), 12);
+        }
+        const std::uint16_t attr = 0;
+        out.write(reinterpret_cast<const char*>(&attr), 2);
+      }
+    }
+    out.close();
+    return out ? Status::Ok() : Status::Fail(Quote(path) + ": write failed");
+  });
+}
+
+Status WriteAtomically(const fs::path& target, const std::function<Status(const fs::path& tmp)>& write) {
+  std::error_code ec;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) return Status::Fail(Quote(target) + ": folder " + Quote(dir) + " does not exist");
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  Status s;
+  try {
+    s = write(tmp);
+  } catch (const std::exception& e) {
+    s = Status::Fail(Quote(target) + ": " + e.what());
+  }
+  if (s.ok()) {
+    fs::rename(tmp, target, ec);
+    if (ec) s = Status::Fail(Quote(target) + ": cannot rename temporary file: " + ec.message());
+  }
+  if (!s.ok()) fs::remove(tmp, ec);
+  return s;
+}
+
+Status WriteTextFile(const fs::path& path, const std::string& text) {
+  return WriteAtomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    return out ? Status::Ok() : Status::Fail(Quote(path) + ": write failed");
+  });
+}
+
+Result<std::string> ReadTextFile(const fs::path& path) {
+  if (Status s = CheckReadable(path); !s) return s;
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace s2g::core
