@@ -8,7 +8,7 @@ function(s2g_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     S2G_SOURCE_DIR="${S2G_SOURCE_DIR}" S2G_SHARED_DIR="${S2G_SHARED_DIR}"
-    S2G_BINARY="$<TARGET_FILE_DIR:s2g>/s2g")
+    S2G_BINARY="${CMAKE_BINARY_DIR}/s2g")
   s2g_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
