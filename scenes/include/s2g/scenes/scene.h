@@ -1,0 +1,105 @@
+#pragma once
+/// Scene specifications (YAML, DESIGN.md "Scene file") and compiled ground-truth scenes.
+/// Spec -> compiled: a SceneSpec is editable and loaded from YAML; CompileScene gives an immutable
+/// Scene (world-frame meshes, exact primitive parameters, labels) that threads may share.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::scenes {
+
+enum class Shape { kBox, kCylinder, kSphere, kCone, kLathe, kMesh };
+/// "box", "cylinder", ... (the names used in scene files and in world.json `type`).
+std::string ShapeName(Shape shape);
+
+/// One object of a scene file, as written (object frame: z up, origin at the centre of its base for
+/// cylinders, cones and lathes, at the centre for boxes and spheres, as in the mesh file for meshes).
+struct ObjectSpec {
+  std::string name;
+  Shape shape = Shape::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full edge lengths, metres
+  double radius = 0.0;                             ///< cylinder, sphere, cone (base radius)
+  double height = 0.0;                             ///< cylinder, cone
+  std::vector<Eigen::Vector2d> profile;            ///< lathe: [radius, height] pairs
+  double thickness = 0.0;                          ///< lathe: wall thickness (0 = solid)
+  std::filesystem::path file;                      ///< mesh: absolute path (resolved against the scene file)
+  /// Standing on the support at (x, y) with the given yaw, or placed freely.
+  bool on_support = true;
+  Eigen::Vector2d position_xy = Eigen::Vector2d::Zero();
+  double yaw_deg = 0.0;
+  core::Pose X_WO = core::Pose::Identity();  ///< free pose (when !on_support)
+  std::optional<double> mass_kg;             ///< default: volume x kDefaultDensity
+};
+
+constexpr double kDefaultDensityKgM3 = 500.0;  ///< wood/cardboard-like household objects
+
+struct SupportSpec {
+  Eigen::Vector3d size = Eigen::Vector3d(1.2, 0.8, 0.05);  ///< table top box, metres
+  double height = 0.75;                                    ///< z of its upper face
+  Eigen::Vector2d position_xy = Eigen::Vector2d::Zero();
+};
+
+struct SensorSpec {
+  std::string model = "kinect_v1";
+  Eigen::Vector3d position = Eigen::Vector3d(0.0, -0.9, 1.35);
+  Eigen::Vector3d look_at = Eigen::Vector3d(0.0, 0.0, 0.8);
+};
+
+struct SceneSpec {
+  std::string name;
+  std::optional<SupportSpec> support;
+  std::vector<ObjectSpec> objects;
+  SensorSpec sensor;
+  std::string source;  ///< the file it was read from, or the built-in name
+};
+
+/// Parses a scene from YAML text. `source` names the file in messages; relative `file:` paths are
+/// resolved against `base_dir`. Unknown keys, wrong types and impossible values fail with a message
+/// "source:line: key: problem".
+core::Result<SceneSpec> ParseSceneSpec(const std::string& yaml_text, const std::string& source,
+                                       const std::filesystem::path& base_dir);
+/// Loads a scene file, or a built-in scene by name (e.g. "tabletop/box_can").
+core::Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path);
+
+/// Names of the built-in scenes under scenes/library/, sorted.
+std::vector<std::string> BuiltinSceneNames();
+/// The folder holding the built-in scenes.
+std::filesystem::path BuiltinSceneDir();
+
+/// Ground-truth parameters of an object, in the world frame.
+using Primitive = std::variant<std::monostate, core::Box, core::Cylinder, core::Sphere, core::Rotational>;
+
+struct SceneObject {
+  std::string name;
+  std::uint32_t label = core::kFirstObjectLabel;  ///< 2.. in scene-file order
+  Shape shape = Shape::kBox;
+  core::TriangleMesh mesh;  ///< watertight, world frame
+  Primitive primitive;      ///< exact parameters (monostate for mesh objects)
+  double thickness = 0.0;   ///< lathe wall thickness
+  core::Pose X_WO = core::Pose::Identity();
+  double mass_kg = 0.0;
+};
+
+struct Scene {
+  std::string name;
+  std::string source;
+  std::optional<core::Box> support;      ///< the table top box (label 1), if any
+  std::optional<core::Plane> support_plane;  ///< its upper face, normal +z
+  std::vector<SceneObject> objects;
+  SensorSpec sensor;
+
+  /// The support's mesh (empty if none).
+  core::TriangleMesh SupportMesh() const;
+  /// The object with this label, or nullptr.
+  const SceneObject* FindObject(std::uint32_t label) const;
+};
+
+/// Builds the ground truth: meshes in the world frame, objects standing on the support.
+core::Result<Scene> CompileScene(const SceneSpec& spec);
+
+}  // namespace s2g::scenes

@@ -1,0 +1,391 @@
+#include "s2g/scenes/scene.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "s2g/core/io.h"
+#include "s2g/core/mesh.h"
+
+#ifndef S2G_SCENE_LIBRARY
+#error "S2G_SCENE_LIBRARY must name the built-in scene folder"
+#endif
+
+namespace s2g::scenes {
+namespace fs = std::filesystem;
+using core::Result;
+using core::Status;
+
+std::string ShapeName(Shape s) {
+  switch (s) {
+    case Shape::kBox: return "box";
+    case Shape::kCylinder: return "cylinder";
+    case Shape::kSphere: return "sphere";
+    case Shape::kCone: return "cone";
+    case Shape::kLathe: return "lathe";
+    case Shape::kMesh: return "mesh";
+  }
+  return "?";
+}
+
+namespace {
+
+// A parse failure; caught at the top of ParseSceneSpec and turned into a Status.
+struct ParseError {
+  std::string message;
+};
+
+class Parser {
+ public:
+  Parser(std::string source, fs::path base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& where, const std::string& what) const {
+    std::ostringstream ss;
+    ss << source_;
+    if (node.Mark().line >= 0) ss << ':' << node.Mark().line + 1;
+    ss << ": " << where << ": " << what;
+    throw ParseError{ss.str()};
+  }
+
+  void CheckKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
+    if (!node.IsMap()) Fail(node, where, "expected a mapping of keys");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(kv.first, where, "unknown key '" + key + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  double Number(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsScalar()) Fail(node, where, "expected a number");
+    try {
+      const double v = node.as<double>();
+      if (!std::isfinite(v)) Fail(node, where, "expected a finite number, got '" + node.Scalar() + "'");
+      return v;
+    } catch (const YAML::Exception&) {
+      Fail(node, where, "expected a number, got '" + node.Scalar() + "'");
+    }
+  }
+
+  double Positive(const YAML::Node& node, const std::string& where) const {
+    const double v = Number(node, where);
+    if (v <= 0) Fail(node, where, "must be positive, got " + node.Scalar());
+    return v;
+  }
+
+  std::string String(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsScalar()) Fail(node, where, "expected a string");
+    return node.Scalar();
+  }
+
+  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& where, int n) const {
+    if (!node.IsSequence() || static_cast<int>(node.size()) != n)
+      Fail(node, where, "expected a list of " + std::to_string(n) + " numbers");
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = Number(node[i], where + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  const YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, where, "missing required key '" + key + "'");
+    return n;
+  }
+
+  core::Pose Rpy(const Eigen::Vector3d& position, const Eigen::Vector3d& rpy_deg) const {
+    const Eigen::Vector3d r = rpy_deg * M_PI / 180.0;
+    core::Pose X = core::Pose::Identity();
+    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    X.translation() = position;
+    return X;
+  }
+
+  ObjectSpec Object(const YAML::Node& node, int index) const {
+    const std::string where0 = "objects[" + std::to_string(index) + "]";
+    if (!node.IsMap()) Fail(node, where0, "expected a mapping");
+    ObjectSpec o;
+    o.name = String(Required(node, "name", where0), where0 + ".name");
+    const std::string where = where0 + " '" + o.name + "'";
+    const std::string shape = String(Required(node, "shape", where), where + ".shape");
+    std::set<std::string> keys = {"name", "shape", "position", "yaw_deg", "pose", "mass"};
+    if (shape == "box") {
+      o.shape = Shape::kBox;
+      keys.insert("size");
+      CheckKeys(node, where, keys);
+      o.size = Vector(Required(node, "size", where), where + ".size", 3);
+      for (int i = 0; i < 3; ++i)
+        if (o.size[i] <= 0) Fail(node["size"], where + ".size", "sizes must be positive");
+    } else if (shape == "cylinder" || shape == "cone") {
+      o.shape = shape == "cylinder" ? Shape::kCylinder : Shape::kCone;
+      keys.insert({"radius", "height"});
+      CheckKeys(node, where, keys);
+      o.radius = Positive(Required(node, "radius", where), where + ".radius");
+      o.height = Positive(Required(node, "height", where), where + ".height");
+    } else if (shape == "sphere") {
+      o.shape = Shape::kSphere;
+      keys.insert("radius");
+      CheckKeys(node, where, keys);
+      o.radius = Positive(Required(node, "radius", where), where + ".radius");
+    } else if (shape == "lathe") {
+      o.shape = Shape::kLathe;
+      keys.insert({"profile", "thickness"});
+      CheckKeys(node, where, keys);
+      const YAML::Node p = Required(node, "profile", where);
+      if (!p.IsSequence() || p.size() < 2) Fail(p, where + ".profile", "expected a list of at least 2 [radius, height] pairs");
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Eigen::Vector2d rh = Vector(p[i], where + ".profile[" + std::to_string(i) + "]", 2);
+        if (rh.x() < 0) Fail(p[i], where + ".profile[" + std::to_string(i) + "]", "radius must not be negative");
+        o.profile.push_back(rh);
+      }
+      if (node["thickness"]) o.thickness = Positive(node["thickness"], where + ".thickness");
+    } else if (shape == "mesh") {
+      o.shape = Shape::kMesh;
+      keys.insert("file");
+      CheckKeys(node, where, keys);
+      const fs::path f = String(Required(node, "file", where), where + ".file");
+      o.file = f.is_absolute() ? f : base_dir_ / f;
+      if (!fs::exists(o.file)) Fail(node["file"], where + ".file", "mesh file '" + o.file.string() + "' does not exist");
+    } else {
+      Fail(node["shape"], where + ".shape", "unknown shape '" + shape + "' (expected box, cylinder, sphere, cone, lathe or mesh)");
+    }
+    if (node["mass"]) o.mass_kg = Positive(node["mass"], where + ".mass");
+    if (node["position"] && node["pose"]) Fail(node, where, "give either 'position' (standing on the support) or 'pose', not both");
+    if (node["pose"]) {
+      const YAML::Node pose = node["pose"];
+      CheckKeys(pose, where + ".pose", {"position", "rpy_deg"});
+      if (node["yaw_deg"]) Fail(node["yaw_deg"], where + ".yaw_deg", "with 'pose', give the rotation as pose.rpy_deg");
+      const Eigen::Vector3d pos = Vector(Required(pose, "position", where + ".pose"), where + ".pose.position", 3);
+      const Eigen::Vector3d rpy = pose["rpy_deg"] ? Eigen::Vector3d(Vector(pose["rpy_deg"], where + ".pose.rpy_deg", 3))
+                                                  : Eigen::Vector3d::Zero();
+      o.on_support = false;
+      o.X_WO = Rpy(pos, rpy);
+    } else {
+      o.on_support = true;
+      o.position_xy = Vector(Required(node, "position", where), where + ".position", 2);
+      if (node["yaw_deg"]) o.yaw_deg = Number(node["yaw_deg"], where + ".yaw_deg");
+    }
+    return o;
+  }
+
+  SceneSpec Scene(const YAML::Node& root) const {
+    CheckKeys(root, "scene", {"name", "support", "objects", "sensor"});
+    SceneSpec spec;
+    spec.source = source_;
+    spec.name = String(Required(root, "name", "scene"), "name");
+    if (root["support"]) {
+      const YAML::Node s = root["support"];
+      CheckKeys(s, "support", {"size", "height", "position"});
+      SupportSpec sup;
+      sup.size = Vector(Required(s, "size", "support"), "support.size", 3);
+      for (int i = 0; i < 3; ++i)
+        if (sup.size[i] <= 0) Fail(s["size"], "support.size", "sizes must be positive");
+      sup.height = Number(Required(s, "height", "support"), "support.height");
+      if (s["position"]) sup.position_xy = Vector(s["position"], "support.position", 2);
+      spec.support = sup;
+    }
+    const YAML::Node objs = Required(root, "objects", "scene");
+    if (!objs.IsSequence()) Fail(objs, "objects", "expected a list of objects");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      ObjectSpec o = Object(objs[i], static_cast<int>(i));
+      if (!names.insert(o.name).second) Fail(objs[i], "objects[" + std::to_string(i) + "]", "duplicate object name '" + o.name + "'");
+      if (o.on_support && !spec.support)
+        Fail(objs[i], "objects[" + std::to_string(i) + "] '" + o.name + "'",
+             "'position: [x, y]' stands an object on the support, but the scene has no support; use 'pose'");
+      spec.objects.push_back(std::move(o));
+    }
+    if (root["sensor"]) {
+      const YAML::Node s = root["sensor"];
+      CheckKeys(s, "sensor", {"model", "position", "look_at"});
+      if (s["model"]) spec.sensor.model = String(s["model"], "sensor.model");
+      if (s["position"]) spec.sensor.position = Vector(s["position"], "sensor.position", 3);
+      if (s["look_at"]) spec.sensor.look_at = Vector(s["look_at"], "sensor.look_at", 3);
+      if ((spec.sensor.position - spec.sensor.look_at).norm() < 1e-6)
+        Fail(s, "sensor", "position and look_at coincide");
+    }
+    return spec;
+  }
+
+ private:
+  std::string source_;
+  fs::path base_dir_;
+};
+
+}  // namespace
+
+Result<SceneSpec> ParseSceneSpec(const std::string& text, const std::string& source, const fs::path& base_dir) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root || root.IsNull()) return Status::Fail(source + ": empty scene file");
+    return Parser(source, base_dir).Scene(root);
+  } catch (const ParseError& e) {
+    return Status::Fail(e.message);
+  } catch (const YAML::Exception& e) {
+    return Status::Fail(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+fs::path BuiltinSceneDir() { return fs::path(S2G_SCENE_LIBRARY); }
+
+std::vector<std::string> BuiltinSceneNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(BuiltinSceneDir(), ec); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->path().extension() == ".yaml") {
+      fs::path rel = fs::relative(it->path(), BuiltinSceneDir());
+      names.push_back(rel.replace_extension().generic_string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path) {
+  fs::path path = name_or_path;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    const fs::path builtin = BuiltinSceneDir() / (name_or_path + ".yaml");
+    if (fs::exists(builtin, ec)) {
+      path = builtin;
+    } else {
+      std::string list;
+      for (const auto& n : BuiltinSceneNames()) list += " " + n;
+      return Status::Fail(name_or_path + ": no such scene file, and not a built-in scene (built-in:" + list + ")");
+    }
+  }
+  auto text = core::ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return ParseSceneSpec(text.value(), path.string(), path.parent_path());
+}
+
+// ---------------------------------------------------------------------------------------- compile
+core::TriangleMesh Scene::SupportMesh() const {
+  return support ? core::MakeBoxMesh(*support) : core::TriangleMesh{};
+}
+
+const SceneObject* Scene::FindObject(std::uint32_t label) const {
+  for (const auto& o : objects)
+    if (o.label == label) return &o;
+  return nullptr;
+}
+
+namespace {
+// The object's mesh and primitive in its own frame.
+Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec& o) {
+  switch (o.shape) {
+    case Shape::kBox: {
+      core::Box b;
+      b.size = o.size;
+      return std::make_pair(core::MakeBoxMesh(b), Primitive(b));
+    }
+    case Shape::kCylinder: {
+      core::Cylinder c;
+      c.center = Eigen::Vector3d(0, 0, o.height / 2);
+      c.radius = o.radius;
+      c.height = o.height;
+      return std::make_pair(core::MakeCylinderMesh(c, 96), Primitive(c));
+    }
+    case Shape::kSphere: {
+      core::Sphere s;
+      s.radius = o.radius;
+      return std::make_pair(core::MakeSphereMesh(s, 64, 32), Primitive(s));
+    }
+    case Shape::kCone: {
+      core::Rotational r;
+      r.profile = {{o.radius, 0.0}, {0.0, o.height}};
+      return std::make_pair(core::MakeRotationalMesh(r, 0.0, 96), Primitive(r));
+    }
+    case Shape::kLathe: {
+      core::Rotational r;
+      r.profile = o.profile;
+      return std::make_pair(core::MakeRotationalMesh(r, o.thickness, 96), Primitive(r));
+    }
+    case Shape::kMesh: {
+      auto m = core::ReadMesh(o.file);
+      if (!m.ok()) return m.status();
+      return std::make_pair(std::move(m).value(), Primitive());
+    }
+  }
+  return Status::Fail("unknown shape");
+}
+
+Primitive TransformPrimitive(const Primitive& p, const core::Pose& X) {
+  return std::visit(
+      [&](const auto& v) -> Primitive {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, core::Box>) {
+          core::Box b = v;
+          b.center = X * v.center;
+          b.rotation = X.linear() * v.rotation;
+          return b;
+        } else if constexpr (std::is_same_v<T, core::Cylinder>) {
+          core::Cylinder c = v;
+          c.center = X * v.center;
+          c.axis = X.linear() * v.axis;
+          return c;
+        } else if constexpr (std::is_same_v<T, core::Sphere>) {
+          core::Sphere s = v;
+          s.center = X * v.center;
+          return s;
+        } else if constexpr (std::is_same_v<T, core::Rotational>) {
+          core::Rotational r = v;
+          r.base = X * v.base;
+          r.axis = X.linear() * v.axis;
+          return r;
+        } else {
+          return v;
+        }
+      },
+      p);
+}
+}  // namespace
+
+Result<Scene> CompileScene(const SceneSpec& spec) {
+  Scene scene;
+  scene.name = spec.name;
+  scene.source = spec.source;
+  scene.sensor = spec.sensor;
+  if (spec.support) {
+    core::Box top;
+    top.size = spec.support->size;
+    top.center = Eigen::Vector3d(spec.support->position_xy.x(), spec.support->position_xy.y(),
+                                 spec.support->height - spec.support->size.z() / 2);
+    scene.support = top;
+    scene.support_plane = core::Plane{Eigen::Vector3d::UnitZ(), -spec.support->height};
+  }
+  std::uint32_t label = core::kFirstObjectLabel;
+  for (const auto& o : spec.objects) {
+    auto geom = ObjectGeometry(o);
+    if (!geom.ok()) return Status::Fail(spec.source + ": object '" + o.name + "': " + geom.status().message());
+    auto [mesh, primitive] = std::move(geom).value();
+    core::Pose X = o.X_WO;
+    if (o.on_support) {
+      X = core::Pose::Identity();
+      X.linear() = Eigen::AngleAxisd(o.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const double min_z = mesh.Transformed(X).Bounds().min().z();
+      X.translation() = Eigen::Vector3d(o.position_xy.x(), o.position_xy.y(), spec.support->height - min_z);
+    }
+    SceneObject so;
+    so.name = o.name;
+    so.label = label++;
+    so.shape = o.shape;
+    so.mesh = mesh.Transformed(X);
+    so.primitive = TransformPrimitive(primitive, X);
+    so.thickness = o.thickness;
+    so.X_WO = X;
+    so.mass_kg = o.mass_kg ? *o.mass_kg : std::abs(mesh.Volume()) * kDefaultDensityKgM3;
+    scene.objects.push_back(std::move(so));
+  }
+  return scene;
+}
+
+}  // namespace s2g::scenes

@@ -1,0 +1,4 @@
+s2g_module(sim
+  SOURCES src/depth_camera.cc
+  PUBLIC_DEPS s2g::core s2g::scenes
+  PRIVATE_DEPS embree TBB::tbb nlohmann_json::nlohmann_json)
