@@ -1,0 +1,5 @@
+s2g_module(eval
+  SOURCES
+    src/mesh_metrics.cc
+  PUBLIC_DEPS s2g::core
+  PRIVATE_DEPS SQLite::SQLite3 TBB::tbb)

@@ -1,0 +1,44 @@
+#pragma once
+/// Surface-distance metrics between a reconstructed mesh and the ground-truth mesh, by uniform
+/// (area-weighted) surface sampling of both meshes and exact point-to-surface distances.
+#include <cstddef>
+#include <cstdint>
+
+#include "s2g/core/mesh.h"
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::eval {
+
+struct MeshDistanceOptions {
+  std::size_t samples = 20000;        ///< surface samples drawn on each mesh (> 0)
+  double fscore_threshold_m = 0.005;  ///< distance (metres) under which a sample counts as matched
+  std::uint64_t seed = 0;             ///< seeds the surface sampling (same seed, same numbers)
+  /// Ok, or which field is out of range and its value.
+  core::Status Validate() const;
+};
+
+/// Distances between two surfaces, all in metres. Every sample's distance is measured to the other
+/// *surface* (exact closest point on its triangles), not to the other mesh's samples.
+struct MeshDistances {
+  double chamfer_m = 0.0;           ///< (model_to_gt_mean_m + gt_to_model_mean_m) / 2
+  double hausdorff_m = 0.0;         ///< symmetric Hausdorff: max over both directions' maxima
+  double fscore = 0.0;              ///< 2 P R / (P + R) at the threshold; 0 when P + R = 0
+  double precision = 0.0;           ///< fraction of model samples within the threshold of the gt
+  double recall = 0.0;              ///< fraction of gt samples within the threshold of the model
+  double model_to_gt_mean_m = 0.0;  ///< mean distance of model samples to the gt surface
+  double gt_to_model_mean_m = 0.0;  ///< mean distance of gt samples to the model surface
+  std::size_t samples = 0;          ///< samples per mesh that were used
+  core::Status status;              ///< ok, or why the meshes could not be compared (numbers NaN)
+};
+
+/// Compares a model mesh with the ground-truth mesh (both in the same frame, metres).
+/// Samples `options.samples` points on each surface (independent seeded streams of
+/// `options.seed`), measures each sample's exact distance to the other surface (in parallel; the
+/// result does not depend on the thread count) and aggregates.
+/// Throws core::Error when the options are invalid; returns a failed status (and NaN numbers) when
+/// a mesh has no faces or zero area.
+MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::TriangleMesh& gt,
+                            const MeshDistanceOptions& options);
+
+}  // namespace s2g::eval

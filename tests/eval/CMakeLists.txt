@@ -1,0 +1,4 @@
+s2g_test(s2g_eval_tests
+  SOURCES
+    mesh_metrics_test.cc
+  LIBS s2g::eval TBB::tbb)

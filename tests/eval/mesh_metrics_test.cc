@@ -1,0 +1,141 @@
+// Test suites are named eval_* so that `ctest -R eval` selects them.
+#include "s2g/eval/mesh_metrics.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "s2g/core/mesh.h"
+#include "s2g/core/status.h"
+
+namespace s2g::eval {
+namespace {
+
+core::TriangleMesh FineSphere(double radius) {
+  core::Sphere s;
+  s.center = Eigen::Vector3d(0.1, -0.2, 0.8);
+  s.radius = radius;
+  return core::MakeSphereMesh(s, 128, 64);
+}
+
+// Box [0, a] x [0, b] x [0, c], optionally shifted along x.
+constexpr double kA = 0.10, kB = 0.08, kC = 0.06;
+core::TriangleMesh TestBox(double shift_x) {
+  core::Box box;
+  box.size = Eigen::Vector3d(kA, kB, kC);
+  box.center = Eigen::Vector3d(0.5 * kA + shift_x, 0.5 * kB, 0.5 * kC);
+  return core::MakeBoxMesh(box);
+}
+
+TEST(eval_MeshMetrics, MeshWithItselfIsZeroAndFscoreOne) {
+  for (const core::TriangleMesh& mesh : {FineSphere(0.05), TestBox(0.0)}) {
+    const MeshDistances d = CompareMeshes(mesh, mesh, MeshDistanceOptions{});
+    ASSERT_TRUE(d.status.ok()) << d.status.message();
+    EXPECT_LE(d.chamfer_m, 1e-9);
+    EXPECT_LE(d.hausdorff_m, 1e-9);
+    EXPECT_DOUBLE_EQ(d.fscore, 1.0);
+    EXPECT_DOUBLE_EQ(d.precision, 1.0);
+    EXPECT_DOUBLE_EQ(d.recall, 1.0);
+    EXPECT_EQ(d.samples, 20000u);
+  }
+}
+
+TEST(eval_MeshMetrics, SpheresOneMillimetreApart) {
+  // The 51 mm sphere mesh is the 50 mm one scaled by 1.02 about the centre, so each facet's plane is
+  // 0.02 h further out (h <= 50 mm its distance from the centre): every distance is just under 1 mm.
+  const MeshDistances d = CompareMeshes(FineSphere(0.050), FineSphere(0.051), MeshDistanceOptions{});
+  ASSERT_TRUE(d.status.ok()) << d.status.message();
+  EXPECT_NEAR(d.chamfer_m, 0.001, 0.00005);
+  EXPECT_NEAR(d.hausdorff_m, 0.001, 0.00005);
+  EXPECT_NEAR(d.model_to_gt_mean_m, 0.001, 0.00005);
+  EXPECT_NEAR(d.gt_to_model_mean_m, 0.001, 0.00005);
+  EXPECT_DOUBLE_EQ(d.fscore, 1.0);  // all within 5 mm
+}
+
+TEST(eval_MeshMetrics, FscoreOfSphereTenMillimetresLargerIsZero) {
+  const MeshDistances d = CompareMeshes(FineSphere(0.050), FineSphere(0.060), MeshDistanceOptions{});
+  ASSERT_TRUE(d.status.ok()) << d.status.message();
+  EXPECT_LE(d.fscore, 1e-3);
+  EXPECT_LE(d.precision, 1e-3);
+  EXPECT_LE(d.recall, 1e-3);
+  EXPECT_NEAR(d.chamfer_m, 0.010, 0.0002);
+}
+
+// Box A = [0,a]x[0,b]x[0,c] against B = A shifted by d = 3 mm along x (d < a/2, d < b/2, d < c/2).
+// Distance from each face of A to the surface of B:
+//   x = 0 face (area bc): outside B, distance d everywhere.
+//   x = a face (area bc): inside B; distance min(d, t) with t the distance to the face's border
+//     (B's y/z faces pass through that border). Integral = int_0^d area{t >= s} ds
+//     = int_0^d (b-2s)(c-2s) ds = bcd - (b+c)d^2 + 4d^3/3.
+//   y = 0, y = b faces (area ac each): the part x >= d lies on B's face (0); for x < d the distance
+//     is d - x. Integral c d^2/2 each. z faces likewise b d^2/2 each.
+// Sum = 2bcd + 4d^3/3; dividing by the area S = 2(ab+bc+ca) gives the mean, the same both ways
+// (x -> a+d-x swaps A and B), hence the Chamfer distance. Hausdorff = d (the x = 0 face).
+// Within tau = 2 mm < d: x = a face bc - (b-2tau)(c-2tau), y and z faces (a-d+tau) per unit width,
+// x = 0 face none: P = R = [bc - (b-2tau)(c-2tau) + 2(b+c)(a-d+tau)] / S.
+TEST(eval_MeshMetrics, BoxShiftedThreeMillimetresMatchesHandComputation) {
+  constexpr double d = 0.003, tau = 0.002;
+  const double area = 2 * (kA * kB + kB * kC + kC * kA);
+  const double chamfer = (2 * kB * kC * d + 4.0 / 3.0 * d * d * d) / area;
+  const double p = (kB * kC - (kB - 2 * tau) * (kC - 2 * tau) + 2 * (kB + kC) * (kA - d + tau)) / area;
+  EXPECT_NEAR(chamfer, 0.00076691, 1e-8);  // the closed form, evaluated by hand
+  EXPECT_NEAR(p, 0.75170, 1e-5);
+
+  MeshDistanceOptions options;
+  options.fscore_threshold_m = tau;
+  const MeshDistances m = CompareMeshes(TestBox(0.0), TestBox(d), options);
+  ASSERT_TRUE(m.status.ok()) << m.status.message();
+  // Sampling error with 20000 samples: ~0.009 mm on the means, ~0.003 on the fractions.
+  EXPECT_NEAR(m.model_to_gt_mean_m, chamfer, 0.00004);
+  EXPECT_NEAR(m.gt_to_model_mean_m, chamfer, 0.00004);
+  EXPECT_NEAR(m.chamfer_m, chamfer, 0.00003);
+  EXPECT_NEAR(m.hausdorff_m, d, 1e-9);
+  EXPECT_NEAR(m.precision, p, 0.015);
+  EXPECT_NEAR(m.recall, p, 0.015);
+  EXPECT_NEAR(m.fscore, p, 0.015);
+
+  // At the default 5 mm every distance (<= 3 mm) is within the threshold.
+  const MeshDistances at5 = CompareMeshes(TestBox(0.0), TestBox(d), MeshDistanceOptions{});
+  EXPECT_DOUBLE_EQ(at5.fscore, 1.0);
+}
+
+TEST(eval_MeshMetrics, SameSeedSameNumbersWhateverTheThreadCount) {
+  MeshDistanceOptions options;
+  options.seed = 7;
+  options.fscore_threshold_m = 0.002;
+  const MeshDistances a = CompareMeshes(TestBox(0.0), TestBox(0.003), options);
+  MeshDistances b;
+  tbb::task_arena one_thread(1);
+  one_thread.execute([&] { b = CompareMeshes(TestBox(0.0), TestBox(0.003), options); });
+  EXPECT_EQ(a.chamfer_m, b.chamfer_m);
+  EXPECT_EQ(a.hausdorff_m, b.hausdorff_m);
+  EXPECT_EQ(a.fscore, b.fscore);
+  EXPECT_EQ(a.model_to_gt_mean_m, b.model_to_gt_mean_m);
+  EXPECT_EQ(a.gt_to_model_mean_m, b.gt_to_model_mean_m);
+
+  options.seed = 8;
+  const MeshDistances c = CompareMeshes(TestBox(0.0), TestBox(0.003), options);
+  EXPECT_NE(a.chamfer_m, c.chamfer_m);  // other samples...
+  EXPECT_NEAR(a.chamfer_m, c.chamfer_m, 0.00003);  // ...close to the same value
+  EXPECT_NEAR(a.fscore, c.fscore, 0.02);
+}
+
+TEST(eval_MeshMetrics, InvalidOptionsThrowAndEmptyMeshFails) {
+  MeshDistanceOptions options;
+  options.samples = 0;
+  EXPECT_FALSE(options.Validate().ok());
+  EXPECT_THROW(CompareMeshes(TestBox(0.0), TestBox(0.0), options), core::Error);
+  options = MeshDistanceOptions{};
+  options.fscore_threshold_m = -1.0;
+  EXPECT_NE(options.Validate().message().find("fscore_threshold_m"), std::string::npos);
+  EXPECT_THROW(CompareMeshes(TestBox(0.0), TestBox(0.0), options), core::Error);
+
+  const MeshDistances d = CompareMeshes(core::TriangleMesh{}, TestBox(0.0), MeshDistanceOptions{});
+  EXPECT_FALSE(d.status.ok());
+  EXPECT_NE(d.status.message().find("model mesh has no faces"), std::string::npos);
+  EXPECT_TRUE(std::isnan(d.chamfer_m));
+}
+
+}  // namespace
+}  // namespace s2g::eval
