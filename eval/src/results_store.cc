@@ -110,24 +110,28 @@ class Statement {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
     next_ = 1;
+    bind_rc_ = SQLITE_OK;
   }
-  // Binders take the next parameter index; they return the SQLite result code.
-  int Bind(const std::string& v) {
-    return sqlite3_bind_text(stmt_, next_++, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  // Binders take the next parameter index. A failed bind is remembered and makes Step() fail, so
+  // a row is never written with a parameter silently left NULL.
+  void Bind(const std::string& v) {
+    Check(sqlite3_bind_text(stmt_, next_++, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
-  int Bind(std::int64_t v) { return sqlite3_bind_int64(stmt_, next_++, v); }
-  int Bind(double v) {
+  void Bind(std::int64_t v) { Check(sqlite3_bind_int64(stmt_, next_++, v)); }
+  void Bind(double v) {
     // SQLite would store a NaN as NULL anyway; say so explicitly.
-    if (std::isnan(v)) return sqlite3_bind_null(stmt_, next_++);
-    return sqlite3_bind_double(stmt_, next_++, v);
+    Check(std::isnan(v) ? sqlite3_bind_null(stmt_, next_++) : sqlite3_bind_double(stmt_, next_++, v));
   }
-  int Bind(const std::optional<double>& v) {
-    return v ? Bind(*v) : sqlite3_bind_null(stmt_, next_++);
+  void Bind(const std::optional<double>& v) {
+    if (v) return Bind(*v);
+    Check(sqlite3_bind_null(stmt_, next_++));
   }
-  int Bind(const std::optional<bool>& v) {
-    return v ? Bind(std::int64_t{*v ? 1 : 0}) : sqlite3_bind_null(stmt_, next_++);
+  void Bind(const std::optional<bool>& v) {
+    if (v) return Bind(std::int64_t{*v ? 1 : 0});
+    Check(sqlite3_bind_null(stmt_, next_++));
   }
-  int Step() { return sqlite3_step(stmt_); }
+  // The step's result code, or the first failed bind's.
+  int Step() { return bind_rc_ != SQLITE_OK ? bind_rc_ : sqlite3_step(stmt_); }
 
   std::string Text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
@@ -150,8 +154,13 @@ class Statement {
   }
 
  private:
+  void Check(int rc) {
+    if (rc != SQLITE_OK && bind_rc_ == SQLITE_OK) bind_rc_ = rc;
+  }
+
   sqlite3_stmt* stmt_ = nullptr;
   int next_ = 1;
+  int bind_rc_ = SQLITE_OK;
 };
 
 std::int64_t SeedToSql(std::uint64_t seed) { return static_cast<std::int64_t>(seed); }
@@ -184,6 +193,11 @@ struct ResultsStore::Impl {
     return core::Status::Fail("results database '" + path + "': " + what + ": " +
                               (db ? sqlite3_errmsg(db) : "out of memory"));
   }
+  // As above, for a result code that may come from a bind (which sets no connection message).
+  core::Status Fail(const std::string& what, int rc) const {
+    if (db && sqlite3_extended_errcode(db) == rc) return Fail(what);
+    return core::Status::Fail("results database '" + path + "': " + what + ": " + sqlite3_errstr(rc));
+  }
   core::Status Exec(const char* sql, const std::string& what) const {
     char* err = nullptr;
     if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
@@ -207,7 +221,7 @@ struct ResultsStore::Impl {
   // Finishes a bound insert statement.
   core::Status StepDone(Statement& st, const std::string& what) {
     const int rc = st.Step();
-    core::Status s = rc == SQLITE_DONE ? core::Status::Ok() : Fail(what);
+    core::Status s = rc == SQLITE_DONE ? core::Status::Ok() : Fail(what, rc);
     st.Reset();
     return s;
   }
@@ -285,7 +299,7 @@ struct ResultsStore::Impl {
     for (;;) {
       const int rc = st.Step();
       if (rc == SQLITE_DONE) return core::Status::Ok();
-      if (rc != SQLITE_ROW) return Fail(what);
+      if (rc != SQLITE_ROW) return Fail(what, rc);
       row(st);
     }
   }
