@@ -26,13 +26,15 @@ struct DirectedStats {
 
 // Distances of `points` to the surface in `tree`. Each sample's distance goes to its own slot, then
 // the slots are reduced serially in index order, so the sums do not depend on the thread schedule.
-DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tree, double threshold) {
+DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tree,
+                       double threshold) {
   const auto n = static_cast<std::size_t>(points.cols());
   std::vector<double> dist(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        dist[i] = tree.ClosestPoint(points.col(static_cast<Eigen::Index>(i))).distance;
+                        dist[i] =
+                            tree.ClosestPoint(points.col(static_cast<Eigen::Index>(i))).distance;
                       }
                     });
   DirectedStats s;
@@ -64,8 +66,9 @@ core::Status CheckMesh(const core::TriangleMesh& mesh, const char* what) {
 core::Status MeshDistanceOptions::Validate() const {
   if (samples == 0) return core::Status::Fail("MeshDistanceOptions.samples must be > 0, got 0");
   if (!(fscore_threshold_m > 0.0) || !std::isfinite(fscore_threshold_m)) {
-    return core::Status::Fail("MeshDistanceOptions.fscore_threshold_m must be finite and > 0, got " +
-                              std::to_string(fscore_threshold_m));
+    return core::Status::Fail(
+        "MeshDistanceOptions.fscore_threshold_m must be finite and > 0, got " +
+        std::to_string(fscore_threshold_m));
   }
   return core::Status::Ok();
 }

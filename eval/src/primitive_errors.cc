@@ -17,8 +17,8 @@ constexpr double kOrthonormalTolerance = 1e-6;
 
 std::string Str(const Eigen::MatrixXd& m) {
   std::ostringstream s;
-  s << m.format(Eigen::IOFormat(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", "; ", "", "",
-                                "[", "]"));
+  s << m.format(
+      Eigen::IOFormat(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", "; ", "", "", "[", "]"));
   return s.str();
 }
 

@@ -87,7 +87,8 @@ constexpr const char* kInsertObject =
     "size_error_mm, rotation_error_deg, center_error_mm, grasp_success) "
     "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertGrasp =
-    "INSERT INTO grasp_trials(run_id, trial_id, object_name, grasp_index, epsilon, success, lift_m) "
+    "INSERT INTO grasp_trials(run_id, trial_id, object_name, grasp_index, epsilon, success, "
+    "lift_m) "
     "VALUES(?, ?, ?, ?, ?, ?, ?)";
 
 // A prepared statement; finalised on destruction.
@@ -115,12 +116,14 @@ class Statement {
   // Binders take the next parameter index. A failed bind is remembered and makes Step() fail, so
   // a row is never written with a parameter silently left NULL.
   void Bind(const std::string& v) {
-    Check(sqlite3_bind_text(stmt_, next_++, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    Check(
+        sqlite3_bind_text(stmt_, next_++, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   void Bind(std::int64_t v) { Check(sqlite3_bind_int64(stmt_, next_++, v)); }
   void Bind(double v) {
     // SQLite would store a NaN as NULL anyway; say so explicitly.
-    Check(std::isnan(v) ? sqlite3_bind_null(stmt_, next_++) : sqlite3_bind_double(stmt_, next_++, v));
+    Check(std::isnan(v) ? sqlite3_bind_null(stmt_, next_++)
+                        : sqlite3_bind_double(stmt_, next_++, v));
   }
   void Bind(const std::optional<double>& v) {
     if (v) return Bind(*v);
@@ -142,7 +145,8 @@ class Statement {
   bool IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
   double Real(int col) const {
-    return IsNull(col) ? std::numeric_limits<double>::quiet_NaN() : sqlite3_column_double(stmt_, col);
+    return IsNull(col) ? std::numeric_limits<double>::quiet_NaN()
+                       : sqlite3_column_double(stmt_, col);
   }
   std::optional<double> OptReal(int col) const {
     if (IsNull(col)) return std::nullopt;
@@ -185,7 +189,8 @@ struct ResultsStore::Impl {
 
   ~Impl() {
     // Statements must be finalised before the connection closes.
-    for (Statement* st : {&insert_run, &insert_trial, &insert_object, &insert_grasp}) st->Finalize();
+    for (Statement* st : {&insert_run, &insert_trial, &insert_object, &insert_grasp})
+      st->Finalize();
     sqlite3_close(db);
   }
 
@@ -196,7 +201,8 @@ struct ResultsStore::Impl {
   // As above, for a result code that may come from a bind (which sets no connection message).
   core::Status Fail(const std::string& what, int rc) const {
     if (db && sqlite3_extended_errcode(db) == rc) return Fail(what);
-    return core::Status::Fail("results database '" + path + "': " + what + ": " + sqlite3_errstr(rc));
+    return core::Status::Fail("results database '" + path + "': " + what + ": " +
+                              sqlite3_errstr(rc));
   }
   core::Status Exec(const char* sql, const std::string& what) const {
     char* err = nullptr;
@@ -247,7 +253,8 @@ struct ResultsStore::Impl {
     st.Bind(t.seconds_model);
     st.Bind(t.seconds_grasp);
     st.Bind(t.seconds_eval);
-    return StepDone(st, "insert trial " + std::to_string(t.trial_id) + " of run '" + t.run_id + "'");
+    return StepDone(st,
+                    "insert trial " + std::to_string(t.trial_id) + " of run '" + t.run_id + "'");
   }
 
   core::Status DoInsertObject(const ObjectRow& o) {
@@ -308,8 +315,8 @@ struct ResultsStore::Impl {
 core::Result<ResultsStore> ResultsStore::Open(const std::string& path) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  const int rc = sqlite3_open_v2(path.c_str(), &impl->db,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &impl->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   if (rc != SQLITE_OK) return impl->Fail("cannot open");
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_busy_timeout(impl->db, 10000);  // other processes (shards) may be writing
@@ -445,7 +452,8 @@ core::Result<bool> ResultsStore::HasTrial(const std::string& run_id, const Trial
   std::lock_guard<std::mutex> lock(im.mutex);
   bool found = false;
   const core::Status s = im.Query(
-      "SELECT 1 FROM trials WHERE run_id = ? AND scene = ? AND sensor = ? AND seed = ? AND method = ?",
+      "SELECT 1 FROM trials WHERE run_id = ? AND scene = ? AND sensor = ? AND seed = ? AND method "
+      "= ?",
       "look up a trial of run '" + run_id + "'",
       [&](Statement& st) {
         st.Bind(run_id);
@@ -513,7 +521,8 @@ core::Result<std::vector<ObjectRow>> ResultsStore::Objects(const std::string& ru
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<ObjectRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, trial_id, object_name, gt_type, model_type, chamfer_mm, hausdorff_mm, fscore, "
+      "SELECT run_id, trial_id, object_name, gt_type, model_type, chamfer_mm, hausdorff_mm, "
+      "fscore, "
       "precision, recall, radius_error_mm, height_error_mm, axis_error_deg, size_error_mm, "
       "rotation_error_deg, center_error_mm, grasp_success FROM object_metrics WHERE run_id = ? "
       "ORDER BY trial_id, rowid",
@@ -548,7 +557,8 @@ core::Result<std::vector<GraspRow>> ResultsStore::Grasps(const std::string& run_
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<GraspRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, trial_id, object_name, grasp_index, epsilon, success, lift_m FROM grasp_trials "
+      "SELECT run_id, trial_id, object_name, grasp_index, epsilon, success, lift_m FROM "
+      "grasp_trials "
       "WHERE run_id = ? ORDER BY trial_id, rowid",
       "read grasp trials of run '" + run_id + "'", [&](Statement& st) { st.Bind(run_id); },
       [&](Statement& st) {

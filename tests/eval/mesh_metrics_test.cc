@@ -42,9 +42,11 @@ TEST(eval_MeshMetrics, MeshWithItselfIsZeroAndFscoreOne) {
 }
 
 TEST(eval_MeshMetrics, SpheresOneMillimetreApart) {
-  // The 51 mm sphere mesh is the 50 mm one scaled by 1.02 about the centre, so each facet's plane is
-  // 0.02 h further out (h <= 50 mm its distance from the centre): every distance is just under 1 mm.
-  const MeshDistances d = CompareMeshes(FineSphere(0.050), FineSphere(0.051), MeshDistanceOptions{});
+  // The 51 mm sphere mesh is the 50 mm one scaled by 1.02 about the centre, so each facet's plane
+  // is 0.02 h further out (h <= 50 mm its distance from the centre): every distance is just under 1
+  // mm.
+  const MeshDistances d =
+      CompareMeshes(FineSphere(0.050), FineSphere(0.051), MeshDistanceOptions{});
   ASSERT_TRUE(d.status.ok()) << d.status.message();
   EXPECT_NEAR(d.chamfer_m, 0.001, 0.00005);
   EXPECT_NEAR(d.hausdorff_m, 0.001, 0.00005);
@@ -54,7 +56,8 @@ TEST(eval_MeshMetrics, SpheresOneMillimetreApart) {
 }
 
 TEST(eval_MeshMetrics, FscoreOfSphereTenMillimetresLargerIsZero) {
-  const MeshDistances d = CompareMeshes(FineSphere(0.050), FineSphere(0.060), MeshDistanceOptions{});
+  const MeshDistances d =
+      CompareMeshes(FineSphere(0.050), FineSphere(0.060), MeshDistanceOptions{});
   ASSERT_TRUE(d.status.ok()) << d.status.message();
   EXPECT_LE(d.fscore, 1e-3);
   EXPECT_LE(d.precision, 1e-3);
@@ -78,7 +81,8 @@ TEST(eval_MeshMetrics, BoxShiftedThreeMillimetresMatchesHandComputation) {
   constexpr double d = 0.003, tau = 0.002;
   const double area = 2 * (kA * kB + kB * kC + kC * kA);
   const double chamfer = (2 * kB * kC * d + 4.0 / 3.0 * d * d * d) / area;
-  const double p = (kB * kC - (kB - 2 * tau) * (kC - 2 * tau) + 2 * (kB + kC) * (kA - d + tau)) / area;
+  const double p =
+      (kB * kC - (kB - 2 * tau) * (kC - 2 * tau) + 2 * (kB + kC) * (kA - d + tau)) / area;
   EXPECT_NEAR(chamfer, 0.00076691, 1e-8);  // the closed form, evaluated by hand
   EXPECT_NEAR(p, 0.75170, 1e-5);
 
@@ -116,7 +120,7 @@ TEST(eval_MeshMetrics, SameSeedSameNumbersWhateverTheThreadCount) {
 
   options.seed = 8;
   const MeshDistances c = CompareMeshes(TestBox(0.0), TestBox(0.003), options);
-  EXPECT_NE(a.chamfer_m, c.chamfer_m);  // other samples...
+  EXPECT_NE(a.chamfer_m, c.chamfer_m);             // other samples...
   EXPECT_NEAR(a.chamfer_m, c.chamfer_m, 0.00003);  // ...close to the same value
   EXPECT_NEAR(a.fscore, c.fscore, 0.02);
 }

@@ -18,8 +18,8 @@ class eval_ResultsStore : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("s2g_eval_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ =
+        fs::temp_directory_path() / ("s2g_eval_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     path_ = (dir_ / "results.sqlite").string();
@@ -95,7 +95,8 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
     auto store = ResultsStore::Open(path_);
     ASSERT_TRUE(store.ok()) << store.status().message();
     ASSERT_TRUE(store.value().InsertRun(Run()).ok());
-    const auto s1 = store.value().InsertTrial(Trial(1, big_seed), {Object(1, "can")}, {grasp, dropped});
+    const auto s1 =
+        store.value().InsertTrial(Trial(1, big_seed), {Object(1, "can")}, {grasp, dropped});
     ASSERT_TRUE(s1.ok()) << s1.message();
     const auto s2 = store.value().InsertTrial(failed, {missed});
     ASSERT_TRUE(s2.ok()) << s2.message();

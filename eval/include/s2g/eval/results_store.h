@@ -39,10 +39,10 @@ struct TrialRow {
   std::string sensor;
   std::uint64_t seed = 0;
   std::string method;
-  std::string status = "ok";  ///< "ok" or a failure category
-  std::string message;        ///< human-readable detail (empty when ok)
-  std::int64_t scan_points = 0;    ///< valid points in the scan
-  std::int64_t model_objects = 0;  ///< objects in the world model
+  std::string status = "ok";              ///< "ok" or a failure category
+  std::string message;                    ///< human-readable detail (empty when ok)
+  std::int64_t scan_points = 0;           ///< valid points in the scan
+  std::int64_t model_objects = 0;         ///< objects in the world model
   std::optional<double> mean_chamfer_mm;  ///< over the ground-truth objects that were modelled
   std::optional<double> mean_fscore;
   std::int64_t grasp_trials = 0;
@@ -71,10 +71,10 @@ struct ObjectRow {
   std::optional<double> radius_error_mm;  ///< signed, model − gt
   std::optional<double> height_error_mm;  ///< signed, model − gt
   std::optional<double> axis_error_deg;
-  std::optional<double> size_error_mm;    ///< max abs per-axis box size error
+  std::optional<double> size_error_mm;  ///< max abs per-axis box size error
   std::optional<double> rotation_error_deg;
   std::optional<double> center_error_mm;
-  std::optional<bool> grasp_success;      ///< whether the object was grasped, when tried
+  std::optional<bool> grasp_success;  ///< whether the object was grasped, when tried
 };
 
 /// One executed grasp.
@@ -85,7 +85,7 @@ struct GraspRow {
   std::int64_t grasp_index = 0;  ///< rank of the grasp among the planned ones
   double epsilon = 0.0;          ///< grasp quality (epsilon metric) as planned
   bool success = false;
-  double lift_m = 0.0;           ///< height the object was lifted (metres)
+  double lift_m = 0.0;  ///< height the object was lifted (metres)
 };
 
 /// Current time as ISO 8601 UTC with seconds, e.g. "2024-05-01T12:34:56Z".
