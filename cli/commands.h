@@ -1,0 +1,36 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <stdexcept>
+#include <string>
+
+#include "s2g/core/status.h"
+
+namespace s2g::cli {
+
+constexpr int kExitBadInput = 2;
+
+/// Thrown by a subcommand to stop with a message and an exit status (2: bad input).
+struct Failure : std::runtime_error {
+  Failure(const std::string& message, int code = kExitBadInput) : std::runtime_error(message), exit_code(code) {}
+  int exit_code;
+};
+
+/// Throws Failure(status.message()) when the status is not ok.
+inline void Check(const core::Status& status, int code = kExitBadInput) {
+  if (!status.ok()) throw Failure(status.message(), code);
+}
+template <class T>
+T Take(core::Result<T>&& r, int code = kExitBadInput) {
+  Check(r.status(), code);
+  return std::move(r).value();
+}
+
+void AddScenesCommand(CLI::App& app);
+void AddScanCommand(CLI::App& app);
+void AddModelCommand(CLI::App& app);
+void AddGraspCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
+
+}  // namespace s2g::cli

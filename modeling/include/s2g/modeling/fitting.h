@@ -1,0 +1,87 @@
+#pragma once
+/// Primitive fitting on point clouds with normals: planes, cylinders (sample consensus on point +
+/// normal pairs as in the single-view modeling paper, Sec. IV-C, refined with a geometric residual),
+/// and oriented boxes standing on a support plane (the paper's box fit on side-face normals).
+#include <optional>
+#include <vector>
+
+#include "s2g/core/rng.h"
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::modeling {
+
+/// Points (3 x N) and unit normals (3 x N) of one segment, world frame.
+struct OrientedPoints {
+  Eigen::Matrix3Xd p;
+  Eigen::Matrix3Xd n;
+  std::size_t size() const { return static_cast<std::size_t>(p.cols()); }
+};
+
+struct PlaneFitOptions {
+  double inlier_threshold_m = 0.01;  ///< max distance from the plane for an inlier
+  int max_iterations = 500;
+  /// If set, only planes whose normal is within `max_angle_deg` of this direction are accepted.
+  std::optional<Eigen::Vector3d> normal_prior;
+  double max_angle_deg = 10.0;
+  core::Status Validate() const;
+};
+struct PlaneFit {
+  core::Plane plane;          ///< least-squares refined on the inliers; normal towards +prior if given
+  std::vector<int> inliers;
+  double rms_m = 0.0;
+  core::Status status;
+};
+/// RANSAC plane on 3 x N points (NaN-free), refined by least squares (PCA) on its inliers.
+PlaneFit FitPlane(const Eigen::Matrix3Xd& points, const PlaneFitOptions& options, core::Rng& rng);
+
+struct CylinderFitOptions {
+  double inlier_threshold_m = 0.005;  ///< max distance from the surface for an inlier
+  double normal_threshold_deg = 25.0;  ///< max angle between a point normal and the surface normal
+  int max_iterations = 500;
+  double min_radius_m = 0.005;
+  double max_radius_m = 0.5;
+  /// Axis direction prior (e.g. the support normal, for upright objects). The sample consensus then
+  /// fits circles in the plane orthogonal to it; the refinement frees the axis again.
+  std::optional<Eigen::Vector3d> axis_prior;
+  int refine_iterations = 30;
+  core::Status Validate() const;
+};
+struct CylinderFit {
+  core::Cylinder cylinder;  ///< axis through `center`; height/center are set from the inliers' extent
+  std::vector<int> inliers;
+  double rms_m = 0.0;
+  core::Status status;
+};
+/// Sample consensus on pairs of points with normals (the two normal lines of a cylinder meet its axis),
+/// then Levenberg-Marquardt on the geometric residual |dist(p, axis) - r| over 5 parameters (axis
+/// direction 2, axis position 2, radius 1). Unbiased, unlike PCL 1.13's 7-parameter refinement of
+/// dist^2 - r^2 (DESIGN.md traps).
+CylinderFit FitCylinder(const OrientedPoints& points, const CylinderFitOptions& options, core::Rng& rng);
+/// The refinement step alone, from an initial cylinder; updates axis, centre and radius.
+core::Cylinder RefineCylinder(const Eigen::Matrix3Xd& points, const core::Cylinder& initial, int iterations);
+
+struct BoxFitOptions {
+  double inlier_threshold_m = 0.005;
+  double normal_threshold_deg = 15.0;  ///< face normals parallel/perpendicular within this angle
+  int max_iterations = 200;
+  int min_face_points = 30;  ///< a face is "seen" with at least this many points
+  core::Status Validate() const;
+};
+struct BoxFit {
+  core::Box box;
+  std::vector<int> inliers;  ///< points within the threshold of the box surface
+  double rms_m = 0.0;
+  core::Status status;
+};
+/// An oriented box standing on `support` (one box axis along the support normal): the yaw comes from
+/// sample consensus on side-face normals, the faces from the median of the points that see them, and
+/// unseen faces from the extent of the other points (the back side a single view cannot see).
+BoxFit FitBoxOnPlane(const OrientedPoints& points, const core::Plane& support, const BoxFitOptions& options,
+                     core::Rng& rng);
+
+/// Unsigned distance from p to the surface of a box / a closed cylinder.
+double DistanceToBox(const core::Box& box, const Eigen::Vector3d& p);
+double DistanceToCylinder(const core::Cylinder& c, const Eigen::Vector3d& p);
+
+}  // namespace s2g::modeling

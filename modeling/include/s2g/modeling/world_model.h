@@ -1,0 +1,60 @@
+#pragma once
+/// The world model (DESIGN.md "World model"): support planes and modeled objects, world frame,
+/// metres, and its on-disk form: world.json, model.ply, objects/<label>.ply, segments.pcd.
+#include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::modeling {
+
+/// A bounded plane: the plane and its boundary polygon (counter-clockwise about the normal).
+struct BoundedPlane {
+  core::Plane plane;
+  std::vector<Eigen::Vector3d> boundary;
+};
+
+struct SupportPlane {
+  std::uint32_t label = core::kLabelSupport;
+  BoundedPlane plane;
+};
+
+/// Parameters of a modeled object; which alternative is held gives its `type`.
+using ObjectParams = std::variant<core::Box, core::Cylinder, core::Sphere, core::Rotational, BoundedPlane>;
+
+struct ModeledObject {
+  std::uint32_t label = core::kFirstObjectLabel;
+  ObjectParams params;
+  core::TriangleMesh mesh;        ///< closed for completed primitives, world frame
+  double visible_fraction = 0.0;  ///< fraction of the model's surface that the scan observed
+  std::string completion;         ///< how the unseen side was completed ("primitive", "none")
+  std::size_t fit_inliers = 0;
+  double fit_rms_m = 0.0;
+  std::size_t segment_points = 0;  ///< points assigned to this object in segments.pcd
+  /// "box", "cylinder", "sphere", "rotational", "plane".
+  std::string type() const;
+};
+
+struct WorldModel {
+  std::vector<SupportPlane> support_planes;
+  std::vector<ModeledObject> objects;
+  /// The whole scene as one mesh: support planes (as polygons) and all objects.
+  core::TriangleMesh SceneMesh() const;
+  const ModeledObject* FindObject(std::uint32_t label) const;
+};
+
+/// Triangulates a bounded plane (fan from the boundary's centroid), facing along its normal.
+core::TriangleMesh PlaneMesh(const BoundedPlane& plane);
+
+/// Writes world.json, model.ply, objects/<label>.ply and segments.pcd (the input cloud with `label`
+/// = segment) into `dir`. Everything is written into a temporary folder beside `dir` first and renamed
+/// into place, so a failed write leaves no partial model behind. An existing `dir` is replaced.
+core::Status WriteWorldModel(const std::filesystem::path& dir, const WorldModel& model,
+                             const core::PointCloud& segments);
+/// Reads world.json and the object meshes it names. `path` is the model folder or its world.json.
+core::Result<WorldModel> ReadWorldModel(const std::filesystem::path& path);
+
+}  // namespace s2g::modeling

@@ -1,0 +1,364 @@
+#include "s2g/modeling/autonomous.h"
+
+#include <pcl/features/normal_3d.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "s2g/core/mesh.h"
+
+namespace s2g::modeling {
+using core::Status;
+
+Status AutonomousOptions::Validate() const {
+  if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
+  if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
+    return Status::Fail("AutonomousOptions: thresholds must be positive");
+  if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
+    return Status::Fail("AutonomousOptions: need 1 <= min_cluster_points <= max_cluster_points");
+  return Status::Ok();
+}
+
+namespace {
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+Cloud::Ptr ToPcl(const Eigen::Matrix3Xd& p) {
+  Cloud::Ptr c(new Cloud);
+  c->resize(static_cast<std::size_t>(p.cols()));
+  for (Eigen::Index i = 0; i < p.cols(); ++i) {
+    const Eigen::Vector3f q = p.col(i).cast<float>();
+    (*c)[static_cast<std::size_t>(i)] = pcl::PointXYZ(q.x(), q.y(), q.z());
+  }
+  return c;
+}
+
+Eigen::Matrix3Xd Columns(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
+  Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t k = 0; k < idx.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = p.col(idx[k]);
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// 2-D convex hull (Andrew's monotone chain), counter-clockwise.
+std::vector<Eigen::Vector2d> Hull2d(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// In-plane frame of a plane: u, v, with u x v = normal.
+struct PlaneFrame {
+  Eigen::Vector3d o, u, v;
+  explicit PlaneFrame(const core::Plane& pl) {
+    o = -pl.d * pl.normal;
+    u = core::AnyOrthogonal(pl.normal);
+    v = pl.normal.cross(u);
+  }
+  Eigen::Vector2d To2d(const Eigen::Vector3d& p) const { return {(p - o).dot(u), (p - o).dot(v)}; }
+  Eigen::Vector3d To3d(const Eigen::Vector2d& q) const { return o + q.x() * u + q.y() * v; }
+};
+
+BoundedPlane Bound(const core::Plane& pl, const Eigen::Matrix3Xd& pts, const std::vector<int>& idx) {
+  const PlaneFrame f(pl);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(idx.size());
+  for (int i : idx) q.push_back(f.To2d(pts.col(i)));
+  BoundedPlane bp{pl, {}};
+  for (const auto& h : Hull2d(q)) bp.boundary.push_back(f.To3d(h));
+  return bp;
+}
+
+bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p, double margin) {
+  // Convex, counter-clockwise: inside when left of (or within margin of) every edge.
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    const Eigen::Vector2d e = (b - a).normalized();
+    if (e.x() * (p - a).y() - e.y() * (p - a).x() < -margin) return false;
+  }
+  return true;
+}
+
+// Fraction of the model surface within `radius` of an observed point.
+double VisibleFraction(const core::TriangleMesh& mesh, const Cloud::Ptr& observed, double radius, std::uint64_t seed) {
+  if (mesh.empty() || observed->empty()) return 0.0;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(observed);
+  core::Rng rng(seed, 0x5EE);
+  const Eigen::Matrix3Xd s = core::SampleSurface(mesh, 2000, rng);
+  std::vector<int> idx(1);
+  std::vector<float> d2(1);
+  int seen = 0;
+  for (Eigen::Index i = 0; i < s.cols(); ++i) {
+    const Eigen::Vector3f q = s.col(i).cast<float>();
+    if (tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, idx, d2) > 0 && d2[0] < radius * radius) ++seen;
+  }
+  return static_cast<double>(seen) / static_cast<double>(s.cols());
+}
+
+// Completes a fitted cylinder to stand on the support: base on the plane, top at the top cap.
+core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const core::Plane& support) {
+  if (c.axis.dot(support.normal) < 0) c.axis = -c.axis;
+  const double denom = c.axis.dot(support.normal);
+  const Eigen::Vector3d base = c.center - (support.SignedDistance(c.center) / denom) * c.axis;
+  std::vector<double> cap, all;
+  for (Eigen::Index i = 0; i < pts.p.cols(); ++i) {
+    const double h = (pts.p.col(i) - base).dot(c.axis);
+    all.push_back(h);
+    if (pts.n.col(i).dot(c.axis) > std::cos(20.0 * M_PI / 180)) cap.push_back(h);
+  }
+  double top;
+  if (cap.size() >= 30) {
+    top = Median(cap);
+  } else {
+    std::sort(all.begin(), all.end());
+    top = all[static_cast<std::size_t>(0.995 * static_cast<double>(all.size() - 1))];
+  }
+  c.height = std::max(top, 1e-3);
+  c.center = base + 0.5 * c.height * c.axis;
+  return c;
+}
+
+struct Candidate {
+  ObjectParams params;
+  core::TriangleMesh mesh;
+  std::size_t inliers = 0;
+  double rms = 0.0;
+};
+}  // namespace
+
+ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
+  if (Status s = o.Validate(); !s) throw core::Error(s.message());
+  scan.CheckConsistent();
+  const auto t0 = std::chrono::steady_clock::now();
+  ModelingResult result;
+  result.segments = scan;
+  result.segments.normals.resize(3, 0);
+  result.segments.label.assign(scan.size(), core::kLabelNone);
+  auto& seg = result.segments.label;
+
+  // Valid points, as doubles, with their index in the scan.
+  std::vector<int> valid;
+  for (std::size_t i = 0; i < scan.size(); ++i)
+    if (scan.valid(i)) valid.push_back(static_cast<int>(i));
+  if (valid.size() < 100) {
+    result.status = Status::Fail("modeling: the scan has only " + std::to_string(valid.size()) + " valid points");
+    return result;
+  }
+  Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(valid.size()));
+  for (std::size_t k = 0; k < valid.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = scan.xyz.col(valid[k]).cast<double>();
+  core::Rng rng(o.seed, 1);
+
+  // 1. The support: the dominant horizontal plane. A first fit at the nominal threshold measures the
+  //    noise (robust sigma of the residuals near the plane); the final inliers use 3 sigma.
+  PlaneFitOptions po;
+  po.inlier_threshold_m = o.support_threshold_m;
+  po.normal_prior = Eigen::Vector3d::UnitZ();
+  po.max_angle_deg = o.support_max_tilt_deg;
+  PlaneFit support = FitPlane(P, po, rng);
+  if (!support.status.ok() || support.inliers.size() < 0.05 * static_cast<double>(valid.size())) {
+    result.status = Status::Fail("modeling: no horizontal support plane found (" + support.status.message() + ")");
+    return result;
+  }
+  std::vector<double> near;
+  for (Eigen::Index i = 0; i < P.cols(); ++i) {
+    const double d = support.plane.SignedDistance(P.col(i));
+    if (std::abs(d) < 3 * o.support_threshold_m) near.push_back(std::abs(d));
+  }
+  result.noise_sigma_m = 1.4826 * Median(near);
+  const double thr = std::max(o.min_inlier_threshold_m, 3.0 * result.noise_sigma_m);
+  const double above = std::max(o.above_support_m, 3.0 * result.noise_sigma_m);
+  std::vector<int> support_idx, rest;
+  for (Eigen::Index i = 0; i < P.cols(); ++i) {
+    const double d = support.plane.SignedDistance(P.col(i));
+    if (std::abs(d) < std::max(thr, o.support_threshold_m)) support_idx.push_back(static_cast<int>(i));
+    else if (d > above) rest.push_back(static_cast<int>(i));
+  }
+  SupportPlane sp;
+  sp.plane = Bound(support.plane, P, support_idx);
+  result.world.support_planes.push_back(sp);
+  for (int i : support_idx) seg[static_cast<std::size_t>(valid[static_cast<std::size_t>(i)])] = core::kLabelSupport;
+
+  std::uint32_t next_label = core::kFirstObjectLabel;
+  auto assign = [&](const std::vector<int>& idx_in_P, std::uint32_t label) {
+    for (int i : idx_in_P) seg[static_cast<std::size_t>(valid[static_cast<std::size_t>(i)])] = label;
+  };
+
+  // 2. World structure: large planes among the points above the support (walls).
+  for (int round = 0; round < 4 && rest.size() >= static_cast<std::size_t>(o.structure_plane_min_points); ++round) {
+    const Eigen::Matrix3Xd R = Columns(P, rest);
+    PlaneFitOptions wo;
+    wo.inlier_threshold_m = thr;
+    PlaneFit wall = FitPlane(R, wo, rng);
+    if (!wall.status.ok() || wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
+    const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
+    const PlaneFrame f(wall.plane);
+    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+    for (const auto& b : bp.boundary) {
+      lo = lo.cwiseMin(f.To2d(b));
+      hi = hi.cwiseMax(f.To2d(b));
+    }
+    // Extent along the plane's own principal directions (the hull's bounding box in a fixed frame
+    // would over-estimate a diagonal strip).
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int i : wall.inliers) mean += f.To2d(R.col(i));
+    mean /= static_cast<double>(wall.inliers.size());
+    for (int i : wall.inliers) {
+      const Eigen::Vector2d q = f.To2d(R.col(i)) - mean;
+      cov += q * q.transpose();
+    }
+    const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov / static_cast<double>(wall.inliers.size())).eigenvalues();
+    // The extent of a uniform strip of width w has variance w^2 / 12.
+    if (std::sqrt(12.0 * ev.minCoeff()) < o.structure_plane_min_extent_m) break;
+    std::vector<int> in_P, keep;
+    std::vector<bool> is_in(rest.size(), false);
+    for (int i : wall.inliers) is_in[static_cast<std::size_t>(i)] = true;
+    for (std::size_t k = 0; k < rest.size(); ++k) (is_in[k] ? in_P : keep).push_back(rest[k]);
+    ModeledObject obj;
+    obj.label = next_label++;
+    obj.params = bp;
+    obj.mesh = PlaneMesh(bp);
+    obj.completion = "none";
+    obj.fit_inliers = in_P.size();
+    obj.fit_rms_m = wall.rms_m;
+    obj.segment_points = in_P.size();
+    obj.visible_fraction = 1.0;  // a plane bounded by its own inliers' hull is seen by construction
+    assign(in_P, obj.label);
+    result.world.objects.push_back(std::move(obj));
+    rest = std::move(keep);
+  }
+
+  // 3. Object candidates: points above the support whose projection falls inside its bounds.
+  {
+    const PlaneFrame f(support.plane);
+    std::vector<Eigen::Vector2d> hull;
+    for (const auto& b : sp.plane.boundary) hull.push_back(f.To2d(b));
+    std::vector<int> inside;
+    for (int i : rest)
+      if (InsidePolygon(hull, f.To2d(P.col(i)), 0.02)) inside.push_back(i);
+    rest = std::move(inside);
+  }
+  if (rest.empty()) {
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  }
+  const Eigen::Matrix3Xd Q = Columns(P, rest);
+  Cloud::Ptr qcloud = ToPcl(Q);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(qcloud);
+  pcl::PointCloud<pcl::Normal> normals;
+  {
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(qcloud);
+    ne.setSearchMethod(tree);
+    ne.setKSearch(o.normal_neighbours);
+    const Eigen::Vector3f vp = scan.X_WS.translation().cast<float>();
+    ne.setViewPoint(vp.x(), vp.y(), vp.z());
+    ne.compute(normals);
+  }
+  std::vector<pcl::PointIndices> clusters;
+  {
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(o.cluster_tolerance_m);
+    ec.setMinClusterSize(o.min_cluster_points);
+    ec.setMaxClusterSize(o.max_cluster_points);
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(qcloud);
+    ec.extract(clusters);
+  }
+
+  // 4. Per cluster: the better of an upright cylinder and a box standing on the support.
+  for (const auto& cl : clusters) {
+    OrientedPoints op;
+    std::vector<int> in_P;
+    for (int i : cl.indices) {
+      const auto& nn = normals[static_cast<std::size_t>(i)];
+      if (!std::isfinite(nn.normal_x)) continue;
+      in_P.push_back(rest[static_cast<std::size_t>(i)]);
+    }
+    op.p.resize(3, static_cast<Eigen::Index>(in_P.size()));
+    op.n.resize(3, static_cast<Eigen::Index>(in_P.size()));
+    {
+      Eigen::Index k = 0;
+      for (int i : cl.indices) {
+        const auto& nn = normals[static_cast<std::size_t>(i)];
+        if (!std::isfinite(nn.normal_x)) continue;
+        op.p.col(k) = Q.col(i);
+        op.n.col(k++) = Eigen::Vector3d(nn.normal_x, nn.normal_y, nn.normal_z).normalized();
+      }
+    }
+    if (op.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
+    std::vector<Candidate> cands;
+    CylinderFitOptions co;
+    co.inlier_threshold_m = thr;
+    co.axis_prior = support.plane.normal;
+    const CylinderFit cf = FitCylinder(op, co, rng);
+    if (cf.status.ok()) {
+      const core::Cylinder c = StandCylinder(cf.cylinder, op, support.plane);
+      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0});
+    }
+    BoxFitOptions bo;
+    bo.inlier_threshold_m = thr;
+    const BoxFit bf = FitBoxOnPlane(op, support.plane, bo, rng);
+    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0});
+    if (cands.empty()) continue;
+    // Score each completed primitive by the cluster points on its surface, then by residual.
+    for (auto& c : cands) {
+      double ss = 0;
+      for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+        const double d = std::holds_alternative<core::Box>(c.params)
+                             ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
+                             : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
+        if (d < thr) {
+          ++c.inliers;
+          ss += d * d;
+        }
+      }
+      c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
+    }
+    const auto best = std::max_element(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+      return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms;
+    });
+    ModeledObject obj;
+    obj.label = next_label++;
+    obj.params = best->params;
+    obj.mesh = best->mesh;
+    obj.completion = "primitive";
+    obj.fit_inliers = best->inliers;
+    obj.fit_rms_m = best->rms;
+    obj.segment_points = in_P.size();
+    obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * thr, o.seed + obj.label);
+    assign(in_P, obj.label);
+    result.world.objects.push_back(std::move(obj));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace s2g::modeling

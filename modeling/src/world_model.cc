@@ -1,0 +1,251 @@
+#include "s2g/modeling/world_model.h"
+
+#include <nlohmann/json.hpp>
+#include <system_error>
+#include <unistd.h>
+
+#include "s2g/core/io.h"
+#include "s2g/core/mesh.h"
+
+namespace s2g::modeling {
+namespace fs = std::filesystem;
+using core::Status;
+using nlohmann::json;
+
+std::string ModeledObject::type() const {
+  switch (params.index()) {
+    case 0: return "box";
+    case 1: return "cylinder";
+    case 2: return "sphere";
+    case 3: return "rotational";
+    default: return "plane";
+  }
+}
+
+const ModeledObject* WorldModel::FindObject(std::uint32_t label) const {
+  for (const auto& o : objects)
+    if (o.label == label) return &o;
+  return nullptr;
+}
+
+core::TriangleMesh PlaneMesh(const BoundedPlane& bp) {
+  core::TriangleMesh m;
+  const auto n = static_cast<Eigen::Index>(bp.boundary.size());
+  if (n < 3) return m;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : bp.boundary) c += p;
+  c /= static_cast<double>(n);
+  m.vertices.resize(3, n + 1);
+  m.vertices.col(0) = c;
+  for (Eigen::Index i = 0; i < n; ++i) m.vertices.col(i + 1) = bp.boundary[static_cast<std::size_t>(i)];
+  m.faces.resize(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) m.faces.col(i) << 0, static_cast<int>(i + 1), static_cast<int>((i + 1) % n + 1);
+  // Face along the plane normal.
+  const Eigen::Vector3d fn = (m.vertices.col(1) - c).cross(m.vertices.col(2) - c);
+  if (fn.dot(bp.plane.normal) < 0) m.faces.row(1).swap(m.faces.row(2));
+  return m;
+}
+
+core::TriangleMesh WorldModel::SceneMesh() const {
+  core::TriangleMesh all;
+  for (const auto& s : support_planes) all.Append(PlaneMesh(s.plane));
+  for (const auto& o : objects) all.Append(o.mesh);
+  return all;
+}
+
+namespace {
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json Mat(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
+  return rows;
+}
+json Boundary(const std::vector<Eigen::Vector3d>& b) {
+  json a = json::array();
+  for (const auto& p : b) a.push_back(Vec(p));
+  return a;
+}
+json Params(const ObjectParams& params) {
+  return std::visit(
+      [](const auto& v) -> json {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, core::Box>) {
+          return {{"center", Vec(v.center)}, {"size", Vec(v.size)}, {"rotation", Mat(v.rotation)}};
+        } else if constexpr (std::is_same_v<T, core::Cylinder>) {
+          return {{"center", Vec(v.center)}, {"axis", Vec(v.axis)}, {"radius", v.radius}, {"height", v.height}};
+        } else if constexpr (std::is_same_v<T, core::Sphere>) {
+          return {{"center", Vec(v.center)}, {"radius", v.radius}};
+        } else if constexpr (std::is_same_v<T, core::Rotational>) {
+          json prof = json::array();
+          for (const auto& rh : v.profile) prof.push_back(json::array({rh.x(), rh.y()}));
+          return {{"base", Vec(v.base)}, {"axis", Vec(v.axis)}, {"profile", prof}};
+        } else {
+          return {{"normal", Vec(v.plane.normal)}, {"d", v.plane.d}, {"boundary", Boundary(v.boundary)}};
+        }
+      },
+      params);
+}
+
+// Reading: each accessor throws a message naming the field.
+struct FieldError {
+  std::string message;
+};
+const json& At(const json& j, const std::string& key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw FieldError{where + ": missing '" + key + "'"};
+  return j.at(key);
+}
+double Num(const json& j, const std::string& key, const std::string& where) {
+  const json& v = At(j, key, where);
+  if (!v.is_number()) throw FieldError{where + "." + key + ": expected a number"};
+  return v.get<double>();
+}
+Eigen::Vector3d V3(const json& v, const std::string& where) {
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    throw FieldError{where + ": expected [x, y, z]"};
+  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+}
+Eigen::Vector3d V3(const json& j, const std::string& key, const std::string& where) {
+  return V3(At(j, key, where), where + "." + key);
+}
+std::vector<Eigen::Vector3d> Poly(const json& j, const std::string& where) {
+  std::vector<Eigen::Vector3d> out;
+  if (!j.is_array()) throw FieldError{where + ": expected a list of points"};
+  for (std::size_t i = 0; i < j.size(); ++i) out.push_back(V3(j[i], where + "[" + std::to_string(i) + "]"));
+  return out;
+}
+ObjectParams ParseParams(const std::string& type, const json& p, const std::string& where) {
+  if (type == "box") {
+    core::Box b;
+    b.center = V3(p, "center", where);
+    b.size = V3(p, "size", where);
+    const json& r = At(p, "rotation", where);
+    if (!r.is_array() || r.size() != 3) throw FieldError{where + ".rotation: expected 3 rows"};
+    for (int i = 0; i < 3; ++i) b.rotation.row(i) = V3(r[static_cast<std::size_t>(i)], where + ".rotation").transpose();
+    return b;
+  }
+  if (type == "cylinder") {
+    core::Cylinder c;
+    c.center = V3(p, "center", where);
+    c.axis = V3(p, "axis", where).normalized();
+    c.radius = Num(p, "radius", where);
+    c.height = Num(p, "height", where);
+    return c;
+  }
+  if (type == "sphere") return core::Sphere{V3(p, "center", where), Num(p, "radius", where)};
+  if (type == "rotational") {
+    core::Rotational r;
+    r.base = V3(p, "base", where);
+    r.axis = V3(p, "axis", where).normalized();
+    for (const auto& rh : At(p, "profile", where)) {
+      if (!rh.is_array() || rh.size() != 2) throw FieldError{where + ".profile: expected [radius, height] pairs"};
+      r.profile.emplace_back(rh[0].get<double>(), rh[1].get<double>());
+    }
+    return r;
+  }
+  if (type == "plane") {
+    BoundedPlane bp;
+    bp.plane.normal = V3(p, "normal", where).normalized();
+    bp.plane.d = Num(p, "d", where);
+    bp.boundary = Poly(At(p, "boundary", where), where + ".boundary");
+    return bp;
+  }
+  throw FieldError{where + ".type: '" + type + "' is not one of box, cylinder, sphere, rotational, plane"};
+}
+}  // namespace
+
+Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core::PointCloud& segments) {
+  std::error_code ec;
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) return Status::Fail(dir.string() + ": folder " + parent.string() + " does not exist");
+  const fs::path tmp = parent / ("." + dir.filename().string() + ".tmp" + std::to_string(::getpid()));
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "objects", ec);
+  if (ec) return Status::Fail(dir.string() + ": cannot create " + tmp.string() + ": " + ec.message());
+  auto fail = [&](const Status& s) {
+    fs::remove_all(tmp, ec);
+    return s;
+  };
+  json j = {{"format", "s2g-world/1"}, {"frame", "world, metres"}};
+  j["support_planes"] = json::array();
+  for (const auto& s : model.support_planes)
+    j["support_planes"].push_back({{"label", s.label},
+                                   {"normal", Vec(s.plane.plane.normal)},
+                                   {"d", s.plane.plane.d},
+                                   {"boundary", Boundary(s.plane.boundary)}});
+  j["objects"] = json::array();
+  for (const auto& o : model.objects) {
+    const std::string mesh = "objects/" + std::to_string(o.label) + ".ply";
+    if (Status s = core::WriteMesh(tmp / mesh, o.mesh); !s) return fail(s);
+    j["objects"].push_back({{"label", o.label},
+                            {"type", o.type()},
+                            {"params", Params(o.params)},
+                            {"mesh", mesh},
+                            {"visible_fraction", o.visible_fraction},
+                            {"completion", o.completion},
+                            {"segment_points", o.segment_points},
+                            {"fit", {{"inliers", o.fit_inliers}, {"rms", o.fit_rms_m}}}});
+  }
+  if (Status s = core::WriteTextFile(tmp / "world.json", j.dump(2) + "\n"); !s) return fail(s);
+  if (Status s = core::WriteMesh(tmp / "model.ply", model.SceneMesh()); !s) return fail(s);
+  if (Status s = core::WritePcd(tmp / "segments.pcd", segments); !s) return fail(s);
+  fs::remove_all(dir, ec);
+  fs::rename(tmp, dir, ec);
+  if (ec) return fail(Status::Fail(dir.string() + ": cannot move the model into place: " + ec.message()));
+  return Status::Ok();
+}
+
+core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
+  std::error_code ec;
+  const fs::path file = fs::is_directory(path, ec) ? path / "world.json" : path;
+  auto text = core::ReadTextFile(file);
+  if (!text.ok()) return text.status();
+  json j;
+  try {
+    j = json::parse(text.value());
+  } catch (const json::parse_error& e) {
+    return Status::Fail(file.string() + ": not valid JSON: " + e.what());
+  }
+  WorldModel w;
+  try {
+    const json& fmt = At(j, "format", "world");
+    if (fmt != "s2g-world/1") return Status::Fail(file.string() + ": format is " + fmt.dump() + ", expected \"s2g-world/1\"");
+    const json& sp = At(j, "support_planes", "world");
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      const std::string where = "support_planes[" + std::to_string(i) + "]";
+      SupportPlane s;
+      s.label = static_cast<std::uint32_t>(Num(sp[i], "label", where));
+      s.plane.plane.normal = V3(sp[i], "normal", where).normalized();
+      s.plane.plane.d = Num(sp[i], "d", where);
+      if (sp[i].contains("boundary")) s.plane.boundary = Poly(sp[i]["boundary"], where + ".boundary");
+      w.support_planes.push_back(s);
+    }
+    const json& objs = At(j, "objects", "world");
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const std::string where = "objects[" + std::to_string(i) + "]";
+      const json& o = objs[i];
+      ModeledObject m;
+      m.label = static_cast<std::uint32_t>(Num(o, "label", where));
+      const json& type = At(o, "type", where);
+      if (!type.is_string()) throw FieldError{where + ".type: expected a string"};
+      m.params = ParseParams(type.get<std::string>(), At(o, "params", where), where + ".params");
+      m.visible_fraction = Num(o, "visible_fraction", where);
+      m.completion = At(o, "completion", where).get<std::string>();
+      const json& fit = At(o, "fit", where);
+      m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));
+      m.fit_rms_m = Num(fit, "rms", where + ".fit");
+      const json& mesh = At(o, "mesh", where);
+      if (!mesh.is_string()) throw FieldError{where + ".mesh: expected a file name"};
+      auto mm = core::ReadMesh(file.parent_path() / mesh.get<std::string>());
+      if (!mm.ok()) return Status::Fail(file.string() + ": " + where + ".mesh: " + mm.status().message());
+      m.mesh = std::move(mm).value();
+      w.objects.push_back(std::move(m));
+    }
+  } catch (const FieldError& e) {
+    return Status::Fail(file.string() + ": " + e.message);
+  } catch (const json::exception& e) {
+    return Status::Fail(file.string() + ": " + e.what());
+  }
+  return w;
+}
+
+}  // namespace s2g::modeling
