@@ -3,5 +3,7 @@ s2g_module(eval
     src/mesh_metrics.cc
     src/primitive_errors.cc
     src/results_store.cc
-  PUBLIC_DEPS s2g::core
-  PRIVATE_DEPS SQLite::SQLite3 TBB::tbb)
+    src/scene_eval.cc
+    src/experiment.cc
+  PUBLIC_DEPS s2g::core s2g::scenes s2g::sim s2g::modeling s2g::grasp
+  PRIVATE_DEPS SQLite::SQLite3 TBB::tbb nlohmann_json::nlohmann_json yaml-cpp)

@@ -1,0 +1,74 @@
+// s2g model, s2g eval.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "s2g/core/io.h"
+#include "s2g/eval/scene_eval.h"
+#include "s2g/modeling/autonomous.h"
+
+namespace s2g::cli {
+
+void AddModelCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("model", "Model a scan (autonomous method): writes world.json, model.ply, objects/, segments.pcd");
+  struct Args {
+    std::string scan, out;
+    std::uint64_t seed = 0;
+  };
+  static Args a;
+  cmd->add_option("SCAN", a.scan, "input PCD (world frame, x y z [label])")->required();
+  cmd->add_option("-o,--output", a.out, "output model folder (replaced if it exists)")->required();
+  cmd->add_option("--seed", a.seed, "seed of the sample-consensus fits")->default_val(0);
+  cmd->callback([] {
+    const auto cloud = Take(core::ReadPcd(a.scan));
+    modeling::AutonomousOptions o;
+    o.seed = a.seed;
+    const auto r = modeling::ModelScan(cloud, o);
+    Check(r.status.ok() ? r.status : core::Status::Fail(a.scan + ": " + r.status.message()));
+    Check(modeling::WriteWorldModel(a.out, r.world, r.segments));
+    std::cout << "model " << a.scan << ": support plane at z = " << -r.world.support_planes[0].plane.plane.d << " m, "
+              << r.world.objects.size() << " objects (noise " << r.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
+    for (const auto& obj : r.world.objects)
+      std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
+                << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << "\n";
+    std::cout << "-> " << a.out << "\n";
+  });
+}
+
+void AddEvalCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Score a world model against the scene's ground truth; writes metrics JSON");
+  struct Args {
+    std::string scene, model, scan, out;
+    std::size_t samples = 20000;
+  };
+  static Args a;
+  cmd->add_option("--scene", a.scene, "built-in scene name or scene file")->required();
+  cmd->add_option("--model", a.model, "model folder written by `s2g model`")->required();
+  cmd->add_option("--scan", a.scan, "the scan the model came from (its labels give the segmentation score)");
+  cmd->add_option("--samples", a.samples, "surface samples per mesh for the distances")->default_val(20000);
+  cmd->add_option("-o,--output", a.out, "output metrics JSON")->required();
+  cmd->callback([] {
+    const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
+    const auto world = Take(modeling::ReadWorldModel(a.model));
+    eval::SceneEvalOptions o;
+    o.distances.samples = a.samples;
+    std::optional<core::PointCloud> scan, segments;
+    if (!a.scan.empty()) {
+      scan = Take(core::ReadPcd(a.scan));
+      segments = Take(core::ReadPcd(std::filesystem::path(a.model) / "segments.pcd"));
+    }
+    const auto m = eval::EvaluateWorld(scene, world, scan ? &*scan : nullptr, segments ? &*segments : nullptr, o);
+    Check(m.status);
+    Check(core::WriteTextFile(a.out, eval::MetricsToJson(m)));
+    for (const auto& obj : m.objects) {
+      std::cout << "  " << obj.name << " (" << obj.gt_type << ") -> " << obj.model_type;
+      if (obj.distances)
+        std::cout << "  chamfer " << obj.distances->chamfer_m * 1000 << " mm, hausdorff " << obj.distances->hausdorff_m * 1000
+                  << " mm, F@5mm " << obj.distances->fscore;
+      std::cout << "\n";
+    }
+    std::cout << "-> " << a.out << "\n";
+  });
+}
+
+}  // namespace s2g::cli

@@ -1,0 +1,106 @@
+#pragma once
+/// Experiments: scene x sensor x seed sweeps of scan -> model -> grasp -> eval against ground truth,
+/// with every trial's results stored in SQLite and its artifacts (scan, model, grasps, metrics) on disk.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "s2g/eval/results_store.h"
+#include "s2g/eval/scene_eval.h"
+#include "s2g/grasp/planner.h"
+#include "s2g/grasp/trial.h"
+#include "s2g/modeling/autonomous.h"
+#include "s2g/sim/depth_camera.h"
+
+namespace s2g::eval {
+
+struct TrialSpec {
+  std::string scene;   ///< built-in scene name or scene file
+  std::string sensor;  ///< sensor model; empty = the scene's own
+  std::uint64_t seed = 0;
+  std::string method = "autonomous";
+};
+
+struct ExperimentSpec {
+  std::string name = "default";
+  std::vector<std::string> scenes;
+  std::vector<std::string> sensors = {"kinect_v1"};
+  std::vector<std::uint64_t> seeds = {1, 2, 3};
+  std::string method = "autonomous";
+  int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
+  std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances
+  core::Status Validate() const;
+  /// The sweep, scene-major.
+  std::vector<TrialSpec> Trials() const;
+};
+
+/// The default experiment: the three built-in scenes x seeds 1, 2, 3 with the Kinect v1.
+ExperimentSpec DefaultExperiment();
+/// Reads an experiment file (YAML: name, scenes, sensors, seeds, grasps_per_object, metric_samples).
+core::Result<ExperimentSpec> LoadExperiment(const std::filesystem::path& path);
+
+/// One executed grasp: planned on the model, run on the ground truth.
+struct GraspOutcome {
+  std::string object_name;    ///< the ground-truth object it was run on
+  std::uint32_t model_label = 0;
+  int rank = 0;               ///< 0 = the planner's best
+  grasp::Grasp grasp;
+  grasp::TrialResult trial;
+};
+/// Per model object: how planning went.
+struct GraspPlanSummary {
+  std::uint32_t model_label = 0;
+  std::string object_name;  ///< matched ground-truth object ("" if none)
+  int sampled = 0, collision_free = 0, force_closed = 0;
+  std::string status;
+};
+
+struct GraspRunOptions {
+  int grasps_per_object = 2;
+  grasp::GripperModel gripper = grasp::GripperModel::Panda();
+  grasp::GraspPlanOptions plan;
+  grasp::TrialOptions trial;
+  std::uint64_t seed = 0;
+};
+struct GraspRun {
+  std::vector<GraspPlanSummary> plans;
+  std::vector<GraspOutcome> outcomes;
+};
+/// Plans grasps on every modeled object matched to a ground-truth object (planes excepted) and runs
+/// the best `grasps_per_object` of each on the ground-truth object in Bullet.
+GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world,
+                          const GraspRunOptions& options);
+/// grasps.json: plans and executed grasps (world frame, metres).
+std::string GraspRunToJson(const GraspRun& run);
+
+struct TrialOutcome {
+  TrialSpec spec;
+  scenes::Scene scene;
+  sim::Scan scan;
+  modeling::ModelingResult model;
+  GraspRun grasps;
+  SceneMetrics metrics;
+  double seconds_scan = 0, seconds_model = 0, seconds_grasp = 0, seconds_eval = 0;
+  core::Status status;
+};
+/// Runs one trial in memory.
+TrialOutcome RunTrial(const TrialSpec& trial, const ExperimentSpec& experiment);
+/// Writes a trial's artifacts into `dir`: scan.pcd + scan.json, model/, grasps.json, metrics.json.
+core::Status WriteTrialArtifacts(const std::filesystem::path& dir, const TrialOutcome& outcome);
+/// The rows the results store keeps for a trial.
+TrialRow ToTrialRow(const TrialOutcome& outcome, const std::string& run_id, std::int64_t trial_id);
+
+struct ExperimentResult {
+  std::string run_id;
+  std::vector<TrialOutcome> trials;
+  std::filesystem::path database;
+  double seconds = 0.0;
+  core::Status status;
+};
+/// Runs every trial of the experiment into `out_dir` (results.sqlite, trials/...). `progress` is
+/// called after each trial with (index, count, outcome).
+ExperimentResult RunExperiment(const ExperimentSpec& spec, const std::filesystem::path& out_dir,
+                               const std::function<void(std::size_t, std::size_t, const TrialOutcome&)>& progress);
+
+}  // namespace s2g::eval

@@ -1,0 +1,338 @@
+#include "s2g/eval/experiment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "s2g/core/io.h"
+
+namespace s2g::eval {
+namespace fs = std::filesystem;
+using core::Status;
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+Status ExperimentSpec::Validate() const {
+  if (scenes.empty()) return Status::Fail("experiment '" + name + "': no scenes");
+  if (sensors.empty()) return Status::Fail("experiment '" + name + "': no sensors");
+  if (seeds.empty()) return Status::Fail("experiment '" + name + "': no seeds");
+  if (method != "autonomous") return Status::Fail("experiment '" + name + "': unknown method '" + method + "' (known: autonomous)");
+  if (grasps_per_object < 0) return Status::Fail("experiment '" + name + "': grasps_per_object must not be negative");
+  if (metric_samples < 100) return Status::Fail("experiment '" + name + "': metric_samples must be at least 100");
+  return Status::Ok();
+}
+
+std::vector<TrialSpec> ExperimentSpec::Trials() const {
+  std::vector<TrialSpec> t;
+  for (const auto& sc : scenes)
+    for (const auto& se : sensors)
+      for (auto seed : seeds) t.push_back({sc, se, seed, method});
+  return t;
+}
+
+ExperimentSpec DefaultExperiment() {
+  ExperimentSpec e;
+  e.scenes = {"tabletop/box_can", "tabletop/mixed", "industrial/corner_pipes"};
+  return e;
+}
+
+core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
+  auto text = core::ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  const std::string src = path.string();
+  ExperimentSpec e;
+  try {
+    const YAML::Node root = YAML::Load(text.value());
+    if (!root.IsMap()) return Status::Fail(src + ": expected a mapping of keys");
+    const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "grasps_per_object", "metric_samples"};
+    for (const auto& kv : root) {
+      const std::string k = kv.first.as<std::string>();
+      if (!keys.count(k))
+        return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k +
+                            "' (expected name, scenes, sensors, seeds, method, grasps_per_object, metric_samples)");
+    }
+    auto list = [&](const char* key, auto& out) -> Status {
+      if (!root[key]) return Status::Ok();
+      if (!root[key].IsSequence()) return Status::Fail(src + ":" + std::to_string(root[key].Mark().line + 1) + ": " + key + ": expected a list");
+      out.clear();
+      for (const auto& v : root[key]) out.push_back(v.as<typename std::decay_t<decltype(out)>::value_type>());
+      return Status::Ok();
+    };
+    e.name = root["name"] ? root["name"].as<std::string>() : path.stem().string();
+    if (Status s = list("scenes", e.scenes); !s) return s;
+    if (Status s = list("sensors", e.sensors); !s) return s;
+    if (Status s = list("seeds", e.seeds); !s) return s;
+    if (root["method"]) e.method = root["method"].as<std::string>();
+    if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
+    if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
+  } catch (const YAML::Exception& ex) {
+    return Status::Fail(src + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+  }
+  if (Status s = e.Validate(); !s) return Status::Fail(src + ": " + s.message());
+  for (const auto& sc : e.scenes) {
+    auto spec = scenes::LoadSceneSpec(sc);
+    if (!spec.ok()) return Status::Fail(src + ": scenes: " + spec.status().message());
+  }
+  for (const auto& se : e.sensors) {
+    auto s = sim::SensorByName(se);
+    if (!s.ok()) return Status::Fail(src + ": sensors: " + s.status().message());
+  }
+  return e;
+}
+
+// ------------------------------------------------------------------------------------------ grasps
+GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world, const GraspRunOptions& o) {
+  GraspRun run;
+  if (world.support_planes.empty()) return run;
+  const core::Plane model_support = world.support_planes[0].plane.plane;
+  const auto match = MatchObjects(scene, world, 0.03);
+  for (std::size_t i = 0; i < world.objects.size(); ++i) {
+    const auto& m = world.objects[i];
+    if (m.type() == "plane") continue;
+    const scenes::SceneObject* gt = scene.FindObject(match[i]);
+    GraspPlanSummary summary;
+    summary.model_label = m.label;
+    summary.object_name = gt ? gt->name : "";
+    core::Rng rng(o.seed, 1000 + m.label);
+    const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, model_support, o.gripper, o.plan, rng);
+    summary.sampled = plan.sampled;
+    summary.collision_free = plan.collision_free;
+    summary.force_closed = plan.force_closed;
+    summary.status = plan.status.message();
+    run.plans.push_back(summary);
+    if (!gt || !plan.status.ok()) continue;
+    // The ground truth rests on the table top, or (no table) on the ground at its lowest point.
+    const core::Plane gt_support = scene.support_plane ? *scene.support_plane
+                                                       : core::Plane{Eigen::Vector3d::UnitZ(), -gt->mesh.Bounds().min().z()};
+    int executed = 0;
+    for (std::size_t r = 0; r < plan.grasps.size() && executed < o.grasps_per_object; ++r) {
+      const grasp::Grasp& g = plan.grasps[r];
+      if (!g.collision_free || g.epsilon <= 0) break;  // sorted: the rest are worse
+      GraspOutcome out;
+      out.object_name = gt->name;
+      out.model_label = m.label;
+      out.rank = static_cast<int>(r);
+      out.grasp = g;
+      out.trial = grasp::RunGraspTrial(gt->mesh, gt->mass_kg, gt_support, o.gripper, g, o.trial,
+                                       o.seed * 7919 + m.label * 31 + r);
+      run.outcomes.push_back(out);
+      ++executed;
+    }
+  }
+  return run;
+}
+
+std::string GraspRunToJson(const GraspRun& run) {
+  using nlohmann::json;
+  auto v3 = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json plans = json::array(), grasps = json::array();
+  for (const auto& p : run.plans)
+    plans.push_back({{"model_label", p.model_label}, {"object", p.object_name}, {"sampled", p.sampled},
+                     {"collision_free", p.collision_free}, {"force_closed", p.force_closed}, {"status", p.status}});
+  for (const auto& g : run.outcomes) {
+    const Eigen::Quaterniond q(g.grasp.X_WG.linear());
+    grasps.push_back({{"object", g.object_name},
+                      {"model_label", g.model_label},
+                      {"rank", g.rank},
+                      {"epsilon", g.grasp.epsilon},
+                      {"width_m", g.grasp.width_m},
+                      {"X_WG", {{"position", v3(g.grasp.X_WG.translation())}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
+                      {"contacts", {v3(g.grasp.contact_a), v3(g.grasp.contact_b)}},
+                      {"success", g.trial.success},
+                      {"object_lift_m", g.trial.object_lift_m},
+                      {"message", g.trial.message}});
+  }
+  return json({{"format", "s2g-grasps/1"}, {"gripper", "panda"}, {"plans", plans}, {"grasps", grasps}}).dump(2) + "\n";
+}
+
+// ------------------------------------------------------------------------------------------ trials
+TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
+  TrialOutcome out;
+  out.spec = t;
+  auto spec = scenes::LoadSceneSpec(t.scene);
+  if (!spec.ok()) {
+    out.status = spec.status();
+    return out;
+  }
+  auto scene = scenes::CompileScene(spec.value());
+  if (!scene.ok()) {
+    out.status = scene.status();
+    return out;
+  }
+  out.scene = std::move(scene).value();
+  auto sensor = sim::SensorByName(t.sensor.empty() ? out.scene.sensor.model : t.sensor);
+  if (!sensor.ok()) {
+    out.status = sensor.status();
+    return out;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  {
+    const sim::SceneRaycaster rc(out.scene);
+    sim::ScanOptions so;
+    so.seed = t.seed;
+    out.scan = sim::ScanScene(out.scene, rc, sensor.value(), sim::LookAt(out.scene.sensor.position, out.scene.sensor.look_at), so);
+  }
+  out.seconds_scan = Since(t0);
+  t0 = std::chrono::steady_clock::now();
+  modeling::AutonomousOptions mo;
+  mo.seed = t.seed;
+  out.model = modeling::ModelScan(out.scan.cloud, mo);
+  out.seconds_model = Since(t0);
+  if (!out.model.status.ok()) {
+    out.status = out.model.status;
+    return out;
+  }
+  t0 = std::chrono::steady_clock::now();
+  GraspRunOptions go;
+  go.grasps_per_object = e.grasps_per_object;
+  go.seed = t.seed;
+  out.grasps = PlanAndRunGrasps(out.scene, out.model.world, go);
+  out.seconds_grasp = Since(t0);
+  t0 = std::chrono::steady_clock::now();
+  SceneEvalOptions eo;
+  eo.distances.samples = e.metric_samples;
+  eo.distances.seed = t.seed;
+  out.metrics = EvaluateWorld(out.scene, out.model.world, &out.scan.cloud, &out.model.segments, eo);
+  out.seconds_eval = Since(t0);
+  out.status = out.metrics.status;
+  return out;
+}
+
+Status WriteTrialArtifacts(const fs::path& dir, const TrialOutcome& o) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return Status::Fail(dir.string() + ": cannot create: " + ec.message());
+  if (Status s = sim::WriteScan(dir / "scan.pcd", o.scan); !s) return s;
+  if (!o.model.status.ok()) return Status::Ok();
+  if (Status s = modeling::WriteWorldModel(dir / "model", o.model.world, o.model.segments); !s) return s;
+  if (Status s = core::WriteTextFile(dir / "grasps.json", GraspRunToJson(o.grasps)); !s) return s;
+  return core::WriteTextFile(dir / "metrics.json", MetricsToJson(o.metrics));
+}
+
+TrialRow ToTrialRow(const TrialOutcome& o, const std::string& run_id, std::int64_t trial_id) {
+  TrialRow r;
+  r.run_id = run_id;
+  r.trial_id = trial_id;
+  r.scene = o.spec.scene;
+  r.sensor = o.scan.sensor.name;
+  r.seed = o.spec.seed;
+  r.method = o.spec.method;
+  r.status = o.status.ok() ? "ok" : "failed";
+  r.message = o.status.ok() ? "" : o.status.message();
+  r.scan_points = static_cast<std::int64_t>(o.scan.returns);
+  r.model_objects = static_cast<std::int64_t>(o.model.world.objects.size());
+  if (o.metrics.mean_chamfer_m) r.mean_chamfer_mm = *o.metrics.mean_chamfer_m * 1000.0;
+  r.mean_fscore = o.metrics.mean_fscore;
+  r.grasp_trials = static_cast<std::int64_t>(o.grasps.outcomes.size());
+  for (const auto& g : o.grasps.outcomes) r.grasp_successes += g.trial.success;
+  r.seconds_scan = o.seconds_scan;
+  r.seconds_model = o.seconds_model;
+  r.seconds_grasp = o.seconds_grasp;
+  r.seconds_eval = o.seconds_eval;
+  return r;
+}
+
+namespace {
+std::vector<ObjectRow> ObjectRows(const TrialOutcome& o, const std::string& run_id, std::int64_t trial_id) {
+  std::vector<ObjectRow> rows;
+  for (const auto& m : o.metrics.objects) {
+    ObjectRow r;
+    r.run_id = run_id;
+    r.trial_id = trial_id;
+    r.object_name = m.name;
+    r.gt_type = m.gt_type;
+    r.model_type = m.model_type;
+    if (m.distances) {
+      r.chamfer_mm = m.distances->chamfer_m * 1000;
+      r.hausdorff_mm = m.distances->hausdorff_m * 1000;
+      r.fscore = m.distances->fscore;
+      r.precision = m.distances->precision;
+      r.recall = m.distances->recall;
+    }
+    if (m.cylinder) {
+      r.radius_error_mm = m.cylinder->radius_m * 1000;
+      r.height_error_mm = m.cylinder->height_m * 1000;
+      r.axis_error_deg = m.cylinder->axis_angle_deg;
+      r.center_error_mm = m.cylinder->center_m * 1000;
+    }
+    if (m.box) {
+      r.size_error_mm = m.box->max_abs_size_m * 1000;
+      r.rotation_error_deg = m.box->rotation_deg;
+      r.center_error_mm = m.box->center_m * 1000;
+    }
+    for (const auto& g : o.grasps.outcomes)
+      if (g.object_name == m.name) r.grasp_success = r.grasp_success.value_or(false) || g.trial.success;
+    rows.push_back(r);
+  }
+  return rows;
+}
+std::vector<GraspRow> GraspRows(const TrialOutcome& o, const std::string& run_id, std::int64_t trial_id) {
+  std::vector<GraspRow> rows;
+  for (const auto& g : o.grasps.outcomes)
+    rows.push_back({run_id, trial_id, g.object_name, g.rank, g.grasp.epsilon, g.trial.success, g.trial.object_lift_m});
+  return rows;
+}
+std::string Slug(std::string s) {
+  for (auto& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+}  // namespace
+
+ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_dir,
+                               const std::function<void(std::size_t, std::size_t, const TrialOutcome&)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ExperimentResult res;
+  if (Status s = spec.Validate(); !s) {
+    res.status = s;
+    return res;
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    res.status = Status::Fail(out_dir.string() + ": cannot create: " + ec.message());
+    return res;
+  }
+  res.database = out_dir / "results.sqlite";
+  auto store = ResultsStore::Open(res.database.string());
+  if (!store.ok()) {
+    res.status = store.status();
+    return res;
+  }
+  res.run_id = spec.name + "-" + CurrentUtcTimestamp();
+  for (int k = 2; store.value().HasRun(res.run_id).ok() && store.value().HasRun(res.run_id).value(); ++k)
+    res.run_id = spec.name + "-" + CurrentUtcTimestamp() + "-" + std::to_string(k);
+  nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
+                        {"method", spec.method}, {"grasps_per_object", spec.grasps_per_object},
+                        {"metric_samples", spec.metric_samples}};
+  if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, "scan2grasp 0.1.0", cfg.dump()}); !s) {
+    res.status = s;
+    return res;
+  }
+  const auto trials = spec.Trials();
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    TrialOutcome o = RunTrial(trials[i], spec);
+    const auto id = static_cast<std::int64_t>(i);
+    const fs::path dir = out_dir / "trials" / Slug(trials[i].scene) / (Slug(o.scan.sensor.name) + "_seed" + std::to_string(trials[i].seed));
+    if (Status s = WriteTrialArtifacts(dir, o); !s) {
+      res.status = s;
+      return res;
+    }
+    if (Status s = store.value().InsertTrial(ToTrialRow(o, res.run_id, id), ObjectRows(o, res.run_id, id), GraspRows(o, res.run_id, id)); !s) {
+      res.status = s;
+      return res;
+    }
+    if (progress) progress(i, trials.size(), o);
+    res.trials.push_back(std::move(o));
+  }
+  res.seconds = Since(t0);
+  return res;
+}
+
+}  // namespace s2g::eval
