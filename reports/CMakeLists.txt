@@ -1,0 +1,4 @@
+s2g_module(reports
+  SOURCES src/image.cc
+  PUBLIC_DEPS s2g::core Eigen3::Eigen
+  PRIVATE_DEPS PNG::PNG)
