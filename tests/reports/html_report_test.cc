@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "s2g/core/io.h"
+#include "s2g/reports/html_report.h"
+#include "s2g/reports/image.h"
+
+namespace fs = std::filesystem;
+namespace r = s2g::reports;
+
+namespace {
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("s2g_reports_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string PercentDecode(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size()) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+std::size_t Count(const std::string& haystack, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = haystack.find(needle); p != std::string::npos; p = haystack.find(needle, p + 1)) ++n;
+  return n;
+}
+
+r::Report SampleReport() {
+  r::Report report;
+  report.title = "Scan <2> grasp & \"friends\"";
+  report.summary = "First paragraph, line one\nline two.\n\nSecond <paragraph>.";
+  r::ReportTable table;
+  table.columns = {"object", "chamfer_mm", "note"};
+  table.rows = {{"can", "1.25", "a < b"}, {"box", "0.5", "x & y"}, {"<script>", "12%", "it's"}};
+  report.tables.push_back({"Metrics <per object>", table});
+  report.gallery.push_back({"img/scene one.png", "Scene \"one\" <gt>"});
+  report.gallery.push_back({"two.png", "Scene two"});
+  return report;
+}
+
+}  // namespace
+
+TEST(reports_html, EscapesTextAndReferencesExistingRelativeImages) {
+  const fs::path dir = FreshDir("html");
+  fs::create_directories(dir / "img");
+  const r::Image image = r::Image::Filled(4, 3, {10, 20, 30, 255});
+  ASSERT_TRUE(r::WritePng(dir / "img" / "scene one.png", image).ok());
+  ASSERT_TRUE(r::WritePng(dir / "two.png", image).ok());
+  const r::Report report = SampleReport();
+  ASSERT_TRUE(r::WriteHtmlReport(dir / "index.html", report).ok());
+  const std::string html = s2g::core::ReadTextFile(dir / "index.html").value();
+
+  // Cells present and escaped; raw markup from the data never reaches the page.
+  EXPECT_NE(html.find("<td>a &lt; b</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>x &amp; y</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>&lt;script&gt;</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>it&#39;s</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"num\">1.25</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"num\">12%</td>"), std::string::npos);
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_NE(html.find("<h1>Scan &lt;2&gt; grasp &amp; &quot;friends&quot;</h1>"), std::string::npos);
+  EXPECT_NE(html.find("<h2>Metrics &lt;per object&gt;</h2>"), std::string::npos);
+  EXPECT_EQ(Count(html, "<td"), 9u);
+  EXPECT_EQ(Count(html, "<th scope"), 3u);
+  EXPECT_EQ(Count(html, "<p>"), 2u);
+  EXPECT_NE(html.find("<p>First paragraph, line one line two.</p>"), std::string::npos);
+  EXPECT_NE(html.find("<meta name=\"viewport\""), std::string::npos);
+
+  // No external resources at all.
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("@import"), std::string::npos);
+
+  // Every <img src> is relative and names an existing file.
+  const std::regex img_src("<img src=\"([^\"]*)\"");
+  int images = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img_src); it != std::sregex_iterator(); ++it) {
+    const std::string src = (*it)[1];
+    ++images;
+    EXPECT_NE(src.front(), '/') << src;
+    EXPECT_EQ(src.find(':'), std::string::npos) << src;
+    EXPECT_TRUE(fs::is_regular_file(dir / PercentDecode(src))) << src;
+  }
+  EXPECT_EQ(images, 2);
+  EXPECT_NE(html.find("src=\"img/scene%20one.png\""), std::string::npos);
+
+  // Deterministic.
+  EXPECT_EQ(r::RenderHtml(report), html);
+}
+
+TEST(reports_html, MissingImageFailsAndWritesNothing) {
+  const fs::path dir = FreshDir("html_missing");
+  const auto s = r::WriteHtmlReport(dir / "index.html", SampleReport());
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("img/scene one.png"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "index.html"));
+}
+
+TEST(reports_html, BadPathsAndRaggedRowsThrow) {
+  for (const char* path : {"/tmp/a.png", "https://example.com/a.png", "../a.png", "a\\b.png", ""}) {
+    r::Report report;
+    report.gallery.push_back({path, "x"});
+    EXPECT_THROW(r::RenderHtml(report), s2g::core::Error) << path;
+  }
+  r::Report report;
+  r::ReportTable table;
+  table.columns = {"a", "b"};
+  table.rows = {{"1", "2"}, {"3"}};
+  report.tables.push_back({"t", table});
+  EXPECT_THROW(r::RenderHtml(report), s2g::core::Error);
+}
