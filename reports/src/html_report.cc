@@ -57,7 +57,7 @@ std::string RelativeUrl(const std::string& path) {
   std::string part;
   while (std::getline(parts, part, '/'))
     if (part == "..") bad("leaves the report directory ('..')");
-  static const char* kHex = "0123456789ABCDEF";
+  static constexpr char kHex[] = "0123456789ABCDEF";
   std::string out;
   for (const char ch : path) {
     const auto c = static_cast<unsigned char>(ch);
@@ -97,12 +97,23 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -118,13 +129,14 @@ std::string RenderHtml(const Report& report) {
   for (std::size_t t = 0; t < report.tables.size(); ++t) {
     const auto& [heading, table] = report.tables[t];
     out << "<h2>" << HtmlEscape(heading) << "</h2>\n<div class=\"table-wrap\"><table>\n<thead><tr>";
-    for (const std::string& c : table.columns) out << "<th scope=\"col\">" << HtmlEscape(c) << "</th>";
+    for (const std::string& c : table.columns)
+      out << "<th scope=\"col\">" << HtmlEscape(c) << "</th>";
     out << "</tr></thead>\n<tbody>\n";
     for (std::size_t r = 0; r < table.rows.size(); ++r) {
       const auto& row = table.rows[r];
       if (row.size() != table.columns.size())
-        throw core::Error("HTML report: table '" + heading + "' row " + std::to_string(r) + " has " +
-                          std::to_string(row.size()) + " cells, expected " +
+        throw core::Error("HTML report: table '" + heading + "' row " + std::to_string(r) +
+                          " has " + std::to_string(row.size()) + " cells, expected " +
                           std::to_string(table.columns.size()));
       out << "<tr>";
       for (const std::string& cell : row)

@@ -19,7 +19,8 @@ std::size_t Offset(const Image& image, int x, int y) {
                       ") outside a " + std::to_string(image.width) + "x" +
                       std::to_string(image.height) + " image");
   return (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) +
-          static_cast<std::size_t>(x)) * 4;
+          static_cast<std::size_t>(x)) *
+         4;
 }
 
 }  // namespace
@@ -32,7 +33,8 @@ Image Image::Filled(int width, int height, std::array<std::uint8_t, 4> rgba) {
   image.width = width;
   image.height = height;
   image.rgba.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) std::memcpy(&image.rgba[i], rgba.data(), 4);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+    std::memcpy(&image.rgba[i], rgba.data(), 4);
   return image;
 }
 
@@ -49,8 +51,8 @@ void Image::SetPixel(int x, int y, std::array<std::uint8_t, 4> value) {
 void Image::CheckConsistent() const {
   if (width < 0 || height < 0 ||
       rgba.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4)
-    throw core::Error("Image: " + std::to_string(width) + "x" + std::to_string(height) +
-                      " needs " + std::to_string(std::max(0, width) * std::max(0, height) * 4) +
+    throw core::Error("Image: " + std::to_string(width) + "x" + std::to_string(height) + " needs " +
+                      std::to_string(std::max(0, width) * std::max(0, height) * 4) +
                       " bytes, has " + std::to_string(rgba.size()));
 }
 
@@ -70,7 +72,8 @@ core::Status WritePng(const std::filesystem::path& path, const Image& image) {
                                            image.rgba.data(), /*row_stride=*/0, nullptr);
     std::string message = png.message;
     png_image_free(&png);
-    if (!ok) return core::Status::Fail(Quote(path) + ": libpng could not write the PNG: " + message);
+    if (!ok)
+      return core::Status::Fail(Quote(path) + ": libpng could not write the PNG: " + message);
     return core::Status::Ok();
   });
 }

@@ -2,17 +2,16 @@
 
 // OSMesa and legacy GL stay in this file (DESIGN.md: no backend headers in public headers).
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <string>
-
-#include <Eigen/Geometry>
 
 namespace s2g::reports {
 namespace {
@@ -24,8 +23,8 @@ constexpr float kAmbient = 0.30f;
 constexpr float kKeyIntensity = 0.60f;
 constexpr float kFillIntensity = 0.15f;
 constexpr float kEdgeDarkening = 0.35f;  // edge colour = face colour * this (solid + wireframe)
-// Polygon offsets (factor, units): opaque faces are pushed furthest back, translucent faces a little
-// less, points and edges not at all, so that items lying on a surface win the depth tie.
+// Polygon offsets (factor, units): opaque faces are pushed furthest back, translucent faces a
+// little less, points and edges not at all, so that items lying on a surface win the depth tie.
 constexpr float kOpaqueOffset[2] = {2.0f, 4.0f};
 constexpr float kTranslucentOffset[2] = {1.0f, 2.0f};
 
@@ -48,15 +47,15 @@ void CheckColour(const Eigen::Ref<const Eigen::VectorXf>& c, const std::string& 
 /// image rows come out bottom-up and are flipped on readback.
 Eigen::Matrix4d ClipFromCamera(const RenderCamera& c) {
   const double w = c.width, h = c.height, n = c.near_m, f = c.far_m;
-  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-  P(0, 0) = 2.0 * c.fx / w;
-  P(0, 2) = 2.0 * (c.cx + 0.5) / w - 1.0;
-  P(1, 1) = -2.0 * c.fy / h;
-  P(1, 2) = 1.0 - 2.0 * (c.cy + 0.5) / h;
-  P(2, 2) = (f + n) / (f - n);
-  P(2, 3) = -2.0 * f * n / (f - n);
-  P(3, 2) = 1.0;
-  return P;
+  Eigen::Matrix4d clip = Eigen::Matrix4d::Zero();
+  clip(0, 0) = 2.0 * c.fx / w;
+  clip(0, 2) = 2.0 * (c.cx + 0.5) / w - 1.0;
+  clip(1, 1) = -2.0 * c.fy / h;
+  clip(1, 2) = 1.0 - 2.0 * (c.cy + 0.5) / h;
+  clip(2, 2) = (f + n) / (f - n);
+  clip(2, 3) = -2.0 * f * n / (f - n);
+  clip(3, 2) = 1.0;
+  return clip;
 }
 
 struct Vertex {
@@ -108,7 +107,8 @@ std::vector<Vertex> EdgeVertices(const MeshItem& item, const core::Pose& X_CW, f
     }
   const auto normal = [&](Eigen::Index f) -> Eigen::Vector3d {
     const Eigen::Vector3d a = m.vertices.col(m.faces(0, f));
-    const Eigen::Vector3d n = (m.vertices.col(m.faces(1, f)) - a).cross(m.vertices.col(m.faces(2, f)) - a);
+    const Eigen::Vector3d n =
+        (m.vertices.col(m.faces(1, f)) - a).cross(m.vertices.col(m.faces(2, f)) - a);
     const double len = n.norm();
     return len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
   };
@@ -121,8 +121,8 @@ std::vector<Vertex> EdgeVertices(const MeshItem& item, const core::Pose& X_CW, f
     if (!draw) continue;
     for (const int v : {edge.first, edge.second}) {
       const Eigen::Vector3d p = X_CW * m.vertices.col(v);
-      out.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-                     r, g, b, item.rgba[3]});
+      out.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
+                     static_cast<float>(p.z()), r, g, b, item.rgba[3]});
     }
   }
   return out;
@@ -174,7 +174,7 @@ class Context {
   }
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
-  OSMesaContext get() const { return ctx_; }
+  OSMesaContext Get() const { return ctx_; }
 
  private:
   OSMesaContext ctx_;
@@ -253,7 +253,8 @@ core::Result<Image> Render(const RenderScene& scene, const RenderCamera& camera,
       throw core::Error("Render: mesh " + std::to_string(i) + " line_width_px " +
                         std::to_string(m.line_width_px) + " must be positive");
     if (!std::isfinite(m.edge_feature_angle_deg))
-      throw core::Error("Render: mesh " + std::to_string(i) + " edge_feature_angle_deg is not finite");
+      throw core::Error("Render: mesh " + std::to_string(i) +
+                        " edge_feature_angle_deg is not finite");
   }
   for (std::size_t i = 0; i < scene.points.size(); ++i) {
     const PointsItem& p = scene.points[i];
@@ -296,8 +297,8 @@ core::Result<Image> Render(const RenderScene& scene, const RenderCamera& camera,
                                    static_cast<std::size_t>(big.height) * 4);
   std::lock_guard<std::mutex> lock(RenderMutex());
   Context context;
-  if (!context.get()) return core::Status::Fail("Render: OSMesa could not create a context");
-  if (!OSMesaMakeCurrent(context.get(), buffer.data(), GL_UNSIGNED_BYTE, big.width, big.height))
+  if (!context.Get()) return core::Status::Fail("Render: OSMesa could not create a context");
+  if (!OSMesaMakeCurrent(context.Get(), buffer.data(), GL_UNSIGNED_BYTE, big.width, big.height))
     return core::Status::Fail("Render: OSMesa could not make a " + std::to_string(big.width) + "x" +
                               std::to_string(big.height) + " buffer current");
   GLint max_dims[2] = {0, 0};
@@ -313,8 +314,8 @@ core::Result<Image> Render(const RenderScene& scene, const RenderCamera& camera,
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
-  const Eigen::Matrix4d P = ClipFromCamera(big);
-  glLoadMatrixd(P.data());  // Eigen's default storage is column-major, as GL expects
+  const Eigen::Matrix4d clip_from_camera = ClipFromCamera(big);
+  glLoadMatrixd(clip_from_camera.data());  // Eigen's default storage is column-major, as GL expects
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   glDisable(GL_LIGHTING);

@@ -23,7 +23,8 @@ constexpr double kPi = 3.14159265358979323846;
 core::Box StandingBox(double x, double y, const Eigen::Vector3d& size, double yaw_deg, double top) {
   core::Box b;
   b.size = size;
-  b.rotation = Eigen::AngleAxisd(yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  b.rotation =
+      Eigen::AngleAxisd(yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   b.center = {x, y, top + 0.5 * size.z()};
   return b;
 }
@@ -37,7 +38,8 @@ core::Cylinder StandingCylinder(double x, double y, double radius, double height
 }
 
 /// Organized scan of `mesh` by ray casting every `step`-th pixel of the camera.
-core::PointCloud RaycastScan(const core::TriangleMesh& mesh, const r::RenderCamera& camera, int step) {
+core::PointCloud RaycastScan(const core::TriangleMesh& mesh, const r::RenderCamera& camera,
+                             int step) {
   const core::AabbTree tree(mesh);
   const int w = camera.width / step, h = camera.height / step;
   core::PointCloud cloud;
@@ -81,7 +83,8 @@ TEST(reports_demo, TabletopGalleryAndReport) {
       core::MakeBoxMesh(StandingBox(-0.10, 0.05, {0.20, 0.10, 0.16}, 34.0, top)),
       core::MakeCylinderMesh(StandingCylinder(0.05, -0.10, 0.036, 0.12, top))};
 
-  const r::RenderCamera camera = r::LookAt({0.0, -0.9, 1.35}, {0.0, 0.0, 0.8}, {0, 0, 1}, 640, 480, 49.1);
+  const r::RenderCamera camera =
+      r::LookAt({0.0, -0.9, 1.35}, {0.0, 0.0, 0.8}, {0, 0, 1}, 640, 480, 49.1);
   core::TriangleMesh all;
   for (const auto& m : ground_truth) all.Append(m);
   const core::PointCloud scan = RaycastScan(all, camera, 8);
@@ -100,9 +103,11 @@ TEST(reports_demo, TabletopGalleryAndReport) {
   r::ComparisonStyle wire;
   wire.model_alpha = 1.0f;
   wire.model_style = r::MeshStyle::kSolidAndWireframe;
-  const r::RenderCamera side = r::LookAt({0.7, -0.5, 1.1}, {0.0, 0.0, 0.8}, {0, 0, 1}, 640, 480, 40.0);
+  const r::RenderCamera side =
+      r::LookAt({0.7, -0.5, 1.1}, {0.0, 0.0, 0.8}, {0, 0, 1}, 640, 480, 40.0);
   const r::Image wire_image =
-      r::Render(r::MakeComparisonScene({ground_truth[0]}, model, nullptr, wire), side, options).value();
+      r::Render(r::MakeComparisonScene({ground_truth[0]}, model, nullptr, wire), side, options)
+          .value();
   ASSERT_TRUE(r::WritePng(dir / "model_side.png", wire_image).ok());
 
   // What a reader would check by eye, as numbers.
@@ -117,7 +122,8 @@ TEST(reports_demo, TabletopGalleryAndReport) {
   EXPECT_NEAR(table_px[1], table_px[2], 2);
   EXPECT_LT(table_px[0], 250);
   EXPECT_GT(table_px[0], 100);
-  const auto can_top = at(image, can.center + Eigen::Vector3d(0, 0, 0.06));  // orange model over grey
+  const auto can_top =
+      at(image, can.center + Eigen::Vector3d(0, 0, 0.06));  // orange model over grey
   EXPECT_GT(can_top[0], can_top[2] + 60);
   const auto box_top = at(image, box.center + Eigen::Vector3d(0, 0, 0.08));  // blue model
   EXPECT_GT(box_top[2], box_top[0] + 40);
@@ -147,6 +153,7 @@ TEST(reports_demo, TabletopGalleryAndReport) {
   ASSERT_TRUE(r::WriteHtmlReport(dir / "index.html", report).ok());
   // Box volume +6.7% (0.16 / 0.15), can +19% ((36/33)^2).
   EXPECT_EQ(table_metrics.rows[0][3], "6.7");
-  EXPECT_NEAR(std::stod(table_metrics.rows[1][3]), 100.0 * ((0.036 * 0.036) / (0.033 * 0.033) - 1), 0.1);
+  EXPECT_NEAR(std::stod(table_metrics.rows[1][3]), 100.0 * ((0.036 * 0.036) / (0.033 * 0.033) - 1),
+              0.1);
   RecordProperty("demo_dir", dir.string());
 }

@@ -1,10 +1,11 @@
+#include "s2g/reports/html_report.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <regex>
 
 #include "s2g/core/io.h"
-#include "s2g/reports/html_report.h"
 #include "s2g/reports/image.h"
 
 namespace fs = std::filesystem;
@@ -34,7 +35,9 @@ std::string PercentDecode(const std::string& s) {
 
 std::size_t Count(const std::string& haystack, const std::string& needle) {
   std::size_t n = 0;
-  for (std::size_t p = haystack.find(needle); p != std::string::npos; p = haystack.find(needle, p + 1)) ++n;
+  for (std::size_t p = haystack.find(needle); p != std::string::npos;
+       p = haystack.find(needle, p + 1))
+    ++n;
   return n;
 }
 
@@ -71,7 +74,8 @@ TEST(reports_html, EscapesTextAndReferencesExistingRelativeImages) {
   EXPECT_NE(html.find("<td class=\"num\">1.25</td>"), std::string::npos);
   EXPECT_NE(html.find("<td class=\"num\">12%</td>"), std::string::npos);
   EXPECT_EQ(html.find("<script>"), std::string::npos);
-  EXPECT_NE(html.find("<h1>Scan &lt;2&gt; grasp &amp; &quot;friends&quot;</h1>"), std::string::npos);
+  EXPECT_NE(html.find("<h1>Scan &lt;2&gt; grasp &amp; &quot;friends&quot;</h1>"),
+            std::string::npos);
   EXPECT_NE(html.find("<h2>Metrics &lt;per object&gt;</h2>"), std::string::npos);
   EXPECT_EQ(Count(html, "<td"), 9u);
   EXPECT_EQ(Count(html, "<th scope"), 3u);
@@ -88,7 +92,8 @@ TEST(reports_html, EscapesTextAndReferencesExistingRelativeImages) {
   // Every <img src> is relative and names an existing file.
   const std::regex img_src("<img src=\"([^\"]*)\"");
   int images = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img_src); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img_src);
+       it != std::sregex_iterator(); ++it) {
     const std::string src = (*it)[1];
     ++images;
     EXPECT_NE(src.front(), '/') << src;

@@ -1,10 +1,11 @@
+#include "s2g/reports/image.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "s2g/core/rng.h"
-#include "s2g/reports/image.h"
 
 namespace fs = std::filesystem;
 using s2g::reports::Image;

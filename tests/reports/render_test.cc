@@ -1,3 +1,5 @@
+#include "s2g/reports/render.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <thread>
 
 #include "s2g/core/mesh.h"
-#include "s2g/reports/render.h"
 
 namespace r = s2g::reports;
 using s2g::core::Box;
@@ -69,7 +70,8 @@ TEST(reports_render, UnlitBoxCentreHasItsColourAndCornersAreBackground) {
   ASSERT_EQ(image.height, 120);
   ExpectPixel(image, 80, 60, {230, 51, 26});
   EXPECT_EQ(image.Pixel(80, 60)[3], 255);
-  for (auto [x, y] : {std::pair{0, 0}, {159, 0}, {0, 119}, {159, 119}}) EXPECT_TRUE(IsBackground(image, x, y));
+  for (auto [x, y] : {std::pair{0, 0}, {159, 0}, {0, 119}, {159, 119}})
+    EXPECT_TRUE(IsBackground(image, x, y));
 }
 
 TEST(reports_render, SilhouetteMatchesProjectedCornersAndIsNotMirrored) {
@@ -154,8 +156,7 @@ TEST(reports_render, ScanPointsAppearWhereTheyProject) {
 
 TEST(reports_render, LightingShadesFacesByOrientationAndKeepsHue) {
   // Box seen from above and in front, as from the default sensor pose.
-  const r::RenderCamera camera =
-      r::LookAt({0, -0.9, 1.35}, {0, 0, 0.8}, {0, 0, 1}, 200, 150, 50.0);
+  const r::RenderCamera camera = r::LookAt({0, -0.9, 1.35}, {0, 0, 0.8}, {0, 0, 1}, 200, 150, 50.0);
   r::RenderScene scene;
   scene.meshes.push_back(BoxItem({0, 0, 0.8}, {0.3, 0.3, 0.3}, {1, 0, 0, 1}));
   const r::Image image = RenderOk(scene, camera, {});
@@ -200,12 +201,12 @@ TEST(reports_render, WireframeDrawsFeatureEdgesOnly) {
   r::RenderScene scene;
   scene.meshes.push_back(item);
   const r::Image edges = RenderOk(scene, camera, Unlit());
-  EXPECT_EQ(count_dark(edges, 60, 99, 40, 79), 0);      // interior: no fill, no diagonals
-  EXPECT_GE(count_dark(edges, 62, 98, 35, 39), 37);     // the top edge, v = 36.9
-  EXPECT_GE(count_dark(edges, 54, 59, 42, 78), 37);     // the left edge, u = 56.9
-  scene.meshes[0].edge_feature_angle_deg = 0.0f;       // every triangle edge
+  EXPECT_EQ(count_dark(edges, 60, 99, 40, 79), 0);   // interior: no fill, no diagonals
+  EXPECT_GE(count_dark(edges, 62, 98, 35, 39), 37);  // the top edge, v = 36.9
+  EXPECT_GE(count_dark(edges, 54, 59, 42, 78), 37);  // the left edge, u = 56.9
+  scene.meshes[0].edge_feature_angle_deg = 0.0f;     // every triangle edge
   const r::Image all = RenderOk(scene, camera, Unlit());
-  EXPECT_GE(count_dark(all, 60, 99, 40, 79), 35);       // the front face's diagonal
+  EXPECT_GE(count_dark(all, 60, 99, 40, 79), 35);  // the front face's diagonal
   EXPECT_GE(count_dark(all, 62, 98, 35, 39), 37);
 }
 
@@ -260,7 +261,7 @@ TEST(reports_render, LookAtPutsTargetAtCentreAndUpAtTheTop) {
   EXPECT_NEAR(t.x(), 319.5, 1e-9);
   EXPECT_NEAR(t.y(), 239.5, 1e-9);
   EXPECT_NEAR(t.z(), std::sqrt(0.81 + 0.55 * 0.55), 1e-12);
-  EXPECT_LT(r::Project(c, {0, 0, 0.9}).y(), 239.5);  // world up is image up
+  EXPECT_LT(r::Project(c, {0, 0, 0.9}).y(), 239.5);    // world up is image up
   EXPECT_GT(r::Project(c, {0.1, 0, 0.8}).x(), 319.5);  // world +x is right, looking along +y
 }
 
@@ -295,4 +296,15 @@ TEST(reports_render, MisuseThrows) {
   r::RenderOptions options;
   options.supersample = 0;
   EXPECT_THROW(r::Render({}, FrontCamera(), options), s2g::core::Error);
+}
+
+TEST(reports_render, TooLargeImageFailsWithAMessage) {
+  r::RenderCamera camera = FrontCamera();
+  camera.width = 40000;
+  camera.height = 2;
+  const auto result = r::Render({}, camera);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("40000"), std::string::npos)
+      << result.status().message();
+  RecordProperty("message", result.status().message());
 }

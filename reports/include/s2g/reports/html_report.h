@@ -26,7 +26,7 @@ struct GalleryEntry {
 /// The content of a report page. All text is plain text; it is HTML-escaped when written.
 struct Report {
   std::string title;
-  std::string summary;  ///< paragraphs separated by blank lines
+  std::string summary;                                      ///< paragraphs separated by blank lines
   std::vector<std::pair<std::string, ReportTable>> tables;  ///< (heading, table), in order
   std::vector<GalleryEntry> gallery;
 };

@@ -16,7 +16,8 @@ struct Image {
   int height = 0;
   std::vector<std::uint8_t> rgba;  ///< width * height * 4 bytes
 
-  /// An image of the given size with every pixel set to `rgba`. Throws core::Error for negative sizes.
+  /// An image of the given size with every pixel set to `rgba`. Throws core::Error for negative
+  /// sizes.
   static Image Filled(int width, int height, std::array<std::uint8_t, 4> rgba);
   /// The pixel in column x, row y (row 0 is the top). Throws core::Error when out of range.
   std::array<std::uint8_t, 4> Pixel(int x, int y) const;
@@ -26,8 +27,8 @@ struct Image {
   void CheckConsistent() const;
 };
 
-/// Writes an RGBA PNG atomically (temporary file beside `path`, then rename). Throws core::Error for
-/// an inconsistent or empty image; returns a failure naming the file when it cannot be written.
+/// Writes an RGBA PNG atomically (temporary file beside `path`, then rename). Throws core::Error
+/// for an inconsistent or empty image; returns a failure naming the file when it cannot be written.
 core::Status WritePng(const std::filesystem::path& path, const Image& image);
 /// Reads any PNG libpng understands (grey, palette, 16-bit, ...) converted to 8-bit RGBA.
 core::Result<Image> ReadPng(const std::filesystem::path& path);

@@ -3,10 +3,9 @@
 /// out of this header). The camera follows the depth-camera convention of the sensors: it looks
 /// along +z of its frame C, x to the right, y down; pixel (u, v) = (fx x/z + cx, fy y/z + cy) with
 /// the centre of pixel column i at u = i and of row j at v = j (row 0 is the top of the image).
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "s2g/core/status.h"
 #include "s2g/core/types.h"
@@ -58,8 +57,8 @@ struct MeshItem {
 
 /// Points to draw (world frame) as square dots. Columns with a NaN coordinate are skipped.
 struct PointsItem {
-  Eigen::Matrix3Xf p_W;                      ///< 3 x N
-  Eigen::Matrix3Xf rgb;                      ///< 3 x N per-point colours in [0, 1], or 0 columns
+  Eigen::Matrix3Xf p_W;  ///< 3 x N
+  Eigen::Matrix3Xf rgb;  ///< 3 x N per-point colours in [0, 1], or 0 columns
   Eigen::Vector3f uniform_rgb{0.1f, 0.1f, 0.1f};  ///< used when `rgb` is empty
   float point_size_px = 2.0f;
 };
@@ -99,7 +98,7 @@ Eigen::Vector3f PaletteColour(int index);
 /// How a comparison view (ground truth vs model vs scan) is drawn.
 struct ComparisonStyle {
   Eigen::Vector4f ground_truth_rgba{0.62f, 0.62f, 0.62f, 1.0f};  ///< grey
-  float model_alpha = 0.8f;           ///< model objects in PaletteColour(i), this opacity
+  float model_alpha = 0.8f;  ///< model objects in PaletteColour(i), this opacity
   MeshStyle model_style = MeshStyle::kSolid;
   Eigen::Vector3f scan_rgb{0.05f, 0.05f, 0.05f};
   float scan_point_size_px = 2.0f;
