@@ -1,0 +1,70 @@
+#pragma once
+/// Antipodal grasp planning on a triangle mesh for a parallel-jaw gripper.
+#include <vector>
+
+#include "s2g/core/rng.h"
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+#include "s2g/grasp/gripper.h"
+
+namespace s2g::grasp {
+
+/// One grasp candidate, world frame, metres.
+struct Grasp {
+  core::Pose X_WG = core::Pose::Identity();  ///< gripper frame G (see gripper.h) in the world
+  double width_m = 0.0;                      ///< distance between the two contacts
+  Eigen::Vector3d contact_a = Eigen::Vector3d::Zero();  ///< under finger a (at -x of G)
+  Eigen::Vector3d contact_b = Eigen::Vector3d::Zero();  ///< under finger b (at +x of G)
+  Eigen::Vector3d normal_a = Eigen::Vector3d::Zero();   ///< outward unit surface normal at a
+  Eigen::Vector3d normal_b = Eigen::Vector3d::Zero();   ///< outward unit surface normal at b
+  double epsilon = 0.0;         ///< Ferrari–Canny L1 ε with soft pad contacts (quality.h)
+  bool collision_free = false;  ///< open gripper, closing fingers and palm clear of object and support
+};
+
+struct GraspPlanOptions {
+  int num_candidates = 100;   ///< antipodal contact pairs to find (each gives approach_samples grasps)
+  int max_surface_samples = 4000;  ///< surface points tried before giving up
+  /// Coulomb friction μ between pad and object, used for antipodality and ε. 0.5 is a typical
+  /// rubber-pad-on-cardboard/plastic value (Dex-Net uses 0.5 as well).
+  double friction = 0.5;
+  int cone_edges = 8;          ///< friction-cone edges for ε
+  int approach_samples = 8;    ///< approach directions (rotations about the grasp axis) per pair
+  /// The grasp axis at a sampled point deviates from the inward normal by a random tangent offset
+  /// of at most this fraction of μ (1 = the whole friction cone, as Dex-Net samples). Larger tilts
+  /// rarely pass the pad check on flat faces: the pad's edge touches before its centre.
+  double axis_cone_fraction = 0.25;
+  /// Radius of the pad's contact patch for the soft-contact torsional friction (quality.h).
+  double pad_contact_radius_m = 0.005;
+  double support_clearance_m = 0.002;  ///< the gripper must stay this far above the support plane
+  /// How far in front of its contact a closing finger may first touch the object and still count
+  /// as a pad contact (the rest of the finger must not hit anything before the pad does).
+  double closing_tolerance_m = 0.002;
+  core::Status Validate() const;
+};
+
+struct GraspPlan {
+  /// All grasps, best first: collision-free and force-closed by decreasing ε (ties: approach most
+  /// against the support normal first), then the rest.
+  std::vector<Grasp> grasps;
+  int sampled = 0;          ///< grasps evaluated (antipodal pairs × approach samples)
+  int collision_free = 0;
+  int force_closed = 0;     ///< collision-free and ε > 0
+  core::Status status;      ///< fails when no collision-free, force-closed grasp was found
+};
+
+/// Samples antipodal contact pairs on `object` (closed mesh, world frame), scores them by ε, tries
+/// `approach_samples` approach directions each and checks the gripper with FCL against the object
+/// and the support. `support` is the table plane (normal up, the object above it); no part of the
+/// gripper may go below it. Same rng state and inputs give identical plans.
+/// Throws core::Error on invalid options/gripper or an empty mesh.
+GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
+                     const GripperModel& gripper, const GraspPlanOptions& options, core::Rng& rng);
+
+/// FCL check of the gripper posed at X_WG with the given pad opening against the object and the
+/// solid below `support` (shrunk by `support_clearance_m`). True when anything collides, or a
+/// gripper box lies inside the object.
+bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& support,
+                        const GripperModel& gripper, const core::Pose& X_WG, double opening_m,
+                        double support_clearance_m = 0.0);
+
+}  // namespace s2g::grasp
