@@ -1,0 +1,225 @@
+#include "s2g/grasp/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include "mass_properties.h"
+#include "s2g/core/mesh.h"
+#include "s2g/grasp/quality.h"
+
+namespace s2g::grasp {
+namespace {
+
+using BvhModel = fcl::BVHModel<fcl::OBBRSSd>;
+
+fcl::Transform3d BoxTransform(const core::Box& box) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = box.rotation;
+  T.translation() = box.center;
+  return T;
+}
+
+/// FCL scene of one object and its support; checks boxes against both.
+class CollisionScene {
+ public:
+  CollisionScene(const core::TriangleMesh& object, const core::Plane& support, double clearance)
+      : tree_(object) {
+    auto model = std::make_shared<BvhModel>();
+    std::vector<fcl::Vector3d> vertices(object.num_vertices());
+    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = object.vertices.col(i);
+    std::vector<fcl::Triangle> triangles(object.num_faces());
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+      triangles[f] = fcl::Triangle(object.faces(0, f), object.faces(1, f), object.faces(2, f));
+    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+    model->addSubModel(vertices, triangles);
+    model->endModel();
+    object_ = std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity());
+    // The solid below the support, raised by the clearance: n·p + d <= clearance.
+    auto half = std::make_shared<fcl::Halfspaced>(support.normal, clearance - support.d);
+    support_ = std::make_unique<fcl::CollisionObjectd>(half, fcl::Transform3d::Identity());
+  }
+
+  bool HitsObject(const core::Box& box) const {
+    // A box wholly inside the object touches no triangle: test containment of its centre too.
+    if (tree_.Contains(box.center)) return true;
+    return Collide(*object_, box);
+  }
+  bool HitsSupport(const core::Box& box) const { return Collide(*support_, box); }
+
+ private:
+  static bool Collide(const fcl::CollisionObjectd& a, const core::Box& box) {
+    fcl::CollisionObjectd b(std::make_shared<fcl::Boxd>(box.size), BoxTransform(box));
+    // Only a yes/no answer is needed here, so the default request (1 contact, no contact info)
+    // is enough; friction-cone normals come from the object's own surface, not from FCL.
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(&a, &b, request, result);
+    return result.isCollision();
+  }
+
+  core::AabbTree tree_;
+  std::unique_ptr<fcl::CollisionObjectd> object_;
+  std::unique_ptr<fcl::CollisionObjectd> support_;
+};
+
+/// The volume a finger sweeps while closing from `open_m` to `closed_m` (pad openings), in W.
+core::Box SweptFinger(const GripperModel& gripper, const core::Pose& X_WG, double side,
+                      double open_m, double closed_m) {
+  const double inner = 0.5 * closed_m;
+  const double outer = 0.5 * open_m + gripper.finger_thickness_m;
+  const double tip_z = 0.5 * gripper.pad_length_m;
+  core::Box box;
+  box.size = Eigen::Vector3d(outer - inner, gripper.finger_width_m, gripper.finger_length_m);
+  box.center = X_WG * Eigen::Vector3d(side * 0.5 * (inner + outer), 0,
+                                      tip_z - 0.5 * gripper.finger_length_m);
+  box.rotation = X_WG.linear();
+  return box;
+}
+
+bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
+                   const core::Pose& X_WG, double width, double tolerance) {
+  const double open = gripper.max_opening_m;
+  const auto boxes = GripperBoxes(gripper, open, X_WG);
+  if (scene.HitsSupport(boxes[0]) || scene.HitsObject(boxes[0])) return true;
+  for (double side : {-1.0, 1.0}) {
+    // Nothing but the pad contact may be touched while closing: the sweep up to `tolerance` in
+    // front of the contact must be clear of the object, and the whole sweep clear of the support.
+    if (scene.HitsSupport(SweptFinger(gripper, X_WG, side, open, width))) return true;
+    if (scene.HitsObject(SweptFinger(gripper, X_WG, side, open, width + 2.0 * tolerance)))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+core::Status GraspPlanOptions::Validate() const {
+  std::ostringstream err;
+  if (num_candidates < 1) err << "num_candidates must be >= 1 (got " << num_candidates << "); ";
+  if (max_surface_samples < 1)
+    err << "max_surface_samples must be >= 1 (got " << max_surface_samples << "); ";
+  if (!(friction > 0) || !std::isfinite(friction))
+    err << "friction must be finite and > 0 (got " << friction << "); ";
+  if (cone_edges < 3) err << "cone_edges must be >= 3 (got " << cone_edges << "); ";
+  if (approach_samples < 1) err << "approach_samples must be >= 1 (got " << approach_samples << "); ";
+  if (!(axis_cone_fraction >= 0 && axis_cone_fraction <= 1))
+    err << "axis_cone_fraction must be in [0, 1] (got " << axis_cone_fraction << "); ";
+  if (!(pad_contact_radius_m >= 0))
+    err << "pad_contact_radius_m must be >= 0 (got " << pad_contact_radius_m << "); ";
+  if (!(support_clearance_m >= 0))
+    err << "support_clearance_m must be >= 0 (got " << support_clearance_m << "); ";
+  if (!(closing_tolerance_m >= 0))
+    err << "closing_tolerance_m must be >= 0 (got " << closing_tolerance_m << "); ";
+  const std::string s = err.str();
+  return s.empty() ? core::Status::Ok() : core::Status::Fail("GraspPlanOptions: " + s);
+}
+
+bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& support,
+                        const GripperModel& gripper, const core::Pose& X_WG, double opening_m,
+                        double support_clearance_m) {
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  if (object.empty()) throw core::Error("GripperInCollision: empty object mesh");
+  const CollisionScene scene(object, support, support_clearance_m);
+  for (const core::Box& box : GripperBoxes(gripper, opening_m, X_WG))
+    if (scene.HitsSupport(box) || scene.HitsObject(box)) return true;
+  return false;
+}
+
+GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
+                     const GripperModel& gripper, const GraspPlanOptions& options, core::Rng& rng) {
+  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  if (object.empty()) throw core::Error("PlanGrasps: empty object mesh");
+  object.CheckConsistent();
+
+  const internal::MassProperties mass = internal::ComputeMassProperties(object);
+  const core::AabbTree tree(object);
+  const CollisionScene scene(object, support, options.support_clearance_m);
+  const double cos_cone = std::cos(std::atan(options.friction));
+  const double torsion = SoftContactTorsionalFriction(options.friction, options.pad_contact_radius_m);
+  const QualityOptions quality{options.friction, options.cone_edges};
+  const double max_width = gripper.max_opening_m - 2.0 * options.closing_tolerance_m;
+
+  GraspPlan plan;
+  const Eigen::Matrix3Xd samples =
+      core::SampleSurface(object, static_cast<std::size_t>(options.max_surface_samples), rng);
+  int pairs = 0;
+  for (Eigen::Index i = 0; i < samples.cols() && pairs < options.num_candidates; ++i) {
+    // Every sample consumes the same random numbers, accepted or not, so a plan depends only on
+    // the rng state and the inputs.
+    const double r_offset = options.axis_cone_fraction * options.friction * std::sqrt(rng.Uniform());
+    const double phi_offset = 2.0 * M_PI * rng.Uniform();
+    const double phi_approach = 2.0 * M_PI * rng.Uniform();
+
+    const core::AabbTree::Closest closest = tree.ClosestPoint(samples.col(i));
+    const Eigen::Vector3d p = closest.point;
+    const Eigen::Vector3d n_p = tree.FaceNormal(closest.face);
+    const Eigen::Vector3d t1 = core::AnyOrthogonal(n_p), t2 = n_p.cross(t1);
+    const Eigen::Vector3d axis =
+        (-n_p + r_offset * (std::cos(phi_offset) * t1 + std::sin(phi_offset) * t2)).normalized();
+    const auto hit = tree.Raycast(p + 1e-7 * axis, axis, 0.0, max_width);
+    if (!hit) continue;
+    const Eigen::Vector3d n_q = tree.FaceNormal(hit->face);
+    const double width = (hit->point - p).norm();
+    if (width < 1e-4 || width > max_width) continue;
+    // Antipodal: the line between the contacts lies inside both friction cones.
+    if (axis.dot(-n_p) < cos_cone || axis.dot(n_q) < cos_cone) continue;
+    ++pairs;
+
+    const Eigen::Vector3d q = hit->point;
+    const std::vector<Contact> contacts = {{p, -n_p, torsion}, {q, -n_q, torsion}};
+    const GraspQuality gq = FerrariCannyL1(contacts, mass.centroid, mass.max_radius, quality);
+
+    const Eigen::Vector3d x = (q - p) / width;
+    const Eigen::Vector3d u = core::AnyOrthogonal(x), v = x.cross(u);
+    for (int k = 0; k < options.approach_samples; ++k) {
+      const double phi = phi_approach + 2.0 * M_PI * k / options.approach_samples;
+      const Eigen::Vector3d z = std::cos(phi) * u + std::sin(phi) * v;
+      Grasp g;
+      g.X_WG.linear().col(0) = x;
+      g.X_WG.linear().col(1) = z.cross(x);
+      g.X_WG.linear().col(2) = z;
+      g.X_WG.translation() = 0.5 * (p + q);
+      g.width_m = width;
+      g.contact_a = p;
+      g.contact_b = q;
+      g.normal_a = n_p;
+      g.normal_b = n_q;
+      g.epsilon = gq.epsilon;
+      g.collision_free = !GraspCollides(scene, gripper, g.X_WG, width, options.closing_tolerance_m);
+      plan.grasps.push_back(g);
+    }
+  }
+
+  auto good = [](const Grasp& g) { return g.collision_free && g.epsilon > 0; };
+  const Eigen::Vector3d down = -support.normal;
+  std::stable_sort(plan.grasps.begin(), plan.grasps.end(), [&](const Grasp& a, const Grasp& b) {
+    if (good(a) != good(b)) return good(a);
+    if (a.epsilon != b.epsilon) return a.epsilon > b.epsilon;
+    return a.X_WG.linear().col(2).dot(down) > b.X_WG.linear().col(2).dot(down);
+  });
+  plan.sampled = static_cast<int>(plan.grasps.size());
+  for (const Grasp& g : plan.grasps) {
+    plan.collision_free += g.collision_free ? 1 : 0;
+    plan.force_closed += good(g) ? 1 : 0;
+  }
+  if (plan.force_closed == 0) {
+    plan.status = core::Status::Fail(
+        "no collision-free, force-closed grasp among " + std::to_string(plan.sampled) +
+        " candidates (" + std::to_string(pairs) + " antipodal pairs, " +
+        std::to_string(plan.collision_free) + " collision-free)");
+  }
+  return plan;
+}
+
+}  // namespace s2g::grasp

@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "s2g/core/mesh.h"
+#include "s2g/grasp/planner.h"
+
+namespace s2g::grasp {
+namespace {
+
+// A 6 x 5 x 10 cm box standing on the table z = 0.
+core::TriangleMesh TableBox(const Eigen::Vector3d& size = Eigen::Vector3d(0.06, 0.05, 0.10)) {
+  core::Box box;
+  box.size = size;
+  box.center = Eigen::Vector3d(0.1, -0.2, 0.5 * size.z());
+  return core::MakeBoxMesh(box);
+}
+const core::Plane kTable{Eigen::Vector3d::UnitZ(), 0.0};
+
+GraspPlanOptions Options() {
+  GraspPlanOptions o;
+  o.num_candidates = 40;
+  return o;
+}
+
+TEST(PlanGrasps, CandidatesOnABoxAreAntipodalAndFitTheGripper) {
+  const core::TriangleMesh mesh = TableBox();
+  const core::AabbTree tree(mesh);
+  const GripperModel panda = GripperModel::Panda();
+  const GraspPlanOptions options = Options();
+  core::Rng rng(7);
+  const GraspPlan plan = PlanGrasps(mesh, kTable, panda, options, rng);
+  ASSERT_TRUE(plan.status.ok()) << plan.status.message();
+  EXPECT_EQ(plan.sampled, options.num_candidates * options.approach_samples);
+  const double cos_cone = std::cos(std::atan(options.friction));
+  for (const Grasp& g : plan.grasps) {
+    const Eigen::Vector3d ab = g.contact_b - g.contact_a;
+    EXPECT_LE(g.width_m, panda.max_opening_m);
+    EXPECT_NEAR(ab.norm(), g.width_m, 1e-12);
+    EXPECT_LT(tree.ClosestPoint(g.contact_a).distance, 1e-9);
+    EXPECT_LT(tree.ClosestPoint(g.contact_b).distance, 1e-9);
+    // Antipodal: the contact line lies inside both friction cones.
+    EXPECT_GE(ab.normalized().dot(-g.normal_a), cos_cone - 1e-12);
+    EXPECT_GE((-ab).normalized().dot(-g.normal_b), cos_cone - 1e-12);
+    // Frame G: orthonormal, x along the contact line, origin between the contacts.
+    EXPECT_TRUE(g.X_WG.linear().isUnitary(1e-9));
+    EXPECT_NEAR(g.X_WG.linear().determinant(), 1.0, 1e-9);
+    EXPECT_GT(g.X_WG.linear().col(0).dot(ab.normalized()), 1.0 - 1e-12);
+    EXPECT_LT((g.X_WG.translation() - 0.5 * (g.contact_a + g.contact_b)).norm(), 1e-12);
+  }
+  // Widths on this box are its 5 and 6 cm sides (the 10 cm height does not fit).
+  for (const Grasp& g : plan.grasps) EXPECT_LT(g.width_m, 0.07);
+}
+
+TEST(PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
+  const core::TriangleMesh mesh = TableBox();
+  const GripperModel panda = GripperModel::Panda();
+  const GraspPlanOptions options = Options();
+  core::Rng rng(11);
+  const GraspPlan plan = PlanGrasps(mesh, kTable, panda, options, rng);
+  ASSERT_GT(plan.collision_free, 0);
+  // Some approaches (from below, sideways through the table) must have been rejected.
+  EXPECT_LT(plan.collision_free, plan.sampled);
+  int checked = 0;
+  for (const Grasp& g : plan.grasps) {
+    if (!g.collision_free) continue;
+    ++checked;
+    for (double opening : {panda.max_opening_m, g.width_m})
+      for (const core::Box& box : GripperBoxes(panda, opening, g.X_WG))
+        for (const Eigen::Vector3d& corner : BoxCorners(box))
+          EXPECT_GE(kTable.SignedDistance(corner), options.support_clearance_m - 1e-9);
+    EXPECT_FALSE(GripperInCollision(mesh, kTable, panda, g.X_WG, panda.max_opening_m,
+                                    options.support_clearance_m));
+  }
+  EXPECT_EQ(checked, plan.collision_free);
+  // Best first: the first grasp is collision-free and force-closed; ε never increases along the
+  // collision-free, force-closed prefix.
+  ASSERT_GT(plan.force_closed, 0);
+  EXPECT_TRUE(plan.grasps.front().collision_free);
+  EXPECT_GT(plan.grasps.front().epsilon, 0.0);
+  for (int i = 1; i < plan.force_closed; ++i)
+    EXPECT_LE(plan.grasps[i].epsilon, plan.grasps[i - 1].epsilon);
+}
+
+TEST(PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {
+  const core::TriangleMesh mesh = TableBox();
+  const GripperModel panda = GripperModel::Panda();
+  // Top-down pinch across the 6 cm side: x = world x, approach z = world -z.
+  core::Pose X_WG = core::Pose::Identity();
+  X_WG.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  X_WG.translation() = Eigen::Vector3d(0.1, -0.2, 0.07);
+  EXPECT_FALSE(GripperInCollision(mesh, kTable, panda, X_WG, 0.08));
+  EXPECT_TRUE(GripperInCollision(mesh, kTable, panda, X_WG, 0.04));  // fingers inside the box
+  // Pushed down 6 cm the finger tips (1 cm below the pad centre) go through the table.
+  X_WG.translation().z() = 0.005;
+  EXPECT_TRUE(GripperInCollision(mesh, kTable, panda, X_WG, 0.08));
+  // Palm on the object: pads 4 cm up, so the palm face (4.4 cm above them) is 1.6 cm into the box.
+  X_WG.translation().z() = 0.04;
+  EXPECT_TRUE(GripperInCollision(mesh, kTable, panda, X_WG, 0.08));
+}
+
+TEST(PlanGrasps, SameSeedSameCandidates) {
+  const core::TriangleMesh mesh = TableBox();
+  const GripperModel panda = GripperModel::Panda();
+  core::Rng rng_a(3), rng_b(3), rng_c(4);
+  const GraspPlan a = PlanGrasps(mesh, kTable, panda, Options(), rng_a);
+  const GraspPlan b = PlanGrasps(mesh, kTable, panda, Options(), rng_b);
+  const GraspPlan c = PlanGrasps(mesh, kTable, panda, Options(), rng_c);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  EXPECT_EQ(a.collision_free, b.collision_free);
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_EQ(a.grasps[i].X_WG.matrix(), b.grasps[i].X_WG.matrix());
+    EXPECT_EQ(a.grasps[i].epsilon, b.grasps[i].epsilon);
+    EXPECT_EQ(a.grasps[i].contact_a, b.grasps[i].contact_a);
+  }
+  ASSERT_FALSE(c.grasps.empty());
+  EXPECT_NE(a.grasps.front().contact_a, c.grasps.front().contact_a);
+}
+
+TEST(PlanGrasps, ObjectWiderThanTheOpeningHasNoGrasp) {
+  const core::TriangleMesh cube = TableBox(Eigen::Vector3d(0.1, 0.1, 0.1));
+  core::Rng rng(1);
+  const GraspPlan plan = PlanGrasps(cube, kTable, GripperModel::Panda(), Options(), rng);
+  EXPECT_FALSE(plan.status.ok());
+  EXPECT_EQ(plan.sampled, 0);
+}
+
+TEST(PlanGrasps, RejectsInvalidOptions) {
+  GraspPlanOptions o;
+  o.friction = -1;
+  core::Rng rng(1);
+  EXPECT_FALSE(o.Validate().ok());
+  EXPECT_THROW(PlanGrasps(TableBox(), kTable, GripperModel::Panda(), o, rng), core::Error);
+  EXPECT_THROW(PlanGrasps(core::TriangleMesh{}, kTable, GripperModel::Panda(), {}, rng), core::Error);
+}
+
+}  // namespace
+}  // namespace s2g::grasp
