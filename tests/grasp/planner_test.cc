@@ -23,7 +23,7 @@ GraspPlanOptions Options() {
   return o;
 }
 
-TEST(PlanGrasps, CandidatesOnABoxAreAntipodalAndFitTheGripper) {
+TEST(grasp_PlanGrasps, CandidatesOnABoxAreAntipodalAndFitTheGripper) {
   const core::TriangleMesh mesh = TableBox();
   const core::AabbTree tree(mesh);
   const GripperModel panda = GripperModel::Panda();
@@ -52,7 +52,7 @@ TEST(PlanGrasps, CandidatesOnABoxAreAntipodalAndFitTheGripper) {
   for (const Grasp& g : plan.grasps) EXPECT_LT(g.width_m, 0.07);
 }
 
-TEST(PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
+TEST(grasp_PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
   const core::TriangleMesh mesh = TableBox();
   const GripperModel panda = GripperModel::Panda();
   const GraspPlanOptions options = Options();
@@ -82,7 +82,7 @@ TEST(PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
     EXPECT_LE(plan.grasps[i].epsilon, plan.grasps[i - 1].epsilon);
 }
 
-TEST(PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {
+TEST(grasp_PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {
   const core::TriangleMesh mesh = TableBox();
   const GripperModel panda = GripperModel::Panda();
   // Top-down pinch across the 6 cm side: x = world x, approach z = world -z.
@@ -99,7 +99,7 @@ TEST(PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {
   EXPECT_TRUE(GripperInCollision(mesh, kTable, panda, X_WG, 0.08));
 }
 
-TEST(PlanGrasps, SameSeedSameCandidates) {
+TEST(grasp_PlanGrasps, SameSeedSameCandidates) {
   const core::TriangleMesh mesh = TableBox();
   const GripperModel panda = GripperModel::Panda();
   core::Rng rng_a(3), rng_b(3), rng_c(4);
@@ -117,7 +117,7 @@ TEST(PlanGrasps, SameSeedSameCandidates) {
   EXPECT_NE(a.grasps.front().contact_a, c.grasps.front().contact_a);
 }
 
-TEST(PlanGrasps, ObjectWiderThanTheOpeningHasNoGrasp) {
+TEST(grasp_PlanGrasps, ObjectWiderThanTheOpeningHasNoGrasp) {
   const core::TriangleMesh cube = TableBox(Eigen::Vector3d(0.1, 0.1, 0.1));
   core::Rng rng(1);
   const GraspPlan plan = PlanGrasps(cube, kTable, GripperModel::Panda(), Options(), rng);
@@ -125,7 +125,7 @@ TEST(PlanGrasps, ObjectWiderThanTheOpeningHasNoGrasp) {
   EXPECT_EQ(plan.sampled, 0);
 }
 
-TEST(PlanGrasps, RejectsInvalidOptions) {
+TEST(grasp_PlanGrasps, RejectsInvalidOptions) {
   GraspPlanOptions o;
   o.friction = -1;
   core::Rng rng(1);

@@ -48,7 +48,7 @@ double AnalyticPinchEpsilon(double mu, int edges, double gamma) {
   return std::min(g, friction_limited);
 }
 
-TEST(FerrariCannyL1, CentredSoftPinchMatchesAnalyticTorsionLimited) {
+TEST(grasp_FerrariCannyL1, CentredSoftPinchMatchesAnalyticTorsionLimited) {
   // Realistic pad: 5 mm contact radius, μ = 0.5 → γ = 1.67 mm, ε limited by torsion: ε = γ/ρ.
   const double mu = 0.5, gamma = SoftContactTorsionalFriction(mu, 0.005);
   const GraspQuality q = FerrariCannyL1(CentredPinch(gamma), Eigen::Vector3d::Zero(), kRho, {mu, 8});
@@ -59,7 +59,7 @@ TEST(FerrariCannyL1, CentredSoftPinchMatchesAnalyticTorsionLimited) {
   EXPECT_NEAR(q.epsilon, AnalyticPinchEpsilon(mu, 8, gamma), 1e-9);
 }
 
-TEST(FerrariCannyL1, CentredSoftPinchMatchesAnalyticFrictionLimited) {
+TEST(grasp_FerrariCannyL1, CentredSoftPinchMatchesAnalyticFrictionLimited) {
   // A large torsional coefficient makes the tangential friction cone the limit.
   for (const auto& [mu, edges] : {std::pair{0.5, 8}, std::pair{0.3, 8}, std::pair{0.8, 4}}) {
     const double gamma = 0.05;
@@ -76,7 +76,7 @@ TEST(FerrariCannyL1, CentredSoftPinchMatchesAnalyticFrictionLimited) {
   EXPECT_NEAR(q.epsilon, 0.198135, 1e-6);
 }
 
-TEST(FerrariCannyL1, CentredPinchOnBoxFaceIsForceClosedOnlyWithSoftContacts) {
+TEST(grasp_FerrariCannyL1, CentredPinchOnBoxFaceIsForceClosedOnlyWithSoftContacts) {
   const double mu = 0.5;
   const GraspQuality soft = FerrariCannyL1(
       CentredPinch(SoftContactTorsionalFriction(mu, 0.005)), Eigen::Vector3d::Zero(), kRho, {mu, 8});
@@ -89,7 +89,7 @@ TEST(FerrariCannyL1, CentredPinchOnBoxFaceIsForceClosedOnlyWithSoftContacts) {
   EXPECT_EQ(point.epsilon, 0.0);
 }
 
-TEST(FerrariCannyL1, OffCentrePinchIsWeakerAndOneContactIsNotForceClosed) {
+TEST(grasp_FerrariCannyL1, OffCentrePinchIsWeakerAndOneContactIsNotForceClosed) {
   const double mu = 0.5, gamma = SoftContactTorsionalFriction(mu, 0.005);
   const double centred =
       FerrariCannyL1(CentredPinch(gamma), Eigen::Vector3d::Zero(), kRho, {mu, 8}).epsilon;
@@ -107,7 +107,7 @@ TEST(FerrariCannyL1, OffCentrePinchIsWeakerAndOneContactIsNotForceClosed) {
   EXPECT_FALSE(FerrariCannyL1(one, Eigen::Vector3d::Zero(), kRho, {mu, 8}).force_closed);
 }
 
-TEST(FerrariCannyL1, RejectsMisuse) {
+TEST(grasp_FerrariCannyL1, RejectsMisuse) {
   EXPECT_THROW(FerrariCannyL1(CentredPinch(0.001), Eigen::Vector3d::Zero(), 0.0, {}), core::Error);
   EXPECT_THROW(FerrariCannyL1({}, Eigen::Vector3d::Zero(), 1.0, {}), core::Error);
   EXPECT_THROW(FerrariCannyL1(CentredPinch(0.001), Eigen::Vector3d::Zero(), 1.0, {0.5, 2}),

@@ -26,7 +26,7 @@ Grasp TopDown(const Eigen::Vector3d& p_WG, double width) {
   return g;
 }
 
-TEST(RunGraspTrial, CentredAntipodalGraspOnABoxSucceedsAndOneBesideItFails) {
+TEST(grasp_RunGraspTrial, CentredAntipodalGraspOnABoxSucceedsAndOneBesideItFails) {
   const core::TriangleMesh box = Box5x5x8();
   const GripperModel panda = GripperModel::Panda();
   const TrialOptions options;
@@ -49,7 +49,7 @@ TEST(RunGraspTrial, CentredAntipodalGraspOnABoxSucceedsAndOneBesideItFails) {
   EXPECT_FALSE(beside.touching_a || beside.touching_b);
 }
 
-TEST(RunGraspTrial, TooWeakAGripDropsTheObject) {
+TEST(grasp_RunGraspTrial, TooWeakAGripDropsTheObject) {
   // μ = 0.5 on both pads holds at most 2 μ F = F newtons: 0.5 N cannot hold 1 kg (9.81 N).
   TrialOptions weak;
   weak.grip_force_n = 0.5;
@@ -60,7 +60,7 @@ TEST(RunGraspTrial, TooWeakAGripDropsTheObject) {
   EXPECT_LT(r.object_lift_m, 0.02) << r.message;
 }
 
-TEST(RunGraspTrial, PlannedBestGraspOnACylinderSucceedsAndIsDeterministic) {
+TEST(grasp_RunGraspTrial, PlannedBestGraspOnACylinderSucceedsAndIsDeterministic) {
   core::Cylinder cyl;
   cyl.radius = 0.03;
   cyl.height = 0.12;
@@ -77,7 +77,32 @@ TEST(RunGraspTrial, PlannedBestGraspOnACylinderSucceedsAndIsDeterministic) {
   EXPECT_EQ(a.final_opening_m, b.final_opening_m);
 }
 
-TEST(RunGraspTrial, RejectsMisuse) {
+TEST(grasp_RunGraspTrial, ConcaveMugIsLiftedByARimPinch) {
+  // A 8 cm wide, 10 cm tall mug with 4 mm walls: concave, so Bullet gets a GImpact mesh.
+  core::Rotational profile;
+  profile.profile = {{0.0, 0.0}, {0.04, 0.0}, {0.04, 0.10}};
+  const core::TriangleMesh mug = core::MakeRotationalMesh(profile, 0.004, 48);
+  const GripperModel panda = GripperModel::Panda();
+  // Planned: the only way in for a Panda is a top-down pinch of the wall near the rim.
+  core::Rng rng(3);
+  const GraspPlan plan = PlanGrasps(mug, kTable, panda, GraspPlanOptions{}, rng);
+  ASSERT_TRUE(plan.status.ok()) << plan.status.message();
+  const Grasp& best = plan.grasps.front();
+  EXPECT_NEAR(best.width_m, 0.004, 2e-4);  // 48-gon walls: chords, not circles
+  EXPECT_GT(best.X_WG.translation().z(), 0.06);
+  EXPECT_LT(best.X_WG.linear().col(2).z(), -0.9);  // approach from above
+  const TrialResult planned = RunGraspTrial(mug, 0.2, kTable, panda, best, {}, 1);
+  ASSERT_TRUE(planned.status.ok()) << planned.status.message();
+  EXPECT_NE(planned.message.find("GImpact"), std::string::npos) << planned.message;
+  EXPECT_TRUE(planned.success) << planned.message;
+  EXPECT_GT(planned.object_lift_m, 0.09) << planned.message;
+  // By hand: pads 1 cm below the rim, across the wall at x = 38 mm.
+  const TrialResult rim =
+      RunGraspTrial(mug, 0.2, kTable, panda, TopDown({0.038, 0, 0.09}, 0.004), {}, 1);
+  EXPECT_TRUE(rim.success) << rim.message;
+}
+
+TEST(grasp_RunGraspTrial, RejectsMisuse) {
   TrialOptions o;
   o.time_step_s = 0;
   EXPECT_FALSE(o.Validate().ok());
