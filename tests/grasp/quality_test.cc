@@ -56,7 +56,7 @@ TEST(grasp_FerrariCannyL1, CentredSoftPinchMatchesAnalyticTorsionLimited) {
   EXPECT_EQ(q.rank, 6);
   EXPECT_TRUE(q.force_closed);
   EXPECT_NEAR(gamma / kRho, 0.0270369, 1e-6);
-  EXPECT_NEAR(q.epsilon, AnalyticPinchEpsilon(mu, 8, gamma), 1e-9);
+  EXPECT_NEAR(q.epsilon, AnalyticPinchEpsilon(mu, 8, gamma), 1e-12);
 }
 
 TEST(grasp_FerrariCannyL1, CentredSoftPinchMatchesAnalyticFrictionLimited) {
@@ -68,7 +68,7 @@ TEST(grasp_FerrariCannyL1, CentredSoftPinchMatchesAnalyticFrictionLimited) {
     ASSERT_TRUE(q.status.ok()) << q.status.message();
     const double expected = AnalyticPinchEpsilon(mu, edges, gamma);
     EXPECT_LT(expected, gamma / kRho);  // really the friction-limited branch
-    EXPECT_NEAR(q.epsilon, expected, 1e-9) << "mu " << mu << " edges " << edges;
+    EXPECT_NEAR(q.epsilon, expected, 1e-12) << "mu " << mu << " edges " << edges;
   }
   // The value for μ = 0.5, 8 edges, spelled out: k = 0.486664, c = 0.923880,
   // μck = 0.224810, sqrt((1 + μ²c²)k² + 1) = sqrt(1.287382) = 1.134628 → 0.198135.

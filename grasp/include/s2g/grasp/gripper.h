@@ -24,7 +24,8 @@ struct GripperModel {
   double finger_length_m = 0.054;  ///< along z, palm face to finger tip
   double pad_length_m = 0.02;      ///< along z, the part of the inner face that grasps
   Eigen::Vector3d palm_size_m{0.20, 0.06, 0.06};  ///< x (closing), y, z (approach) extents
-  double max_grip_force_n = 70.0;  ///< continuous force each finger can squeeze with
+  /// Continuous grip force: the squeeze between the pads (each finger drive is limited to it).
+  double max_grip_force_n = 70.0;
   double finger_mass_kg = 0.05;
 
   /// Franka Emika Panda hand (approximate; see gripper.cc for the sources).
