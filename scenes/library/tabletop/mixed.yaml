@@ -2,7 +2,7 @@
 name: mixed
 support: {size: [1.2, 0.8, 0.05], height: 0.75}
 objects:
-  - {name: box, shape: box, size: [0.16, 0.08, 0.12], position: [-0.22, 0.08], yaw_deg: -20}
+  - {name: box, shape: box, size: [0.15, 0.06, 0.11], position: [-0.22, 0.08], yaw_deg: -20}
   - {name: can, shape: cylinder, radius: 0.035, height: 0.13, position: [-0.02, -0.10]}
   - {name: mug, shape: lathe, profile: [[0.0, 0.0], [0.04, 0.0], [0.042, 0.05], [0.043, 0.10]],
      thickness: 0.004, position: [0.14, 0.06]}

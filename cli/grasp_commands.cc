@@ -1,0 +1,45 @@
+// s2g grasp.
+#include <iostream>
+
+#include "commands.h"
+#include "s2g/core/io.h"
+#include "s2g/eval/experiment.h"
+
+namespace s2g::cli {
+
+void AddGraspCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("grasp", "Plan Panda grasps on a world model and run the best on the ground truth in Bullet");
+  struct Args {
+    std::string world, scene, out;
+    int trials = 2;
+    std::uint64_t seed = 0;
+  };
+  static Args a;
+  cmd->add_option("WORLD", a.world, "world.json (or its model folder) written by `s2g model`")->required();
+  cmd->add_option("--scene", a.scene, "the ground-truth scene (built-in name or scene file)")->required();
+  cmd->add_option("--trials", a.trials, "best grasps per object to execute in Bullet")->default_val(2)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", a.seed, "seed of grasp sampling and trials")->default_val(0);
+  cmd->add_option("-o,--output", a.out, "output grasps JSON")->required();
+  cmd->callback([] {
+    const auto world = Take(modeling::ReadWorldModel(a.world));
+    const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
+    eval::GraspRunOptions o;
+    o.grasps_per_object = a.trials;
+    o.seed = a.seed;
+    const auto run = eval::PlanAndRunGrasps(scene, world, o);
+    Check(core::WriteTextFile(a.out, eval::GraspRunToJson(run)));
+    for (const auto& p : run.plans)
+      std::cout << "  model label " << p.model_label << " (" << (p.object_name.empty() ? "unmatched" : p.object_name)
+                << "): " << p.sampled << " sampled, " << p.collision_free << " collision-free, " << p.force_closed
+                << " force-closed\n";
+    int ok = 0;
+    for (const auto& g : run.outcomes) {
+      ok += g.trial.success;
+      std::cout << "  " << g.object_name << " grasp " << g.rank << ": eps " << g.grasp.epsilon << ", "
+                << (g.trial.success ? "held" : "dropped") << " (lift " << g.trial.object_lift_m * 100 << " cm)\n";
+    }
+    std::cout << ok << " of " << run.outcomes.size() << " grasps succeeded -> " << a.out << "\n";
+  });
+}
+
+}  // namespace s2g::cli
