@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 
 #include "s2g/core/mesh.h"
@@ -122,7 +123,7 @@ double VisibleFraction(const core::TriangleMesh& mesh, const Cloud::Ptr& observe
 }
 
 // Completes a fitted cylinder to stand on the support: base on the plane, top at the top cap.
-core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const core::Plane& support) {
+core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const core::Plane& support, double thr) {
   if (c.axis.dot(support.normal) < 0) c.axis = -c.axis;
   const double denom = c.axis.dot(support.normal);
   const Eigen::Vector3d base = c.center - (support.SignedDistance(c.center) / denom) * c.axis;
@@ -133,11 +134,12 @@ core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const 
     if (pts.n.col(i).dot(c.axis) > std::cos(20.0 * M_PI / 180)) cap.push_back(h);
   }
   double top;
-  if (cap.size() >= 30) {
-    top = Median(cap);
-  } else {
+  if (const auto cap_height = PlanarFacePosition(cap, 30, thr)) {
+    top = *cap_height;
+  } else {  // no top cap seen: the highest points (the k-th highest, k = 0.2%, ignores strays)
     std::sort(all.begin(), all.end());
-    top = all[static_cast<std::size_t>(0.995 * static_cast<double>(all.size() - 1))];
+    const std::size_t kth = std::max<std::size_t>(3, all.size() / 500);
+    top = all[all.size() > kth ? all.size() - kth : 0];
   }
   c.height = std::max(top, 1e-3);
   c.center = base + 0.5 * c.height * c.axis;
@@ -149,6 +151,7 @@ struct Candidate {
   core::TriangleMesh mesh;
   std::size_t inliers = 0;
   double rms = 0.0;
+  std::vector<double> near;  // distances of the points near the surface
 };
 }  // namespace
 
@@ -216,6 +219,27 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     wo.inlier_threshold_m = thr;
     PlaneFit wall = FitPlane(R, wo, rng);
     if (!wall.status.ok() || wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
+    // A wall is one connected region: keep the largest connected part of the inliers, so that a
+    // plane through several separate objects (two pipes) does not pass as one.
+    {
+      Cloud::Ptr inl = ToPcl(Columns(R, wall.inliers));
+      pcl::search::KdTree<pcl::PointXYZ>::Ptr t(new pcl::search::KdTree<pcl::PointXYZ>);
+      t->setInputCloud(inl);
+      std::vector<pcl::PointIndices> parts;
+      pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+      ec.setClusterTolerance(3.0 * o.cluster_tolerance_m);
+      ec.setMinClusterSize(1);
+      ec.setMaxClusterSize(std::numeric_limits<int>::max());
+      ec.setSearchMethod(t);
+      ec.setInputCloud(inl);
+      ec.extract(parts);
+      if (parts.empty()) break;
+      std::vector<int> largest;
+      for (int i : parts.front().indices) largest.push_back(wall.inliers[static_cast<std::size_t>(i)]);
+      std::sort(largest.begin(), largest.end());
+      wall.inliers = std::move(largest);
+    }
+    if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
     const PlaneFrame f(wall.plane);
     Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
@@ -314,37 +338,55 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
       }
     }
     if (op.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
-    std::vector<Candidate> cands;
-    CylinderFitOptions co;
-    co.inlier_threshold_m = thr;
-    co.axis_prior = support.plane.normal;
-    const CylinderFit cf = FitCylinder(op, co, rng);
-    if (cf.status.ok()) {
-      const core::Cylinder c = StandCylinder(cf.cylinder, op, support.plane);
-      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0});
-    }
-    BoxFitOptions bo;
-    bo.inlier_threshold_m = thr;
-    const BoxFit bf = FitBoxOnPlane(op, support.plane, bo, rng);
-    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0});
-    if (cands.empty()) continue;
-    // Score each completed primitive by the cluster points on its surface, then by residual.
-    for (auto& c : cands) {
-      double ss = 0;
-      for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
-        const double d = std::holds_alternative<core::Box>(c.params)
-                             ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
-                             : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
-        if (d < thr) {
-          ++c.inliers;
-          ss += d * d;
-        }
+    // Fit both primitives at a threshold; score each completed primitive by the cluster points on its
+    // surface, then by residual.
+    auto fit_all = [&](double t) {
+      std::vector<Candidate> cands;
+      CylinderFitOptions co;
+      co.inlier_threshold_m = t;
+      co.axis_prior = support.plane.normal;
+      const CylinderFit cf = FitCylinder(op, co, rng);
+      if (cf.status.ok()) {
+        const core::Cylinder c = StandCylinder(cf.cylinder, op, support.plane, t);
+        cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}});
       }
-      c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
-    }
-    const auto best = std::max_element(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+      BoxFitOptions bo;
+      bo.inlier_threshold_m = t;
+      const BoxFit bf = FitBoxOnPlane(op, support.plane, bo, rng);
+      if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}});
+      for (auto& c : cands) {
+        double ss = 0;
+        for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+          const double d = std::holds_alternative<core::Box>(c.params)
+                               ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
+                               : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
+          if (d < 3 * t) c.near.push_back(d);
+          if (d < t) {
+            ++c.inliers;
+            ss += d * d;
+          }
+        }
+        c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
+      }
+      return cands;
+    };
+    auto better = [](const Candidate& a, const Candidate& b) {
       return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms;
-    });
+    };
+    double t_cluster = thr;
+    std::vector<Candidate> cands = fit_all(t_cluster);
+    if (cands.empty()) continue;
+    // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
+    // and fit again at 3 sigma if that is clearly above the support's threshold.
+    {
+      const double sigma_c = 1.4826 * Median(std::max_element(cands.begin(), cands.end(), better)->near);
+      if (3.0 * sigma_c > 1.2 * thr) {
+        t_cluster = 3.0 * sigma_c;
+        std::vector<Candidate> again = fit_all(t_cluster);
+        if (!again.empty()) cands = std::move(again);
+      }
+    }
+    const auto best = std::max_element(cands.begin(), cands.end(), better);
     ModeledObject obj;
     obj.label = next_label++;
     obj.params = best->params;
@@ -353,7 +395,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     obj.fit_inliers = best->inliers;
     obj.fit_rms_m = best->rms;
     obj.segment_points = in_P.size();
-    obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * thr, o.seed + obj.label);
+    obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * t_cluster, o.seed + obj.label);
     assign(in_P, obj.label);
     result.world.objects.push_back(std::move(obj));
   }

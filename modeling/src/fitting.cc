@@ -259,6 +259,16 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
 }
 
 // -------------------------------------------------------------------------------------------- box
+std::optional<double> PlanarFacePosition(std::vector<double> coords, std::size_t min_points, double max_spread_m) {
+  if (coords.size() < std::max<std::size_t>(min_points, 1)) return std::nullopt;
+  const double med = Percentile(coords, 0.5);
+  std::vector<double> dev;
+  dev.reserve(coords.size());
+  for (double c : coords) dev.push_back(std::abs(c - med));
+  if (1.4826 * Percentile(std::move(dev), 0.5) > max_spread_m) return std::nullopt;
+  return med;
+}
+
 double DistanceToBox(const core::Box& b, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = b.rotation.transpose() * (p - b.center);
   const Eigen::Vector3d d = q.cwiseAbs() - 0.5 * b.size;
@@ -339,7 +349,6 @@ BoxFit FitBoxOnPlane(const OrientedPoints& pts, const core::Plane& support, cons
       if (m[k] < -cos_par) neg_face[k].push_back(q[k]);
     }
   }
-  auto median = [](std::vector<double> v) { return Percentile(std::move(v), 0.5); };
   const auto min_face = static_cast<std::size_t>(o.min_face_points);
   Eigen::Vector3d lo, hi;
   // An unseen face lies at the extreme of the other faces' points (e.g. the back edge of the top face).
@@ -349,8 +358,8 @@ BoxFit FitBoxOnPlane(const OrientedPoints& pts, const core::Plane& support, cons
   const double q_hi = 1.0 - static_cast<double>(kth) / static_cast<double>(all[0].size()),
                q_lo = static_cast<double>(kth) / static_cast<double>(all[0].size());
   for (int k = 0; k < 3; ++k) {
-    hi[k] = pos_face[k].size() >= min_face ? median(pos_face[k]) : Percentile(all[k], q_hi);
-    lo[k] = neg_face[k].size() >= min_face ? median(neg_face[k]) : Percentile(all[k], q_lo);
+    hi[k] = PlanarFacePosition(pos_face[k], min_face, o.inlier_threshold_m).value_or(Percentile(all[k], q_hi));
+    lo[k] = PlanarFacePosition(neg_face[k], min_face, o.inlier_threshold_m).value_or(Percentile(all[k], q_lo));
   }
   lo[2] = 0.0;  // standing on the support
   if ((hi - lo).minCoeff() <= 0) {

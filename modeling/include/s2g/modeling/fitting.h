@@ -80,6 +80,13 @@ struct BoxFit {
 BoxFit FitBoxOnPlane(const OrientedPoints& points, const core::Plane& support, const BoxFitOptions& options,
                      core::Rng& rng);
 
+/// The position of a planar face from the coordinates (along the face normal) of the points whose
+/// normals face that way: their median, if there are at least `min_points` and they lie in a slab
+/// (robust spread 1.4826 MAD <= max_spread_m). Noisy normals on a curved or far surface also point
+/// that way now and then, but those points spread over the whole object and are no face.
+std::optional<double> PlanarFacePosition(std::vector<double> coords, std::size_t min_points,
+                                         double max_spread_m);
+
 /// Unsigned distance from p to the surface of a box / a closed cylinder.
 double DistanceToBox(const core::Box& box, const Eigen::Vector3d& p);
 double DistanceToCylinder(const core::Cylinder& c, const Eigen::Vector3d& p);
