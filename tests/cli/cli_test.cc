@@ -1,0 +1,196 @@
+// End-to-end tests of the s2g program: bad input, determinism, the file contracts, a whole run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <set>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Ran {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs the command through the shell, capturing stdout and stderr separately.
+Ran RunShell(const std::string& args, const fs::path& cwd) {
+  const fs::path err_file = cwd / ".stderr";
+  const std::string cmd = "cd '" + cwd.string() + "' && " + args + " 2> '" + err_file.string() + "'";
+  Ran r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_file);
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("s2g_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  Ran S2g(const std::string& args) { return RunShell(std::string("'") + S2G_BINARY + "' " + args, dir_); }
+  void Write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  // The folder holds nothing but the inputs the test wrote.
+  void ExpectOnly(const std::set<std::string>& names) {
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_TRUE(names.count(e.path().filename().string())) << "left behind: " << e.path();
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kGoodScene =
+    "name: t\n"
+    "support: {size: [1.0, 0.7, 0.04], height: 0.74}\n"
+    "objects:\n"
+    "  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]}\n"
+    "sensor: {model: kinect_v1, position: [0.0, -0.85, 1.3], look_at: [0.0, 0.0, 0.78]}\n";
+
+// Replaces the can line of the good scene.
+std::string SceneWith(const std::string& can_line) {
+  std::string s = kGoodScene;
+  const std::string old = "  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]}";
+  s.replace(s.find(old), old.size(), can_line);
+  return s;
+}
+
+TEST_F(Cli, MissingSceneFileNamesItAndExits2) {
+  const Ran r = S2g("scan nosuch.yaml -o scan.pcd");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("nosuch.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  ExpectOnly({});
+}
+
+TEST_F(Cli, MissingScanFileNamesItAndExits2) {
+  const Ran r = S2g("model missing.pcd -o model");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing.pcd"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  ExpectOnly({});
+}
+
+TEST_F(Cli, MalformedScenesGiveOneMessageWithFileLineAndKey) {
+  struct Case {
+    std::string line, expect;
+  };
+  const Case cases[] = {
+      {"  - {name: can, shape: cylinder, radiuss: 0.035, height: 0.11, position: [0.0, 0.0]}", "unknown key 'radiuss'"},
+      {"  - {name: can, shape: cylinder, radius: abc, height: 0.11, position: [0.0, 0.0]}", "radius: expected a number"},
+      {"  - {name: can, shape: box, size: [0.1, -0.2, 0.1], position: [0.0, 0.0]}", "size: sizes must be positive"},
+      {"  - {name: can, shape: cylinder, radius: 0.035, height: -0.11, position: [0.0, 0.0]}", "height: must be positive"},
+      {"  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]", "YAML syntax error"},
+  };
+  for (const auto& c : cases) {
+    Write("bad.yaml", SceneWith(c.line));
+    const Ran r = S2g("scan bad.yaml -o scan.pcd");
+    EXPECT_EQ(r.status, 2) << c.line;
+    EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    ExpectOnly({"bad.yaml"});
+  }
+  // The line number is that of the offending object (line 4 of the file).
+  Write("bad.yaml", SceneWith(cases[0].line));
+  EXPECT_NE(S2g("scan bad.yaml -o scan.pcd").err.find("bad.yaml:4:"), std::string::npos);
+}
+
+TEST_F(Cli, TruncatedPcdIsRejectedWithoutPartialOutput) {
+  Write("scene.yaml", kGoodScene);
+  ASSERT_EQ(S2g("scan scene.yaml --seed 3 -o scan.pcd").status, 0);
+  const std::string full = Slurp(dir_ / "scan.pcd");
+  std::ofstream(dir_ / "cut.pcd", std::ios::binary) << full.substr(0, full.size() * 2 / 3);
+  const Ran r = S2g("model cut.pcd -o model");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cut.pcd"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  ExpectOnly({"scene.yaml", "scan.pcd", "scan.json", "cut.pcd"});
+}
+
+TEST_F(Cli, SameSeedGivesByteIdenticalScans) {
+  ASSERT_EQ(S2g("scan tabletop/box_can --seed 5 -o a.pcd").status, 0);
+  ASSERT_EQ(S2g("scan tabletop/box_can --seed 5 -o b.pcd").status, 0);
+  ASSERT_EQ(S2g("scan tabletop/box_can --seed 6 -o c.pcd").status, 0);
+  const std::string a = Slurp(dir_ / "a.pcd"), b = Slurp(dir_ / "b.pcd"), c = Slurp(dir_ / "c.pcd");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST_F(Cli, ModelGraspEvalChain) {
+  ASSERT_EQ(S2g("scan tabletop/box_can --seed 2 -o scan.pcd").status, 0);
+  ASSERT_EQ(S2g("model scan.pcd -o model").status, 0);
+  for (const char* f : {"world.json", "model.ply", "segments.pcd", "objects/2.ply", "objects/3.ply"})
+    EXPECT_TRUE(fs::exists(dir_ / "model" / f)) << f;
+  const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 1 -o grasps.json");
+  ASSERT_EQ(g.status, 0) << g.err;
+  EXPECT_NE(Slurp(dir_ / "grasps.json").find("\"success\": true"), std::string::npos);
+  const Ran e = S2g("eval --scene tabletop/box_can --model model --scan scan.pcd -o metrics.json");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const std::string m = Slurp(dir_ / "metrics.json");
+  EXPECT_NE(m.find("\"chamfer_mm\""), std::string::npos);
+  EXPECT_NE(m.find("\"model_type\": \"cylinder\""), std::string::npos);
+  EXPECT_NE(m.find("\"model_type\": \"box\""), std::string::npos);
+}
+
+TEST_F(Cli, RunWritesDatabaseAndReport) {
+  Write("exp.yaml", "name: tiny\nscenes: [tabletop/box_can]\nseeds: [4]\ngrasps_per_object: 1\nmetric_samples: 5000\n");
+  const Ran r = S2g("run exp.yaml -o out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("[1/1] tabletop/box_can kinect_v1 seed 4"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "results.sqlite"));
+  const std::string html = Slurp(dir_ / "out" / "report" / "index.html");
+  EXPECT_NE(html.find("tabletop/box_can"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "img" / "tabletop_box_can_kinect_v1_seed4_sensor.png"));
+  // A bad experiment file is bad input.
+  Write("bad.yaml", "name: bad\nscenes: [nosuch/scene]\n");
+  const Ran b = S2g("run bad.yaml -o out2");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("nosuch/scene"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out2"));
+}
+
+TEST_F(Cli, SharedContractCheckerPasses) {
+  const fs::path checker = fs::path(S2G_SHARED_DIR) / "tools" / "check-contracts";
+  if (!fs::exists(checker)) GTEST_SKIP() << "../shared/tools/check-contracts not found beside the checkout (" << checker << ")";
+  const Ran r = RunShell("python3 '" + checker.string() + "' '" + S2G_BINARY + "'", dir_);
+  std::cout << r.out;
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
+}
+
+}  // namespace
