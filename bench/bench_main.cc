@@ -1,0 +1,212 @@
+// scan2grasp benchmarks, each side by side with the peer DESIGN.md names, in the same run:
+//  - ray casting: our scanner (Embree 16-ray packets, TBB rows) vs a plain per-pixel rtcIntersect1 loop;
+//  - cylinder fitting: our sample consensus on point+normal pairs with the geometric refinement vs
+//    PCL 1.13's SACSegmentationFromNormals (RANSAC + its 7-parameter LM), on the can of tabletop/box_can.
+// After the Google Benchmark table it prints the ratios (peer time / our time) and the accuracies.
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "s2g/modeling/fitting.h"
+#include "s2g/sim/depth_camera.h"
+
+namespace {
+using namespace s2g;
+
+const scenes::Scene& BoxCan() {
+  static const scenes::Scene scene =
+      scenes::CompileScene(scenes::LoadSceneSpec("tabletop/box_can").value()).value();
+  return scene;
+}
+core::Pose SensorPose() { return sim::LookAt(BoxCan().sensor.position, BoxCan().sensor.look_at); }
+
+// ------------------------------------------------------------------------------------ ray casting
+void BM_Scan_Ours(benchmark::State& state) {
+  const sim::SceneRaycaster rc(BoxCan());
+  std::unique_ptr<tbb::global_control> limit;
+  if (state.range(0) > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, state.range(0));
+  sim::ScanOptions o;
+  o.noise = false;
+  std::size_t returns = 0;
+  for (auto _ : state) returns = sim::ScanScene(BoxCan(), rc, sim::KinectV1(), SensorPose(), o).returns;
+  state.counters["returns"] = static_cast<double>(returns);
+  state.counters["Mrays/s"] = benchmark::Counter(640.0 * 480.0 * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Scan_Ours)->Arg(1)->Arg(0)->ArgName("threads(0=all)")->Unit(benchmark::kMillisecond);
+
+// The peer: the plain Embree loop anyone writes first, one rtcIntersect1 per pixel, one thread.
+void BM_Scan_PeerPerPixelEmbree(benchmark::State& state) {
+  RTCDevice dev = rtcNewDevice(nullptr);
+  RTCScene sc = rtcNewScene(dev);
+  auto add = [&](const core::TriangleMesh& m) {
+    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, m.num_vertices()));
+    for (Eigen::Index i = 0; i < m.vertices.cols(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(m.vertices(k, i));
+    auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, m.num_faces()));
+    for (Eigen::Index i = 0; i < m.faces.cols(); ++i)
+      for (int k = 0; k < 3; ++k) f[3 * i + k] = static_cast<unsigned>(m.faces(k, i));
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(sc, g);
+    rtcReleaseGeometry(g);
+  };
+  add(BoxCan().SupportMesh());
+  for (const auto& o : BoxCan().objects) add(o.mesh);
+  rtcCommitScene(sc);
+  const sim::DepthCameraModel cam = sim::KinectV1();
+  const core::Pose X = SensorPose();
+  std::vector<float> depth(640 * 480);
+  std::size_t returns = 0;
+  for (auto _ : state) {
+    returns = 0;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (int v = 0; v < cam.height; ++v)
+      for (int u = 0; u < cam.width; ++u) {
+        const Eigen::Vector3d d = (X.linear() * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0)).normalized();
+        RTCRayHit rh;
+        rh.ray.org_x = static_cast<float>(X.translation().x());
+        rh.ray.org_y = static_cast<float>(X.translation().y());
+        rh.ray.org_z = static_cast<float>(X.translation().z());
+        rh.ray.dir_x = static_cast<float>(d.x());
+        rh.ray.dir_y = static_cast<float>(d.y());
+        rh.ray.dir_z = static_cast<float>(d.z());
+        rh.ray.tnear = 0;
+        rh.ray.tfar = INFINITY;
+        rh.ray.mask = ~0u;
+        rh.ray.flags = 0;
+        rh.ray.time = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(sc, &ctx, &rh);
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        depth[static_cast<std::size_t>(v * cam.width + u)] = hit ? rh.ray.tfar : NAN;
+        returns += hit;
+      }
+    benchmark::DoNotOptimize(depth.data());
+  }
+  state.counters["returns"] = static_cast<double>(returns);
+  state.counters["Mrays/s"] = benchmark::Counter(640.0 * 480.0 * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+  rtcReleaseScene(sc);
+  rtcReleaseDevice(dev);
+}
+BENCHMARK(BM_Scan_PeerPerPixelEmbree)->Unit(benchmark::kMillisecond);
+
+// ------------------------------------------------------------------------------- cylinder fitting
+struct CanPoints {
+  modeling::OrientedPoints pts;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::Normal>::Ptr normals{new pcl::PointCloud<pcl::Normal>};
+  double radius = 0;
+};
+const CanPoints& Can() {
+  static const CanPoints can = [] {
+    CanPoints c;
+    const sim::SceneRaycaster rc(BoxCan());
+    sim::ScanOptions o;
+    o.seed = 11;
+    const auto scan = sim::ScanScene(BoxCan(), rc, sim::KinectV1(), SensorPose(), o);
+    for (std::size_t i = 0; i < scan.cloud.size(); ++i)
+      if (scan.cloud.label[i] == 2) {
+        const auto p = scan.cloud.xyz.col(static_cast<Eigen::Index>(i));
+        c.xyz->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+      }
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(c.xyz);
+    ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+    ne.setKSearch(30);
+    const Eigen::Vector3f vp = SensorPose().translation().cast<float>();
+    ne.setViewPoint(vp.x(), vp.y(), vp.z());
+    ne.compute(*c.normals);
+    c.pts.p.resize(3, static_cast<Eigen::Index>(c.xyz->size()));
+    c.pts.n.resize(3, static_cast<Eigen::Index>(c.xyz->size()));
+    for (std::size_t i = 0; i < c.xyz->size(); ++i) {
+      c.pts.p.col(static_cast<Eigen::Index>(i)) = (*c.xyz)[i].getVector3fMap().cast<double>();
+      c.pts.n.col(static_cast<Eigen::Index>(i)) = (*c.normals)[i].getNormalVector3fMap().cast<double>().normalized();
+    }
+    c.radius = std::get<core::Cylinder>(BoxCan().objects[0].primitive).radius;
+    return c;
+  }();
+  return can;
+}
+
+std::map<std::string, double> g_radius_error_mm;
+
+void BM_Cylinder_Ours(benchmark::State& state) {
+  const CanPoints& c = Can();
+  modeling::CylinderFitOptions o;  // free axis: the same problem PCL solves
+  o.inlier_threshold_m = 0.005;
+  o.max_iterations = 1000;
+  double r = 0;
+  for (auto _ : state) {
+    core::Rng rng(1);
+    r = modeling::FitCylinder(c.pts, o, rng).cylinder.radius;
+  }
+  g_radius_error_mm["ours"] = (r - c.radius) * 1000;
+  state.counters["points"] = static_cast<double>(c.pts.size());
+  state.counters["radius_err_mm"] = (r - c.radius) * 1000;
+}
+BENCHMARK(BM_Cylinder_Ours)->Unit(benchmark::kMillisecond);
+
+void BM_Cylinder_PeerPclSacFromNormals(benchmark::State& state) {
+  const CanPoints& c = Can();
+  double r = 0;
+  for (auto _ : state) {
+    pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(pcl::SACMODEL_CYLINDER);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setNormalDistanceWeight(0.1);
+    seg.setMaxIterations(1000);  // PCL's default is 50 (DESIGN.md traps)
+    seg.setDistanceThreshold(0.005);
+    seg.setRadiusLimits(0.005, 0.5);
+    seg.setInputCloud(c.xyz);
+    seg.setInputNormals(c.normals);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coef;
+    seg.segment(inliers, coef);
+    r = coef.values.size() == 7 ? coef.values[6] : NAN;
+  }
+  g_radius_error_mm["pcl"] = (r - c.radius) * 1000;
+  state.counters["points"] = static_cast<double>(c.pts.size());
+  state.counters["radius_err_mm"] = (r - c.radius) * 1000;
+}
+BENCHMARK(BM_Cylinder_PeerPclSacFromNormals)->Unit(benchmark::kMillisecond);
+
+// Records each benchmark's real time per iteration while printing the usual table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) times[r.benchmark_name()] = r.GetAdjustedRealTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> times;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  auto t = [&](const std::string& n) { return reporter.times.count(n) ? reporter.times[n] : NAN; };
+  std::printf("\nratios (peer time / our time, >1 = we are faster):\n");
+  std::printf("  ray casting, 640x480 Kinect scan of box_can: per-pixel Embree loop / ours 1 thread = %.2f, / ours all threads = %.2f\n",
+              t("BM_Scan_PeerPerPixelEmbree") / t("BM_Scan_Ours/threads(0=all):1"),
+              t("BM_Scan_PeerPerPixelEmbree") / t("BM_Scan_Ours/threads(0=all):0"));
+  std::printf("  cylinder fit on the box_can can: PCL SACSegmentationFromNormals / ours = %.2f\n",
+              t("BM_Cylinder_PeerPclSacFromNormals") / t("BM_Cylinder_Ours"));
+  std::printf("  cylinder radius error (Kinect noise, true r = 33 mm): ours %+.2f mm, PCL %+.2f mm\n",
+              g_radius_error_mm["ours"], g_radius_error_mm["pcl"]);
+  benchmark::Shutdown();
+  return 0;
+}
