@@ -4,7 +4,7 @@ RELEASE_DIR ?= build-release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build run test bench release clean
+.PHONY: deps build run test bench release clean
 
 deps:
 	@bash scripts/install-deps.sh

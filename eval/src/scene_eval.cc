@@ -51,10 +51,22 @@ std::vector<std::uint32_t> MatchObjects(const scenes::Scene& scene, const modeli
   return match;
 }
 
-SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldModel& world,
+SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldModel& world_in,
                            const core::PointCloud* scan, const core::PointCloud* segments,
                            const SceneEvalOptions& options) {
   if (Status s = options.Validate(); !s) throw core::Error(s.message());
+  // Without a table in the ground truth, the support the model found is one of the scene's objects
+  // (a floor): score the support planes like modeled planes.
+  modeling::WorldModel world = world_in;
+  if (!scene.support_plane)
+    for (const auto& sp : world_in.support_planes) {
+      modeling::ModeledObject o;
+      o.label = sp.label;
+      o.params = sp.plane;
+      o.mesh = modeling::PlaneMesh(sp.plane);
+      o.completion = "none";
+      world.objects.push_back(std::move(o));
+    }
   SceneMetrics out;
   out.scene = scene.name;
   out.fscore_threshold_m = options.distances.fscore_threshold_m;
