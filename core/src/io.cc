@@ -4,6 +4,7 @@
 #include <pcl/io/pcd_io.h>
 
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -82,6 +83,30 @@ Status CheckPcdBody(const fs::path& path) {
     return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind + "'");
   }
   return Status::Ok();
+}
+// PCL 1.13 prints VIEWPOINT with the stream's default 6 significant digits (2 um at 1 m, 20 um at
+// 10 m); rewrite that header line with full float precision.
+Status RewriteViewpoint(const fs::path& file, const Pose& X_WS) {
+  std::string data;
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    data = ss.str();
+  }
+  const std::size_t begin = data.find("\nVIEWPOINT ");
+  const std::size_t end = begin == std::string::npos ? begin : data.find('\n', begin + 1);
+  if (end == std::string::npos) return Status::Fail(Quote(file) + ": PCL wrote no VIEWPOINT line");
+  const Eigen::Quaterniond q(X_WS.linear());
+  const Eigen::Vector3d t = X_WS.translation();
+  char line[256];
+  std::snprintf(line, sizeof(line), "\nVIEWPOINT %.9g %.9g %.9g %.9g %.9g %.9g %.9g", t.x(), t.y(), t.z(), q.w(), q.x(),
+                q.y(), q.z());
+  data.replace(begin, end - begin, line);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << data;
+  out.close();
+  return out ? Status::Ok() : Status::Fail(Quote(file) + ": write failed");
 }
 }  // namespace
 
@@ -188,8 +213,8 @@ Status WritePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encod
       case PcdEncoding::kBinary: rc = writer.writeBinary(tmp.string(), c2, origin, orientation); break;
       default: rc = writer.writeBinaryCompressed(tmp.string(), c2, origin, orientation); break;
     }
-    return rc < 0 ? Status::Fail(Quote(path) + ": PCL could not write the PCD (error " + std::to_string(rc) + ")")
-                  : Status::Ok();
+    if (rc < 0) return Status::Fail(Quote(path) + ": PCL could not write the PCD (error " + std::to_string(rc) + ")");
+    return RewriteViewpoint(tmp, cloud.X_WS);
   });
 }
 
@@ -362,6 +387,7 @@ Result<TriangleMesh> ReadStl(const fs::path& path) {
       faces.emplace_back(b, b + 1, b + 2);
     }
   } else {
+    in.clear();  // reading the binary facet count may have hit the end of a short text file
     in.seekg(0);
     std::string tok;
     while (in >> tok) {

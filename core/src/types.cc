@@ -29,6 +29,7 @@ void PointCloud::CheckConsistent() const {
 }
 
 PointCloud PointCloud::Select(const std::vector<int>& indices) const {
+  CheckConsistent();
   PointCloud out = Unorganized(indices.size());
   out.X_WS = X_WS;
   if (has_labels()) out.label.resize(indices.size());

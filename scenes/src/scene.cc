@@ -52,8 +52,10 @@ class Parser {
 
   void CheckKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
     if (!node.IsMap()) Fail(node, where, "expected a mapping of keys");
+    std::set<std::string> seen;
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) Fail(kv.first, where, "key '" + key + "' given twice");
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -50,7 +50,7 @@ int Lines(const std::string& s) {
   return n;
 }
 
-class Cli : public ::testing::Test {
+class cli_EndToEnd : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("s2g_cli_" + std::to_string(::getpid()) + "_" +
@@ -84,7 +84,7 @@ std::string SceneWith(const std::string& can_line) {
   return s;
 }
 
-TEST_F(Cli, MissingSceneFileNamesItAndExits2) {
+TEST_F(cli_EndToEnd, MissingSceneFileNamesItAndExits2) {
   const Ran r = S2g("scan nosuch.yaml -o scan.pcd");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("nosuch.yaml"), std::string::npos) << r.err;
@@ -92,7 +92,7 @@ TEST_F(Cli, MissingSceneFileNamesItAndExits2) {
   ExpectOnly({});
 }
 
-TEST_F(Cli, MissingScanFileNamesItAndExits2) {
+TEST_F(cli_EndToEnd, MissingScanFileNamesItAndExits2) {
   const Ran r = S2g("model missing.pcd -o model");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("missing.pcd"), std::string::npos) << r.err;
@@ -101,7 +101,7 @@ TEST_F(Cli, MissingScanFileNamesItAndExits2) {
   ExpectOnly({});
 }
 
-TEST_F(Cli, MalformedScenesGiveOneMessageWithFileLineAndKey) {
+TEST_F(cli_EndToEnd, MalformedScenesGiveOneMessageWithFileLineAndKey) {
   struct Case {
     std::string line, expect;
   };
@@ -126,7 +126,7 @@ TEST_F(Cli, MalformedScenesGiveOneMessageWithFileLineAndKey) {
   EXPECT_NE(S2g("scan bad.yaml -o scan.pcd").err.find("bad.yaml:4:"), std::string::npos);
 }
 
-TEST_F(Cli, TruncatedPcdIsRejectedWithoutPartialOutput) {
+TEST_F(cli_EndToEnd, TruncatedPcdIsRejectedWithoutPartialOutput) {
   Write("scene.yaml", kGoodScene);
   ASSERT_EQ(S2g("scan scene.yaml --seed 3 -o scan.pcd").status, 0);
   const std::string full = Slurp(dir_ / "scan.pcd");
@@ -139,7 +139,7 @@ TEST_F(Cli, TruncatedPcdIsRejectedWithoutPartialOutput) {
   ExpectOnly({"scene.yaml", "scan.pcd", "scan.json", "cut.pcd"});
 }
 
-TEST_F(Cli, SameSeedGivesByteIdenticalScans) {
+TEST_F(cli_EndToEnd, SameSeedGivesByteIdenticalScans) {
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 5 -o a.pcd").status, 0);
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 5 -o b.pcd").status, 0);
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 6 -o c.pcd").status, 0);
@@ -149,7 +149,7 @@ TEST_F(Cli, SameSeedGivesByteIdenticalScans) {
   EXPECT_NE(a, c);
 }
 
-TEST_F(Cli, ModelGraspEvalChain) {
+TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 2 -o scan.pcd").status, 0);
   ASSERT_EQ(S2g("model scan.pcd -o model").status, 0);
   for (const char* f : {"world.json", "model.ply", "segments.pcd", "objects/2.ply", "objects/3.ply"})
@@ -165,7 +165,7 @@ TEST_F(Cli, ModelGraspEvalChain) {
   EXPECT_NE(m.find("\"model_type\": \"box\""), std::string::npos);
 }
 
-TEST_F(Cli, RunWritesDatabaseAndReport) {
+TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
   Write("exp.yaml", "name: tiny\nscenes: [tabletop/box_can]\nseeds: [4]\ngrasps_per_object: 1\nmetric_samples: 5000\n");
   const Ran r = S2g("run exp.yaml -o out");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -184,7 +184,7 @@ TEST_F(Cli, RunWritesDatabaseAndReport) {
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
-TEST_F(Cli, SharedContractCheckerPasses) {
+TEST_F(cli_EndToEnd, SharedContractCheckerPasses) {
   const fs::path checker = fs::path(S2G_SHARED_DIR) / "tools" / "check-contracts";
   if (!fs::exists(checker)) GTEST_SKIP() << "../shared/tools/check-contracts not found beside the checkout (" << checker << ")";
   const Ran r = RunShell("python3 '" + checker.string() + "' '" + S2G_BINARY + "'", dir_);

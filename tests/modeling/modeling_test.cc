@@ -41,9 +41,9 @@ const ModeledObject* MatchByCentre(const WorldModel& w, const Eigen::Vector3d& c
   return best;
 }
 
-class BoxCanAccuracy : public ::testing::TestWithParam<std::uint64_t> {};
+class modeling_BoxCanAccuracy : public ::testing::TestWithParam<std::uint64_t> {};
 
-TEST_P(BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin3mm) {
+TEST_P(modeling_BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin3mm) {
   const auto [scene, r] = ScanAndModel("tabletop/box_can", GetParam());
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   ASSERT_EQ(r.world.support_planes.size(), 1u);
@@ -69,9 +69,9 @@ TEST_P(BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin3mm) {
   // Segments: most of each object's ground-truth points carry the matched label.
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, BoxCanAccuracy, ::testing::Values(1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_BoxCanAccuracy, ::testing::Values(1, 2, 3));
 
-TEST(Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
+TEST(modeling_Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
   // Points on a cylinder r = 0.04 with 3 mm radial noise: the geometric refinement stays unbiased,
   // where minimising dist^2 - r^2 would give ~sqrt(r^2 + sigma^2).
   core::Rng rng(5);
@@ -100,7 +100,7 @@ TEST(Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
   EXPECT_GT(fit.inliers.size(), 3900u);
 }
 
-TEST(Fitting, PlaneRansacFindsTheTableNotTheBox) {
+TEST(modeling_Fitting, PlaneRansacFindsTheTableNotTheBox) {
   core::Rng rng(3);
   Eigen::Matrix3Xd p(3, 3000);
   for (int i = 0; i < 2000; ++i) p.col(i) << rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), 0.75 + rng.Normal(0, 0.002);
@@ -116,7 +116,7 @@ TEST(Fitting, PlaneRansacFindsTheTableNotTheBox) {
   EXPECT_LE(f.inliers.size(), 2100u);
 }
 
-TEST(Modeling, SameSeedSameWorld) {
+TEST(modeling_Pipeline, SameSeedSameWorld) {
   const auto a = ScanAndModel("tabletop/box_can", 9).result;
   const auto b = ScanAndModel("tabletop/box_can", 9).result;
   ASSERT_EQ(a.world.objects.size(), b.world.objects.size());

@@ -52,7 +52,7 @@ double PlaneResidualSigma(double dist, std::uint64_t seed) {
   return std::sqrt(es.eigenvalues()[0]);
 }
 
-TEST(KinectNoise, PlaneResidualAtOneMetreMatchesModel) {
+TEST(sim_KinectNoise, PlaneResidualAtOneMetreMatchesModel) {
   const double model = KinectV1().AxialSigma(1.0);
   EXPECT_NEAR(model, 0.00188, 0.00002);
   const double sigma = PlaneResidualSigma(1.0, 7);
@@ -61,7 +61,7 @@ TEST(KinectNoise, PlaneResidualAtOneMetreMatchesModel) {
   EXPECT_NEAR(sigma, model, 0.15 * model) << "sigma " << sigma;
 }
 
-TEST(KinectNoise, PlaneResidualAtTwoMetresMatchesModel) {
+TEST(sim_KinectNoise, PlaneResidualAtTwoMetresMatchesModel) {
   const double model = KinectV1().AxialSigma(2.0);
   EXPECT_NEAR(model, 0.00606, 0.00002);
   const double sigma = PlaneResidualSigma(2.0, 7);
@@ -70,7 +70,7 @@ TEST(KinectNoise, PlaneResidualAtTwoMetresMatchesModel) {
   EXPECT_NEAR(sigma, model, 0.15 * model) << "sigma " << sigma;
 }
 
-TEST(KinectNoise, NoNoiseGivesExactPlane) {
+TEST(sim_KinectNoise, NoNoiseGivesExactPlane) {
   const auto scene = WallScene(1.5);
   const SceneRaycaster rc(scene);
   ScanOptions opts;
@@ -83,14 +83,14 @@ TEST(KinectNoise, NoNoiseGivesExactPlane) {
   EXPECT_EQ(scan.returns, 640u * 480u);  // the wall fills the view
 }
 
-TEST(DepthCamera, RangeLimitsDropReturns) {
+TEST(sim_DepthCamera, RangeLimitsDropReturns) {
   const auto scene = WallScene(4.5);  // beyond the Kinect's 4 m
   const SceneRaycaster rc(scene);
   const auto scan = ScanScene(scene, rc, KinectV1(), LookAt({0, 0, 0}, {0, 1, 0}), ScanOptions{});
   EXPECT_EQ(scan.returns, 0u);
 }
 
-TEST(DepthCamera, LabelsFollowSceneOrder) {
+TEST(sim_DepthCamera, LabelsFollowSceneOrder) {
   auto spec = scenes::LoadSceneSpec("tabletop/box_can");
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   const auto scene = scenes::CompileScene(spec.value()).value();
@@ -128,7 +128,7 @@ std::string Slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-TEST(DepthCamera, SameSeedSameBytesAnyThreadCount) {
+TEST(sim_DepthCamera, SameSeedSameBytesAnyThreadCount) {
   const auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/box_can").value()).value();
   const SceneRaycaster rc(scene);
   const auto dir = std::filesystem::temp_directory_path() / ("s2g_sim_" + std::to_string(::getpid()));

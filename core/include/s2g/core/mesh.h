@@ -2,10 +2,12 @@
 /// Mesh construction for primitives, surface sampling and an AABB tree for closest-point and ray
 /// queries on triangle meshes (pure Eigen; used by grasping and evaluation, which must not depend on
 /// the simulator's Embree scene).
+#include <limits>
 #include <memory>
 #include <optional>
 
 #include "s2g/core/rng.h"
+#include "s2g/core/status.h"
 #include "s2g/core/types.h"
 
 namespace s2g::core {

@@ -1,0 +1,278 @@
+// Scene files (DESIGN.md "Scene file"): the example parses with every key as written, and every kind
+// of mistake fails with "source:line: key: problem".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "s2g/scenes/scene.h"
+#include "scene_test_util.h"
+
+namespace s2g::scenes {
+namespace {
+namespace fs = std::filesystem;
+using testing::DesignExampleYaml;
+using testing::DrillObj;
+using testing::Spit;
+using testing::TempDir;
+
+TEST(scenes_Parse, DesignExampleWithRelativeMeshPath) {
+  TempDir dir("design");
+  Spit(dir / "drill.obj", DrillObj());
+  const fs::path scene_file = dir / "box_can.yaml";
+  Spit(scene_file, DesignExampleYaml());
+  auto r = LoadSceneSpec(scene_file.string());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const SceneSpec& s = r.value();
+  EXPECT_EQ(s.name, "box_can");
+  EXPECT_EQ(s.source, scene_file.string());
+  ASSERT_TRUE(s.support.has_value());
+  EXPECT_EQ(s.support->size, Eigen::Vector3d(1.2, 0.8, 0.05));
+  EXPECT_EQ(s.support->height, 0.75);
+  EXPECT_EQ(s.support->position_xy, Eigen::Vector2d::Zero());
+  ASSERT_EQ(s.objects.size(), 5u);
+
+  const ObjectSpec& can = s.objects[0];
+  EXPECT_EQ(can.name, "can");
+  EXPECT_EQ(can.shape, Shape::kCylinder);
+  EXPECT_EQ(can.radius, 0.033);
+  EXPECT_EQ(can.height, 0.12);
+  EXPECT_TRUE(can.on_support);
+  EXPECT_EQ(can.position_xy, Eigen::Vector2d(0.05, -0.10));
+  EXPECT_EQ(can.yaw_deg, 0.0);
+  EXPECT_FALSE(can.mass_kg.has_value());
+
+  const ObjectSpec& box = s.objects[1];
+  EXPECT_EQ(box.shape, Shape::kBox);
+  EXPECT_EQ(box.size, Eigen::Vector3d(0.20, 0.10, 0.15));
+  EXPECT_EQ(box.position_xy, Eigen::Vector2d(-0.10, 0.05));
+  EXPECT_EQ(box.yaw_deg, 30.0);
+
+  const ObjectSpec& bowl = s.objects[2];
+  EXPECT_EQ(bowl.shape, Shape::kLathe);
+  ASSERT_EQ(bowl.profile.size(), 3u);
+  EXPECT_EQ(bowl.profile[1], Eigen::Vector2d(0.05, 0.0));
+  EXPECT_EQ(bowl.profile[2], Eigen::Vector2d(0.075, 0.06));
+  EXPECT_EQ(bowl.thickness, 0.004);
+  EXPECT_EQ(bowl.position_xy, Eigen::Vector2d(0.2, 0.1));
+
+  const ObjectSpec& drill = s.objects[3];
+  EXPECT_EQ(drill.shape, Shape::kMesh);
+  EXPECT_TRUE(drill.file.is_absolute()) << drill.file;
+  EXPECT_TRUE(fs::equivalent(drill.file, dir / "drill.obj")) << drill.file;
+  EXPECT_EQ(drill.yaw_deg, 90.0);
+
+  const ObjectSpec& pipe = s.objects[4];
+  EXPECT_EQ(pipe.shape, Shape::kCylinder);
+  EXPECT_FALSE(pipe.on_support);
+  EXPECT_TRUE(pipe.X_WO.translation().isApprox(Eigen::Vector3d(1, 2, 0)));
+  EXPECT_TRUE(pipe.X_WO.linear().isIdentity(1e-15));
+
+  EXPECT_EQ(s.sensor.model, "kinect_v1");
+  EXPECT_EQ(s.sensor.position, Eigen::Vector3d(0.0, -0.9, 1.35));
+  EXPECT_EQ(s.sensor.look_at, Eigen::Vector3d(0.0, 0.0, 0.80));
+}
+
+TEST(scenes_Parse, RelativeMeshPathsResolveAgainstBaseDir) {
+  TempDir dir("base");
+  Spit(dir / "meshes" / "part.obj", DrillObj());
+  const std::string yaml =
+      "name: t\nobjects:\n  - {name: p, shape: mesh, file: meshes/part.obj, pose: {position: [0, 0, 0]}}\n";
+  auto r = ParseSceneSpec(yaml, "inline.yaml", dir.path());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(fs::equivalent(r.value().objects[0].file, dir / "meshes" / "part.obj"));
+  // An absolute path is kept as it is, whatever the base.
+  const std::string abs_yaml = "name: t\nobjects:\n  - {name: p, shape: mesh, file: " +
+                               (dir / "meshes" / "part.obj").string() + ", pose: {position: [0, 0, 0]}}\n";
+  auto a = ParseSceneSpec(abs_yaml, "inline.yaml", "/nonexistent");
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  EXPECT_EQ(a.value().objects[0].file, dir / "meshes" / "part.obj");
+}
+
+TEST(scenes_Parse, OptionalKeysAndDefaults) {
+  const std::string yaml = R"(name: extras
+support: {size: [1.0, 0.6, 0.04], height: 0.7, position: [0.1, -0.2]}
+objects:
+  - {name: ball, shape: sphere, radius: 0.04, position: [0, 0], mass: 0.25}
+  - {name: cone, shape: cone, radius: 0.05, height: 0.1, position: [0.2, 0], yaw_deg: -45}
+  - {name: vase, shape: lathe, profile: [[0.0, 0.0], [0.03, 0.0], [0.04, 0.1]], position: [-0.2, 0]}
+  - {name: free, shape: box, size: [0.1, 0.1, 0.1], pose: {position: [0.1, 0.2, 1.5]}}
+)";
+  auto r = ParseSceneSpec(yaml, "extras.yaml", ".");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const SceneSpec& s = r.value();
+  EXPECT_EQ(s.support->position_xy, Eigen::Vector2d(0.1, -0.2));
+  ASSERT_TRUE(s.objects[0].mass_kg.has_value());
+  EXPECT_EQ(*s.objects[0].mass_kg, 0.25);
+  EXPECT_EQ(s.objects[0].shape, Shape::kSphere);
+  EXPECT_EQ(s.objects[1].shape, Shape::kCone);
+  EXPECT_EQ(s.objects[1].yaw_deg, -45.0);
+  EXPECT_EQ(s.objects[2].thickness, 0.0);  // solid
+  EXPECT_TRUE(s.objects[3].X_WO.linear().isIdentity(1e-15));
+  // The default sensor.
+  EXPECT_EQ(s.sensor.model, "kinect_v1");
+  EXPECT_EQ(s.sensor.position, Eigen::Vector3d(0.0, -0.9, 1.35));
+  EXPECT_EQ(ShapeName(Shape::kLathe), "lathe");
+  EXPECT_EQ(ShapeName(Shape::kCone), "cone");
+  EXPECT_EQ(ShapeName(Shape::kMesh), "mesh");
+}
+
+// A failed parse whose message names the source, the line (":<line>:") and each of `words`.
+void ExpectParseError(const std::string& yaml, int line, const std::vector<std::string>& words,
+                      const fs::path& base = ".") {
+  auto r = ParseSceneSpec(yaml, "bad_scene.yaml", base);
+  ASSERT_FALSE(r.ok()) << "parsed:\n" << yaml;
+  const std::string& msg = r.status().message();
+  EXPECT_EQ(msg.rfind("bad_scene.yaml:" + std::to_string(line) + ": ", 0), 0u) << msg;
+  for (const auto& w : words) EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
+}
+
+const char* kHead = "name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 0.75}\nobjects:\n";  // lines 1-3
+
+TEST(scenes_ParseErrors, UnknownKey) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: can, shape: cylinder, radius: 0.03, height: 0.1, position: [0, 0]}\n"  // 4
+                       "  - name: box\n"                                                                  // 5
+                       "    shape: box\n"
+                       "    size: [0.1, 0.1, 0.1]\n"
+                       "    position: [0.2, 0]\n"
+                       "    sizee: [0.1, 0.1, 0.1]\n",  // 9
+                   9, {"sizee", "objects[1] 'box'", "unknown key"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, sizee: [0.1, 0.1, 0.1], position: [0, 0]}\n", 4,
+                   {"sizee"});
+  ExpectParseError("name: t\nsupport: {size: [1, 1, 0.1], heigth: 0.7}\nobjects: []\n", 2, {"support", "heigth"});
+  ExpectParseError("name: t\nobjects: []\nsensors: {model: kinect_v1}\n", 3, {"sensors"});
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], pose: {position: [0, 0, 1], yaw: 3}}\n",
+                   4, {"pose", "yaw"});
+}
+
+TEST(scenes_ParseErrors, WrongType) {
+  ExpectParseError(std::string(kHead) +
+                       "  - name: can\n"  // 4
+                       "    shape: cylinder\n"
+                       "    radius: abc\n"  // 6
+                       "    height: 0.1\n"
+                       "    position: [0, 0]\n",
+                   6, {"radius", "abc", "expected a number"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: 0.1, position: [0, 0]}\n", 4, {"size"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: [0.1, 0.1, 0.1],\n     position: [0, 0, 0]}\n",
+                   5, {"position", "2 numbers"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], position: [0, 0], yaw_deg: [1]}\n",
+                   4, {"yaw_deg"});
+  ExpectParseError("name: t\nobjects: {a: 1}\n", 2, {"objects", "list"});
+}
+
+TEST(scenes_ParseErrors, ImpossibleValues) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: box, shape: box,\n"                 // 4
+                       "     size: [0.1, -0.2, 0.1], position: [0, 0]}\n",  // 5
+                   5, {"size", "positive"});
+  ExpectParseError(std::string(kHead) + "  - {name: s, shape: sphere, radius: 0, position: [0, 0]}\n", 4,
+                   {"radius", "positive"});
+  ExpectParseError(std::string(kHead) + "  - {name: c, shape: cylinder, radius: 0.1, height: -1, position: [0, 0]}\n",
+                   4, {"height", "positive"});
+  ExpectParseError(std::string(kHead) + "  - {name: c, shape: sphere, radius: .inf, position: [0, 0]}\n", 4,
+                   {"radius", "finite"});
+  ExpectParseError(std::string(kHead) + "  - {name: l, shape: lathe, profile: [[0.0, 0.0], [-0.1, 0.1]], position: [0, 0]}\n",
+                   4, {"profile[1]", "negative"});
+  ExpectParseError(std::string(kHead) + "  - {name: l, shape: lathe, profile: [[0.1, 0.0]], position: [0, 0]}\n", 4,
+                   {"profile", "at least 2"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: [1, 1, 1], position: [0, 0], mass: -2}\n", 4,
+                   {"mass", "positive"});
+  ExpectParseError("name: t\nsupport: {size: [1.2, 0.0, 0.05], height: 0.75}\nobjects: []\n", 2, {"support.size"});
+  ExpectParseError("name: t\nobjects: []\nsensor: {position: [0, 0, 1], look_at: [0, 0, 1]}\n", 3,
+                   {"sensor", "coincide"});
+}
+
+TEST(scenes_ParseErrors, MissingRequiredKey) {
+  ExpectParseError(std::string(kHead) +
+                       "  - name: can\n"  // 4: the object's mapping starts here
+                       "    shape: cylinder\n"
+                       "    radius: 0.03\n"
+                       "    position: [0, 0]\n",
+                   4, {"missing required key 'height'", "objects[0] 'can'"});
+  ExpectParseError(std::string(kHead) + "  - {shape: box, size: [1, 1, 1], position: [0, 0]}\n", 4,
+                   {"missing required key 'name'"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: [1, 1, 1]}\n", 4,
+                   {"missing required key 'position'"});
+  ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, size: [1, 1, 1], pose: {rpy_deg: [0, 0, 0]}}\n", 4,
+                   {"missing required key 'position'", "pose"});
+  ExpectParseError("name: t\nsupport: {size: [1.2, 0.8, 0.05]}\nobjects: []\n", 2, {"missing required key 'height'"});
+  ExpectParseError("name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 0.7}\n", 1, {"missing required key 'objects'"});
+}
+
+TEST(scenes_ParseErrors, UnknownShape) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: can, shape: cylinder, radius: 0.03, height: 0.1, position: [0, 0]}\n"
+                       "  - {name: p, shape: pyramid, size: [1, 1, 1], position: [0, 0]}\n",
+                   5, {"shape", "unknown shape 'pyramid'"});
+}
+
+TEST(scenes_ParseErrors, PositionWithoutSupport) {
+  ExpectParseError(
+      "name: t\nobjects:\n  - {name: a, shape: box, size: [1, 1, 1], pose: {position: [0, 0, 0]}}\n"
+      "  - {name: b, shape: box, size: [1, 1, 1], position: [0.3, 0]}\n",
+      4, {"objects[1] 'b'", "position", "no support"});
+}
+
+TEST(scenes_ParseErrors, BothPositionAndPose) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: b, shape: box, size: [1, 1, 1], position: [0, 0], pose: {position: [0, 0, 1]}}\n",
+                   4, {"'position'", "'pose'", "not both"});
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: b, shape: box, size: [1, 1, 1], yaw_deg: 10, pose: {position: [0, 0, 1]}}\n",
+                   4, {"yaw_deg", "rpy_deg"});
+}
+
+TEST(scenes_ParseErrors, DuplicateNames) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: can, shape: cylinder, radius: 0.03, height: 0.1, position: [0, 0]}\n"
+                       "  - {name: box, shape: box, size: [1, 1, 1], position: [0.3, 0]}\n"
+                       "  - {name: can, shape: box, size: [1, 1, 1], position: [-0.3, 0]}\n",  // 6
+                   6, {"objects[2]", "duplicate object name 'can'"});
+}
+
+TEST(scenes_ParseErrors, YamlSyntaxError) {
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: a, shape: box, size: [1, 1, 1], position: [0, 0]}\n"
+                       "  - {name: b, shape: box, size: [1, 1, 1]], position: [0, 0]}\n",  // 5
+                   5, {"YAML syntax error"});
+  ExpectParseError("name: t\nobjects:\n  - name: a\n   shape: box\n", 4, {"YAML syntax error"});
+  auto empty = ParseSceneSpec("", "empty.yaml", ".");
+  ASSERT_FALSE(empty.ok());
+  EXPECT_NE(empty.status().message().find("empty.yaml"), std::string::npos) << empty.status().message();
+  auto scalar = ParseSceneSpec("just text\n", "text.yaml", ".");
+  ASSERT_FALSE(scalar.ok());
+  EXPECT_EQ(scalar.status().message().rfind("text.yaml:1: ", 0), 0u) << scalar.status().message();
+}
+
+TEST(scenes_ParseErrors, MissingMeshFile) {
+  TempDir dir("nomesh");
+  ExpectParseError(std::string(kHead) +
+                       "  - {name: a, shape: box, size: [1, 1, 1], position: [0, 0]}\n"
+                       "  - {name: drill, shape: mesh, file: drill.obj, position: [0, 0]}\n",  // 5
+                   5, {"file", (dir / "drill.obj").string(), "does not exist"}, dir.path());
+}
+
+// YAML 1.2 requires unique keys in a mapping; a repeated key is almost always a mistake.
+TEST(scenes_ParseErrors, DuplicateKey) {
+  auto r = ParseSceneSpec("name: t\nsupport:\n  size: [1, 1, 0.1]\n  height: 0.75\n  height: 0.8\nobjects: []\n",
+                          "bad_scene.yaml", ".");
+  EXPECT_EQ(r.status().message().rfind("bad_scene.yaml:5: ", 0), 0u) << r.status().message();
+  EXPECT_NE(r.status().message().find("height"), std::string::npos) << r.status().message();
+}
+
+TEST(scenes_Load, FileErrorsNameTheFile) {
+  TempDir dir("load");
+  const fs::path bad = dir / "bad.yaml";
+  Spit(bad, std::string(kHead) + "  - {name: a, shape: box, size: [1, 1, 1], position: [0, 0], colour: red}\n");
+  auto r = LoadSceneSpec(bad.string());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message().rfind(bad.string() + ":4: ", 0), 0u) << r.status().message();
+  EXPECT_NE(r.status().message().find("colour"), std::string::npos) << r.status().message();
+}
+
+}  // namespace
+}  // namespace s2g::scenes
