@@ -6,6 +6,7 @@ function(s2g_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     S2G_SOURCE_DIR="${S2G_SOURCE_DIR}" S2G_SHARED_DIR="${S2G_SHARED_DIR}"
     S2G_BINARY="${CMAKE_BINARY_DIR}/s2g")

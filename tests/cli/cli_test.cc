@@ -10,8 +10,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "temp_dir.h"
+
 namespace {
 namespace fs = std::filesystem;
+using s2g::testing::Slurp;
 
 struct Ran {
   int status = -1;
@@ -35,13 +38,6 @@ Ran RunShell(const std::string& args, const fs::path& cwd) {
   r.err = ss.str();
   fs::remove(err_file);
   return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 int Lines(const std::string& s) {

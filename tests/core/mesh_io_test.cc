@@ -7,14 +7,14 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
-#include "test_util.h"
+#include "temp_dir.h"
 
 namespace s2g::core {
 namespace {
 namespace fs = std::filesystem;
-using testing::Slurp;
-using testing::Spit;
-using testing::TempDir;
+using s2g::testing::Slurp;
+using s2g::testing::Spit;
+using s2g::testing::TempDir;
 
 TriangleMesh TestBox() {
   Box b;

@@ -8,17 +8,14 @@
 #include "s2g/core/io.h"
 #include "s2g/reports/image.h"
 
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 namespace r = s2g::reports;
 
 namespace {
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("s2g_reports_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using s2g::testing::TempDir;
 
 std::string PercentDecode(const std::string& s) {
   std::string out;
@@ -57,7 +54,8 @@ r::Report SampleReport() {
 }  // namespace
 
 TEST(reports_html, EscapesTextAndReferencesExistingRelativeImages) {
-  const fs::path dir = FreshDir("html");
+  const TempDir tmp("html");
+  const fs::path dir = tmp.path();
   fs::create_directories(dir / "img");
   const r::Image image = r::Image::Filled(4, 3, {10, 20, 30, 255});
   ASSERT_TRUE(r::WritePng(dir / "img" / "scene one.png", image).ok());
@@ -108,7 +106,8 @@ TEST(reports_html, EscapesTextAndReferencesExistingRelativeImages) {
 }
 
 TEST(reports_html, MissingImageFailsAndWritesNothing) {
-  const fs::path dir = FreshDir("html_missing");
+  const TempDir tmp("html_missing");
+  const fs::path dir = tmp.path();
   const auto s = r::WriteHtmlReport(dir / "index.html", SampleReport());
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("img/scene one.png"), std::string::npos);

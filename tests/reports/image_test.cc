@@ -7,17 +7,14 @@
 
 #include "s2g/core/rng.h"
 
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using s2g::reports::Image;
 
 namespace {
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("s2g_reports_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using s2g::testing::TempDir;
 
 }  // namespace
 
@@ -26,7 +23,8 @@ TEST(reports_png, RoundTripKeepsEveryPixelAndSize) {
   Image image = Image::Filled(37, 23, {0, 0, 0, 0});
   s2g::core::Rng rng(7);
   for (auto& b : image.rgba) b = static_cast<std::uint8_t>(rng.UniformInt(256));
-  const fs::path path = FreshDir("png_round_trip") / "random.png";
+  const TempDir tmp("png_round_trip");
+  const fs::path path = tmp / "random.png";
   ASSERT_TRUE(s2g::reports::WritePng(path, image).ok());
   auto read = s2g::reports::ReadPng(path);
   ASSERT_TRUE(read.ok()) << read.status().message();
@@ -49,7 +47,8 @@ TEST(reports_png, RoundTripKeepsEveryPixelAndSize) {
 }
 
 TEST(reports_png, ReadFailuresNameTheFile) {
-  const fs::path dir = FreshDir("png_fail");
+  const TempDir tmp("png_fail");
+  const fs::path dir = tmp.path();
   auto missing = s2g::reports::ReadPng(dir / "missing.png");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().message().find("missing.png"), std::string::npos);
@@ -67,7 +66,8 @@ TEST(reports_png, WriteMisuseThrowsAndMissingFolderFails) {
   EXPECT_THROW(s2g::reports::WritePng("x.png", bad), s2g::core::Error);
   EXPECT_THROW(s2g::reports::WritePng("x.png", Image::Filled(0, 3, {0, 0, 0, 0})),
                s2g::core::Error);
-  const auto s = s2g::reports::WritePng(FreshDir("png_nodir") / "no" / "such" / "a.png",
+  const TempDir tmp("png_nodir");
+  const auto s = s2g::reports::WritePng(tmp.path() / "no" / "such" / "a.png",
                                         Image::Filled(2, 2, {9, 9, 9, 255}));
   EXPECT_FALSE(s.ok());
   EXPECT_THROW(Image::Filled(2, 2, {0, 0, 0, 0}).Pixel(2, 0), s2g::core::Error);

@@ -1,42 +1,17 @@
 #pragma once
 // Helpers shared by the scenes tests: a scratch directory that removes itself, and file writing.
-#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "temp_dir.h"
+
 namespace s2g::scenes::testing {
 
-/// A fresh directory under the system temp folder, unique per process and instance, removed on exit.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("s2g_scenes_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline void Spit(const std::filesystem::path& p, const std::string& text) {
-  std::filesystem::create_directories(p.parent_path());
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using s2g::testing::Spit;
+using s2g::testing::TempDir;
 
 /// A closed, outward-oriented box as OBJ text (six quads): x in [-0.05, 0.05], y in [-0.03, 0.03],
 /// z in [0.02, 0.22] (its origin is not at its base, so standing it on the support must lift it).

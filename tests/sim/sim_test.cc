@@ -13,8 +13,11 @@
 #include "s2g/core/io.h"
 #include "s2g/sim/depth_camera.h"
 
+#include "temp_dir.h"
+
 namespace s2g::sim {
 namespace {
+using s2g::testing::Slurp;
 
 // A wall (a large thin box) facing the camera at distance `dist` along +y.
 scenes::Scene WallScene(double dist) {
@@ -119,13 +122,6 @@ TEST(sim_DepthCamera, LabelsFollowSceneOrder) {
   }
   ASSERT_GT(n, 500);
   EXPECT_NEAR(sum / n, 0.033, 0.002);
-}
-
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 TEST(sim_DepthCamera, SameSeedSameBytesAnyThreadCount) {

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the core tests: a scratch directory that removes itself.
+// Helpers shared by the tests: a scratch directory that removes itself, whole-file reads and writes.
 #include <unistd.h>
 
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-namespace s2g::core::testing {
+namespace s2g::testing {
 
 /// A fresh directory under the system temp folder, unique per process and instance, removed on exit.
 class TempDir {
@@ -15,7 +15,7 @@ class TempDir {
   explicit TempDir(const std::string& tag) {
     static std::atomic<int> counter{0};
     path_ = std::filesystem::temp_directory_path() /
-            ("s2g_core_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+            ("s2g_test_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -37,9 +37,11 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+/// Writes text to p, creating its folder if needed.
 inline void Spit(const std::filesystem::path& p, const std::string& text) {
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
   std::ofstream out(p, std::ios::binary);
   out << text;
 }
 
-}  // namespace s2g::core::testing
+}  // namespace s2g::testing
