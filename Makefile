@@ -26,12 +26,11 @@ release: deps $(RELEASE_DIR)/build.ninja
 
 run: release
 	$(RELEASE_DIR)/s2g run -o out
-	@echo "report: $(abspath out/report/index.html)"
 
 bench: deps $(RELEASE_DIR)/build.ninja
 	cmake -S . -B $(RELEASE_DIR) -DS2G_BUILD_BENCH=ON
 	cmake --build $(RELEASE_DIR) -j $(JOBS) --target s2g_bench
-	$(RELEASE_DIR)/bench/s2g_bench
+	$(RELEASE_DIR)/bench/s2g_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 clean:
 	rm -rf $(BUILD_DIR) $(RELEASE_DIR)

@@ -158,10 +158,10 @@ Scan ScanScene(const scenes::Scene& scene, const SceneRaycaster& raycaster, cons
       for (int k = 0; k < kPacket; ++k) {
         const int u = u0 + std::min(k, n - 1);
         const std::uint64_t pixel = static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(W) + static_cast<std::uint64_t>(u);
-        core::Rng rng(options.seed, pixel);
         double du = 0.0, dv = 0.0;
         noise[k] = 0.0;
         if (options.noise) {
+          core::Rng rng(options.seed, pixel);
           du = sensor.lateral_sigma_px * rng.Normal();
           dv = sensor.lateral_sigma_px * rng.Normal();
           noise[k] = rng.Normal();
