@@ -178,7 +178,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   core::Rng rng(o.seed, 1);
 
   // 1. The support: the dominant horizontal plane. A first fit at the nominal threshold measures the
-  //    noise (robust sigma of the residuals near the plane); the final inliers use 3 sigma.
+  //    noise on it; the final inliers lie within 3 sigma of the noise at their range.
   PlaneFitOptions po;
   po.inlier_threshold_m = o.support_threshold_m;
   po.normal_prior = Eigen::Vector3d::UnitZ();
@@ -188,19 +188,35 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     result.status = Status::Fail("modeling: no horizontal support plane found (" + support.status.message() + ")");
     return result;
   }
+  // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
+  // range bin: robust sigma (1.4826 x median |d|) of the points near the plane.
+  const Eigen::Vector3d viewpoint = scan.X_WS.translation();
+  constexpr double kBin = 0.25;  // metres of range per bin
+  auto bin_of = [&](Eigen::Index i) { return static_cast<std::size_t>((P.col(i) - viewpoint).norm() / kBin); };
+  std::vector<std::vector<double>> near_by_bin;
   std::vector<double> near;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = support.plane.SignedDistance(P.col(i));
-    if (std::abs(d) < 3 * o.support_threshold_m) near.push_back(std::abs(d));
+    const double d = std::abs(support.plane.SignedDistance(P.col(i)));
+    if (d >= 3 * o.support_threshold_m) continue;
+    near.push_back(d);
+    const std::size_t b = bin_of(i);
+    if (near_by_bin.size() <= b) near_by_bin.resize(b + 1);
+    near_by_bin[b].push_back(d);
   }
   result.noise_sigma_m = 1.4826 * Median(near);
+  std::vector<double> sigma_by_bin(near_by_bin.size(), result.noise_sigma_m);
+  for (std::size_t b = 0; b < near_by_bin.size(); ++b)
+    if (near_by_bin[b].size() >= 200) sigma_by_bin[b] = 1.4826 * Median(near_by_bin[b]);
+  auto sigma_at = [&](Eigen::Index i) {
+    const std::size_t b = bin_of(i);
+    return b < sigma_by_bin.size() ? sigma_by_bin[b] : sigma_by_bin.back();
+  };
   const double thr = std::max(o.min_inlier_threshold_m, 3.0 * result.noise_sigma_m);
-  const double above = std::max(o.above_support_m, 3.0 * result.noise_sigma_m);
   std::vector<int> support_idx, rest;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = support.plane.SignedDistance(P.col(i));
-    if (std::abs(d) < std::max(thr, o.support_threshold_m)) support_idx.push_back(static_cast<int>(i));
-    else if (d > above) rest.push_back(static_cast<int>(i));
+    const double d = support.plane.SignedDistance(P.col(i)), sigma = sigma_at(i);
+    if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) support_idx.push_back(static_cast<int>(i));
+    else if (d > std::max(o.above_support_m, 3.0 * sigma)) rest.push_back(static_cast<int>(i));
   }
   SupportPlane sp;
   sp.plane = Bound(support.plane, P, support_idx);
