@@ -18,6 +18,7 @@ namespace s2g::modeling {
 using core::Status;
 
 Status AutonomousOptions::Validate() const {
+  if (!(up.norm() > 0.5)) return Status::Fail("AutonomousOptions: up must be a non-zero direction");
   if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
   if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
     return Status::Fail("AutonomousOptions: thresholds must be positive");
@@ -181,7 +182,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   //    noise on it; the final inliers lie within 3 sigma of the noise at their range.
   PlaneFitOptions po;
   po.inlier_threshold_m = o.support_threshold_m;
-  po.normal_prior = Eigen::Vector3d::UnitZ();
+  po.normal_prior = o.up.normalized();
   po.max_angle_deg = o.support_max_tilt_deg;
   PlaneFit support = FitPlane(P, po, rng);
   if (!support.status.ok() || support.inliers.size() < 0.05 * static_cast<double>(valid.size())) {

@@ -13,7 +13,10 @@ struct AutonomousOptions {
   std::uint64_t seed = 0;
   int normal_neighbours = 30;        ///< k nearest neighbours for PCL normal estimation
   double support_threshold_m = 0.01; ///< support plane RANSAC inlier distance
-  double support_max_tilt_deg = 15;  ///< the support is horizontal (normal within this of world +z)
+  /// The up direction (against gravity) in the cloud's frame: world +z for s2g scans; for clouds in a
+  /// camera frame, e.g. -y for a level camera (x right, y down, z forward).
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double support_max_tilt_deg = 15;  ///< the support is horizontal (normal within this of `up`)
   /// Points this far above the support belong to objects (below: to the support).
   double above_support_m = 0.008;
   double cluster_tolerance_m = 0.015;  ///< Euclidean clustering distance
@@ -36,7 +39,7 @@ struct ModelingResult {
   core::Status status;
 };
 
-/// Models a scan (world frame, organized or not, NaN = no return). World +z is up.
+/// Models a scan (organized or not, NaN = no return; `options.up` is up).
 ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& options);
 
 }  // namespace s2g::modeling
