@@ -55,23 +55,24 @@ double PlaneResidualSigma(double dist, std::uint64_t seed) {
   return std::sqrt(es.eigenvalues()[0]);
 }
 
-TEST(sim_KinectNoise, PlaneResidualAtOneMetreMatchesModel) {
-  const double model = KinectV1().AxialSigma(1.0);
-  EXPECT_NEAR(model, 0.00188, 0.00002);
-  const double sigma = PlaneResidualSigma(1.0, 7);
-  RecordProperty("sigma_mm", std::to_string(sigma * 1000));
-  std::cout << "plane residual sigma " << sigma * 1000 << " mm, model " << model * 1000 << " mm\n";
+// The numbers: the model gives 1.9 mm at 1 m and 6.1 mm at 2 m; the scanned plane's residual
+// must be within 15% of it.
+struct NoiseCase {
+  double distance_m, model_sigma_m;
+};
+class sim_KinectPlaneNoise : public ::testing::TestWithParam<NoiseCase> {};
+
+TEST_P(sim_KinectPlaneNoise, ResidualWithin15PercentOfModel) {
+  const auto [dist, expected_model] = GetParam();
+  const double model = KinectV1().AxialSigma(dist);
+  EXPECT_NEAR(model, expected_model, 0.00002);
+  const double sigma = PlaneResidualSigma(dist, 7);
+  std::cout << "plane at " << dist << " m: residual sigma " << sigma * 1000 << " mm, model " << model * 1000 << " mm\n";
   EXPECT_NEAR(sigma, model, 0.15 * model) << "sigma " << sigma;
 }
 
-TEST(sim_KinectNoise, PlaneResidualAtTwoMetresMatchesModel) {
-  const double model = KinectV1().AxialSigma(2.0);
-  EXPECT_NEAR(model, 0.00606, 0.00002);
-  const double sigma = PlaneResidualSigma(2.0, 7);
-  RecordProperty("sigma_mm", std::to_string(sigma * 1000));
-  std::cout << "plane residual sigma " << sigma * 1000 << " mm, model " << model * 1000 << " mm\n";
-  EXPECT_NEAR(sigma, model, 0.15 * model) << "sigma " << sigma;
-}
+INSTANTIATE_TEST_SUITE_P(Distances, sim_KinectPlaneNoise,
+                         ::testing::Values(NoiseCase{1.0, 0.00188}, NoiseCase{2.0, 0.00606}));
 
 TEST(sim_KinectNoise, NoNoiseGivesExactPlane) {
   const auto scene = WallScene(1.5);
