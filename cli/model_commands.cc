@@ -1,4 +1,5 @@
 // s2g model, s2g eval.
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -63,7 +64,9 @@ void AddEvalCommand(CLI::App& app) {
       scan = Take(core::ReadPcd(a.scan));
       segments = Take(core::ReadPcd(std::filesystem::path(a.model) / "segments.pcd"));
     }
-    const auto m = eval::EvaluateWorld(scene, world, scan ? &*scan : nullptr, segments ? &*segments : nullptr, o);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto m = eval::EvaluateWorld(scene, world, scan ? &*scan : nullptr, segments ? &*segments : nullptr, o);
+    m.timing_s = {{"eval", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     Check(m.status);
     Check(core::WriteTextFile(a.out, eval::MetricsToJson(m)));
     for (const auto& obj : m.objects) {

@@ -200,6 +200,8 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
   eo.distances.seed = t.seed;
   out.metrics = EvaluateWorld(out.scene, out.model.world, &out.scan.cloud, &out.model.segments, eo);
   out.seconds_eval = Since(t0);
+  out.metrics.timing_s = {{"scan", out.seconds_scan}, {"model", out.seconds_model}, {"grasp", out.seconds_grasp},
+                          {"eval", out.seconds_eval}};
   out.status = out.metrics.status;
   return out;
 }

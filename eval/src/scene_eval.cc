@@ -188,6 +188,8 @@ std::string MetricsToJson(const SceneMetrics& m) {
             {"segmentation", {{"accuracy", opt(m.segmentation_accuracy)}, {"unmatched_model_objects", m.unmatched_model_objects}}},
             {"mean_chamfer_mm", mm(m.mean_chamfer_m)},
             {"mean_fscore", opt(m.mean_fscore)}};
+  j["timing_s"] = json::object();
+  for (const auto& [stage, seconds] : m.timing_s) j["timing_s"][stage] = seconds;
   return j.dump(2) + "\n";
 }
 

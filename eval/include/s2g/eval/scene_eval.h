@@ -41,6 +41,9 @@ struct SceneMetrics {
   std::optional<double> segmentation_accuracy;   ///< fraction of valid points whose segment is right
   int unmatched_model_objects = 0;
   double fscore_threshold_m = 0.0;               ///< the F-score's distance threshold
+  /// Wall-clock seconds of the stages that produced and scored the model ("scan", "model", "grasp",
+  /// "eval"), as far as they are known to whoever fills it in.
+  std::vector<std::pair<std::string, double>> timing_s;
   std::optional<double> mean_chamfer_m;          ///< over matched objects
   std::optional<double> mean_fscore;             ///< over all ground-truth objects (unmatched count 0)
   core::Status status;
