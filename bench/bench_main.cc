@@ -28,7 +28,7 @@ const scenes::Scene& BoxCan() {
       scenes::CompileScene(scenes::LoadSceneSpec("tabletop/box_can").value()).value();
   return scene;
 }
-core::Pose SensorPose() { return sim::LookAt(BoxCan().sensor.position, BoxCan().sensor.look_at); }
+core::Pose SensorPose() { return sim::SensorPose(BoxCan().sensor); }
 
 // ------------------------------------------------------------------------------------ ray casting
 void BM_Scan_Ours(benchmark::State& state) {

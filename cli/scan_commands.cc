@@ -55,7 +55,7 @@ void AddScanCommand(CLI::App& app) {
     opts.seed = a.seed;
     opts.noise = !a.no_noise;
     const auto scan =
-        sim::ScanScene(scene, raycaster, sensor, sim::LookAt(scene.sensor.position, scene.sensor.look_at), opts);
+        sim::ScanScene(scene, raycaster, sensor, sim::SensorPose(scene.sensor), opts);
     Check(sim::WriteScan(a.out, scan));
     std::cout << "scan " << scene.name << " with " << sensor.name << " (seed " << a.seed << "): " << scan.returns
               << " returns of " << scan.cloud.size() << " -> " << a.out << "\n";

@@ -1,5 +1,6 @@
 #include "s2g/core/types.h"
 
+#include <algorithm>
 #include <map>
 #include <utility>
 
@@ -101,6 +102,23 @@ bool TriangleMesh::IsWatertight() const {
     if (it == directed.end() || it->second != 1) return false;
   }
   return true;
+}
+
+Pose LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d forward = target - eye;
+  if (!(forward.norm() > 0.0)) throw Error("LookAt: eye and target coincide");
+  const Eigen::Vector3d z = forward.normalized();
+  const Eigen::Vector3d right = z.cross(up);
+  if (!(right.norm() > 1e-9 * std::max(1.0, up.norm())))
+    throw Error("LookAt: up (" + std::to_string(up.x()) + ", " + std::to_string(up.y()) + ", " +
+                std::to_string(up.z()) + ") is zero or parallel to the viewing direction");
+  const Eigen::Vector3d x = right.normalized();
+  Pose X = Pose::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = z.cross(x);  // image down
+  X.linear().col(2) = z;
+  X.translation() = eye;
+  return X;
 }
 
 Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& v) {

@@ -36,6 +36,20 @@ std::vector<TrialSpec> ExperimentSpec::Trials() const {
   return t;
 }
 
+namespace {
+std::string Slug(std::string s) {
+  for (auto& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+std::string SensorSeed(const TrialSpec& t, const std::string& sensor) {
+  return Slug(sensor) + "_seed" + std::to_string(t.seed);
+}
+}  // namespace
+
+fs::path TrialDir(const TrialSpec& t, const std::string& sensor) { return fs::path("trials") / Slug(t.scene) / SensorSeed(t, sensor); }
+std::string TrialName(const TrialSpec& t, const std::string& sensor) { return Slug(t.scene) + "_" + SensorSeed(t, sensor); }
+
 ExperimentSpec DefaultExperiment() {
   ExperimentSpec e;
   e.scenes = {"tabletop/box_can", "tabletop/mixed", "industrial/corner_pipes"};
@@ -176,7 +190,7 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
     const sim::SceneRaycaster rc(out.scene);
     sim::ScanOptions so;
     so.seed = t.seed;
-    out.scan = sim::ScanScene(out.scene, rc, sensor.value(), sim::LookAt(out.scene.sensor.position, out.scene.sensor.look_at), so);
+    out.scan = sim::ScanScene(out.scene, rc, sensor.value(), sim::SensorPose(out.scene.sensor), so);
   }
   out.seconds_scan = Since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -280,11 +294,6 @@ std::vector<GraspRow> GraspRows(const TrialOutcome& o, const std::string& run_id
     rows.push_back({run_id, trial_id, g.object_name, g.rank, g.grasp.epsilon, g.trial.success, g.trial.object_lift_m});
   return rows;
 }
-std::string Slug(std::string s) {
-  for (auto& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return s;
-}
 }  // namespace
 
 ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_dir,
@@ -308,8 +317,16 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     return res;
   }
   res.run_id = spec.name + "-" + CurrentUtcTimestamp();
-  for (int k = 2; store.value().HasRun(res.run_id).ok() && store.value().HasRun(res.run_id).value(); ++k)
-    res.run_id = spec.name + "-" + CurrentUtcTimestamp() + "-" + std::to_string(k);
+  const std::string stamp = res.run_id;
+  for (int k = 2;; ++k) {
+    auto taken = store.value().HasRun(res.run_id);
+    if (!taken.ok()) {
+      res.status = taken.status();
+      return res;
+    }
+    if (!taken.value()) break;
+    res.run_id = stamp + "-" + std::to_string(k);
+  }
   nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
                         {"method", spec.method}, {"grasps_per_object", spec.grasps_per_object},
                         {"metric_samples", spec.metric_samples}};
@@ -321,7 +338,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
   for (std::size_t i = 0; i < trials.size(); ++i) {
     TrialOutcome o = RunTrial(trials[i], spec);
     const auto id = static_cast<std::int64_t>(i);
-    const fs::path dir = out_dir / "trials" / Slug(trials[i].scene) / (Slug(o.scan.sensor.name) + "_seed" + std::to_string(trials[i].seed));
+    const fs::path dir = out_dir / TrialDir(trials[i], o.scan.sensor.name);
     if (Status s = WriteTrialArtifacts(dir, o); !s) {
       res.status = s;
       return res;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <cmath>
 
+#include "robust_stats.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -28,6 +29,8 @@ Status AutonomousOptions::Validate() const {
 }
 
 namespace {
+using internal::MadSigma;
+using internal::RobustExtreme;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 Cloud::Ptr ToPcl(const Eigen::Matrix3Xd& p) {
@@ -44,13 +47,6 @@ Eigen::Matrix3Xd Columns(const Eigen::Matrix3Xd& p, const std::vector<int>& idx)
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(idx.size()));
   for (std::size_t k = 0; k < idx.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = p.col(idx[k]);
   return out;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // 2-D convex hull (Andrew's monotone chain), counter-clockwise.
@@ -137,10 +133,8 @@ core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const 
   double top;
   if (const auto cap_height = PlanarFacePosition(cap, 30, thr)) {
     top = *cap_height;
-  } else {  // no top cap seen: the highest points (the k-th highest, k = 0.2%, ignores strays)
-    std::sort(all.begin(), all.end());
-    const std::size_t kth = std::max<std::size_t>(3, all.size() / 500);
-    top = all[all.size() > kth ? all.size() - kth : 0];
+  } else {  // no top cap seen: the highest points
+    top = RobustExtreme(std::move(all), true);
   }
   c.height = std::max(top, 1e-3);
   c.center = base + 0.5 * c.height * c.axis;
@@ -204,10 +198,10 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     if (near_by_bin.size() <= b) near_by_bin.resize(b + 1);
     near_by_bin[b].push_back(d);
   }
-  result.noise_sigma_m = 1.4826 * Median(near);
+  result.noise_sigma_m = MadSigma(near);
   std::vector<double> sigma_by_bin(near_by_bin.size(), result.noise_sigma_m);
   for (std::size_t b = 0; b < near_by_bin.size(); ++b)
-    if (near_by_bin[b].size() >= 200) sigma_by_bin[b] = 1.4826 * Median(near_by_bin[b]);
+    if (near_by_bin[b].size() >= 200) sigma_by_bin[b] = MadSigma(near_by_bin[b]);
   auto sigma_at = [&](Eigen::Index i) {
     const std::size_t b = bin_of(i);
     return b < sigma_by_bin.size() ? sigma_by_bin[b] : sigma_by_bin.back();
@@ -396,7 +390,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
     // and fit again at 3 sigma if that is clearly above the support's threshold.
     {
-      const double sigma_c = 1.4826 * Median(std::max_element(cands.begin(), cands.end(), better)->near);
+      const double sigma_c = MadSigma(std::max_element(cands.begin(), cands.end(), better)->near);
       if (3.0 * sigma_c > 1.2 * thr) {
         t_cluster = 3.0 * sigma_c;
         std::vector<Candidate> again = fit_all(t_cluster);

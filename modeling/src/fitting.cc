@@ -1,5 +1,7 @@
 #include "s2g/modeling/fitting.h"
 
+#include "robust_stats.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -9,14 +11,10 @@ namespace s2g::modeling {
 using core::Status;
 
 namespace {
+using internal::MadSigma;
+using internal::Median;
+using internal::RobustExtreme;
 constexpr double kDeg = M_PI / 180.0;
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 // Least-squares plane through the given columns (PCA): the normal is the smallest eigenvector.
 core::Plane PcaPlane(const Eigen::Matrix3Xd& pts, const std::vector<int>& idx) {
@@ -248,7 +246,7 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
     t.push_back((pts.p.col(i) - c.center).dot(c.axis));
     res.push_back(RadialDistance(c, pts.p.col(i)) - c.radius);
   }
-  const double lo = Percentile(t, 0.005), hi = Percentile(t, 0.995);
+  const double lo = RobustExtreme(t, false), hi = RobustExtreme(t, true);
   c.center += 0.5 * (lo + hi) * c.axis;
   c.height = hi - lo;
   fit.cylinder = c;
@@ -261,11 +259,11 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
 // -------------------------------------------------------------------------------------------- box
 std::optional<double> PlanarFacePosition(std::vector<double> coords, std::size_t min_points, double max_spread_m) {
   if (coords.size() < std::max<std::size_t>(min_points, 1)) return std::nullopt;
-  const double med = Percentile(coords, 0.5);
+  const double med = Median(coords);
   std::vector<double> dev;
   dev.reserve(coords.size());
   for (double c : coords) dev.push_back(std::abs(c - med));
-  if (1.4826 * Percentile(std::move(dev), 0.5) > max_spread_m) return std::nullopt;
+  if (MadSigma(std::move(dev)) > max_spread_m) return std::nullopt;
   return med;
 }
 
@@ -352,14 +350,9 @@ BoxFit FitBoxOnPlane(const OrientedPoints& pts, const core::Plane& support, cons
   const auto min_face = static_cast<std::size_t>(o.min_face_points);
   Eigen::Vector3d lo, hi;
   // An unseen face lies at the extreme of the other faces' points (e.g. the back edge of the top face).
-  // The k-th extreme (k = 0.2% of the points, at least 3) ignores a few stray points; a percentile
-  // would cut a fixed fraction of the extent (1% of a 20 cm box is 2 mm).
-  const std::size_t kth = std::max<std::size_t>(3, all[0].size() / 500);
-  const double q_hi = 1.0 - static_cast<double>(kth) / static_cast<double>(all[0].size()),
-               q_lo = static_cast<double>(kth) / static_cast<double>(all[0].size());
   for (int k = 0; k < 3; ++k) {
-    hi[k] = PlanarFacePosition(pos_face[k], min_face, o.inlier_threshold_m).value_or(Percentile(all[k], q_hi));
-    lo[k] = PlanarFacePosition(neg_face[k], min_face, o.inlier_threshold_m).value_or(Percentile(all[k], q_lo));
+    hi[k] = PlanarFacePosition(pos_face[k], min_face, o.inlier_threshold_m).value_or(RobustExtreme(all[k], true));
+    lo[k] = PlanarFacePosition(neg_face[k], min_face, o.inlier_threshold_m).value_or(RobustExtreme(all[k], false));
   }
   lo[2] = 0.0;  // standing on the support
   if ((hi - lo).minCoeff() <= 0) {

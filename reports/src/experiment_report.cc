@@ -23,11 +23,6 @@ std::string Fixed(double v, int digits) {
 std::string Opt(const std::optional<double>& v, int digits, double scale = 1.0) {
   return v ? Fixed(*v * scale, digits) : "–";
 }
-std::string Slug(std::string s) {
-  for (auto& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
-  return s;
-}
 
 Status RenderTrial(const eval::TrialOutcome& t, const fs::path& img_dir, const std::string& stem,
                    const ExperimentReportOptions& o, std::vector<GalleryEntry>& gallery) {
@@ -152,7 +147,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
                             std::to_string(a.grasped) + "/" + std::to_string(a.tried)});
   rep.tables = {{"Per object, mean over seeds", summary}, {"Trials", trials}, {"Objects", objects}};
   for (const auto& t : r.trials) {
-    const std::string stem = Slug(t.spec.scene) + "_" + Slug(t.scan.sensor.name) + "_seed" + std::to_string(t.spec.seed);
+    const std::string stem = eval::TrialName(t.spec, t.scan.sensor.name);
     if (Status s = RenderTrial(t, dir / "img", stem, o, rep.gallery); !s) return s;
   }
   return WriteHtmlReport(dir / "index.html", rep);

@@ -207,22 +207,10 @@ void RenderOptions::Validate() const {
 RenderCamera LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                     const Eigen::Vector3d& up, int width, int height, double fov_y_deg,
                     double near_m, double far_m) {
-  const Eigen::Vector3d forward = target - eye;
-  if (!(forward.norm() > 0.0)) throw core::Error("LookAt: eye and target coincide");
-  const Eigen::Vector3d z = forward.normalized();
-  const Eigen::Vector3d right = z.cross(up);
-  if (!(right.norm() > 1e-9 * std::max(1.0, up.norm())))
-    throw core::Error("LookAt: up (" + Num(up.x()) + ", " + Num(up.y()) + ", " + Num(up.z()) +
-                      ") is parallel to the viewing direction or zero");
   if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0))
     throw core::Error("LookAt: fov_y_deg " + Num(fov_y_deg) + " not in (0, 180)");
-  const Eigen::Vector3d x = right.normalized();
-  const Eigen::Vector3d y = z.cross(x);  // image down
   RenderCamera c;
-  c.X_WC.linear().col(0) = x;
-  c.X_WC.linear().col(1) = y;
-  c.X_WC.linear().col(2) = z;
-  c.X_WC.translation() = eye;
+  c.X_WC = core::LookAt(eye, target, up);
   c.width = width;
   c.height = height;
   c.fy = 0.5 * height / std::tan(0.5 * fov_y_deg * kPi / 180.0);
@@ -430,7 +418,8 @@ RenderScene MakeComparisonScene(const std::vector<core::TriangleMesh>& ground_tr
   for (std::size_t i = 0; i < model.size(); ++i) {
     MeshItem item;
     item.mesh = model[i];
-    item.rgba << PaletteColour(static_cast<int>(i)), style.model_alpha;
+    const Eigen::Vector3f rgb = PaletteColour(static_cast<int>(i));
+    item.rgba = Eigen::Vector4f(rgb.x(), rgb.y(), rgb.z(), style.model_alpha);
     item.style = style.model_style;
     scene.meshes.push_back(std::move(item));
   }

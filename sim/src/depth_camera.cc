@@ -31,18 +31,10 @@ core::Result<DepthCameraModel> SensorByName(const std::string& name) {
   return Status::Fail("unknown sensor '" + name + "' (known:" + list + ")");
 }
 
-core::Pose LookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - position).normalized();
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  if (std::abs(z.dot(up)) > 0.999) up = Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d x = z.cross(up).normalized();  // right
-  const Eigen::Vector3d y = z.cross(x);                // down
-  core::Pose X = core::Pose::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = y;
-  X.linear().col(2) = z;
-  X.translation() = position;
-  return X;
+core::Pose SensorPose(const scenes::SensorSpec& sensor) {
+  const Eigen::Vector3d dir = (sensor.look_at - sensor.position).normalized();
+  const Eigen::Vector3d up = std::abs(dir.z()) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  return core::LookAt(sensor.position, sensor.look_at, up);
 }
 
 // ------------------------------------------------------------------------------------ raycaster

@@ -14,6 +14,7 @@ namespace {
 struct Scanned {
   scenes::Scene scene;
   ModelingResult result;
+  std::vector<std::uint32_t> gt_labels;  ///< the scan's ground-truth labels, point by point
 };
 
 Scanned ScanAndModel(const std::string& scene_name, std::uint64_t seed) {
@@ -21,10 +22,10 @@ Scanned ScanAndModel(const std::string& scene_name, std::uint64_t seed) {
   const sim::SceneRaycaster rc(scene);
   sim::ScanOptions so;
   so.seed = seed;
-  const auto scan = sim::ScanScene(scene, rc, sim::KinectV1(), sim::LookAt(scene.sensor.position, scene.sensor.look_at), so);
+  const auto scan = sim::ScanScene(scene, rc, sim::KinectV1(), sim::SensorPose(scene.sensor), so);
   AutonomousOptions mo;
   mo.seed = seed;
-  return {scene, ModelScan(scan.cloud, mo)};
+  return {scene, ModelScan(scan.cloud, mo), scan.cloud.label};
 }
 
 // The modeled object that most of the ground-truth object's points were assigned to.
@@ -44,7 +45,7 @@ const ModeledObject* MatchByCentre(const WorldModel& w, const Eigen::Vector3d& c
 class modeling_BoxCanAccuracy : public ::testing::TestWithParam<std::uint64_t> {};
 
 TEST_P(modeling_BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin3mm) {
-  const auto [scene, r] = ScanAndModel("tabletop/box_can", GetParam());
+  const auto [scene, r, gt_labels] = ScanAndModel("tabletop/box_can", GetParam());
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   ASSERT_EQ(r.world.support_planes.size(), 1u);
   EXPECT_NEAR(-r.world.support_planes[0].plane.plane.d, 0.75, 0.003);
@@ -66,7 +67,19 @@ TEST_P(modeling_BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin3mm) {
   EXPECT_LT(ce.axis_angle_deg, 3.0);
   EXPECT_LT(be.max_abs_size_m, 0.003);
   EXPECT_LT(be.rotation_deg, 3.0);
-  // Segments: most of each object's ground-truth points carry the matched label.
+  // Segments: nearly all of each object's ground-truth points carry its model's label (the rest, at
+  // the bottom edge, go to the support).
+  ASSERT_EQ(gt_labels.size(), r.segments.label.size());
+  for (const auto& [gt_label, model] : {std::pair{scene.objects[0].label, can}, std::pair{scene.objects[1].label, box}}) {
+    std::size_t n = 0, right = 0;
+    for (std::size_t i = 0; i < gt_labels.size(); ++i) {
+      if (gt_labels[i] != gt_label) continue;
+      ++n;
+      right += r.segments.label[i] == model->label;
+    }
+    ASSERT_GT(n, 1000u);
+    EXPECT_GT(static_cast<double>(right) / static_cast<double>(n), 0.9) << "ground-truth label " << gt_label;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_BoxCanAccuracy, ::testing::Values(1, 2, 3));

@@ -38,7 +38,7 @@ double PlaneResidualSigma(double dist, std::uint64_t seed) {
   const SceneRaycaster rc(scene);
   ScanOptions opts;
   opts.seed = seed;
-  const auto scan = ScanScene(scene, rc, KinectV1(), LookAt({0, 0, 0}, {0, 1, 0}), opts);
+  const auto scan = ScanScene(scene, rc, KinectV1(), core::LookAt({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), opts);
   std::vector<Eigen::Vector3d> pts;
   for (int v = 140; v < 340; ++v)
     for (int u = 220; u < 420; ++u) {
@@ -79,7 +79,7 @@ TEST(sim_KinectNoise, NoNoiseGivesExactPlane) {
   const SceneRaycaster rc(scene);
   ScanOptions opts;
   opts.noise = false;
-  const auto scan = ScanScene(scene, rc, KinectV1(), LookAt({0, 0, 0}, {0, 1, 0}), opts);
+  const auto scan = ScanScene(scene, rc, KinectV1(), core::LookAt({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), opts);
   double max_err = 0;
   for (std::size_t i = 0; i < scan.cloud.size(); ++i)
     if (scan.cloud.valid(i)) max_err = std::max(max_err, std::abs(scan.cloud.xyz(1, static_cast<Eigen::Index>(i)) - 1.5));
@@ -90,7 +90,7 @@ TEST(sim_KinectNoise, NoNoiseGivesExactPlane) {
 TEST(sim_DepthCamera, RangeLimitsDropReturns) {
   const auto scene = WallScene(4.5);  // beyond the Kinect's 4 m
   const SceneRaycaster rc(scene);
-  const auto scan = ScanScene(scene, rc, KinectV1(), LookAt({0, 0, 0}, {0, 1, 0}), ScanOptions{});
+  const auto scan = ScanScene(scene, rc, KinectV1(), core::LookAt({0, 0, 0}, {0, 1, 0}, {0, 0, 1}), ScanOptions{});
   EXPECT_EQ(scan.returns, 0u);
 }
 
@@ -99,7 +99,7 @@ TEST(sim_DepthCamera, LabelsFollowSceneOrder) {
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   const auto scene = scenes::CompileScene(spec.value()).value();
   const SceneRaycaster rc(scene);
-  const auto scan = ScanScene(scene, rc, KinectV1(), LookAt(scene.sensor.position, scene.sensor.look_at), ScanOptions{});
+  const auto scan = ScanScene(scene, rc, KinectV1(), SensorPose(scene.sensor), ScanOptions{});
   std::map<std::uint32_t, int> count;
   for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
     ++count[scan.cloud.label[i]];
@@ -132,7 +132,7 @@ TEST(sim_DepthCamera, SameSeedSameBytesAnyThreadCount) {
   std::filesystem::create_directories(dir);
   ScanOptions opts;
   opts.seed = 42;
-  const auto X = LookAt(scene.sensor.position, scene.sensor.look_at);
+  const auto X = SensorPose(scene.sensor);
   ASSERT_TRUE(WriteScan(dir / "a.pcd", ScanScene(scene, rc, KinectV1(), X, opts)).ok());
   {
     const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);

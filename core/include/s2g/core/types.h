@@ -94,4 +94,9 @@ struct Plane {
 /// A unit vector orthogonal to v (v need not be unit).
 Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& v);
 
+/// Pose of a camera at `eye` looking at `target` in the camera convention used throughout (z forward,
+/// x right, y down), with the image's up as close to `up` as possible. Throws core::Error when eye ==
+/// target or `up` is zero or parallel to the viewing direction.
+Pose LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
+
 }  // namespace s2g::core

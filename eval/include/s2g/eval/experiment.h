@@ -84,6 +84,12 @@ struct TrialOutcome {
   double seconds_scan = 0, seconds_model = 0, seconds_grasp = 0, seconds_eval = 0;
   core::Status status;
 };
+/// A trial's artifacts folder below the experiment folder: trials/<scene>/<sensor>_seed<N>, names
+/// made file-system safe.
+std::filesystem::path TrialDir(const TrialSpec& trial, const std::string& sensor);
+/// The same as one file-name stem: <scene>_<sensor>_seed<N>.
+std::string TrialName(const TrialSpec& trial, const std::string& sensor);
+
 /// Runs one trial in memory.
 TrialOutcome RunTrial(const TrialSpec& trial, const ExperimentSpec& experiment);
 /// Writes a trial's artifacts into `dir`: scan.pcd + scan.json, model/, grasps.json, metrics.json.

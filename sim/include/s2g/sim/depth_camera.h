@@ -41,8 +41,9 @@ DepthCameraModel KinectV1();
 core::Result<DepthCameraModel> SensorByName(const std::string& name);
 std::vector<std::string> SensorNames();
 
-/// Pose of a camera at `position` looking at `target` (z forward, y down, world z up).
-core::Pose LookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& target);
+/// Pose of the scene's sensor (its `position` looking at `look_at`, image up towards world +z, or +y
+/// when it looks straight up or down).
+core::Pose SensorPose(const scenes::SensorSpec& sensor);
 
 struct ScanOptions {
   std::uint64_t seed = 0;
