@@ -4,6 +4,15 @@
 
 namespace s2g::sim::detail {
 
+const float* Normal16Table() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(65536);
+    for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<float>(NormalQuantile((static_cast<double>(k) + 0.5) / 65536.0));
+    return t;
+  }();
+  return table.data();
+}
+
 std::vector<float> CorrelatedField(int width, int height, int radius_px, std::uint64_t seed, std::uint64_t stream) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   std::vector<float> out(n);

@@ -70,17 +70,15 @@ inline std::uint64_t Hash64(std::uint64_t seed, std::uint64_t stream, std::uint6
 inline float Uniform01(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
   return static_cast<float>(Hash64(seed, stream, index) >> 40) * 0x1.0p-24f;
 }
-/// Standard normal by inversion of a uniform from one hash, with Wichura's algorithm AS 241
-/// (PPND7, Applied Statistics 37, 1988; |error| < 5e-7): a rational function in the central 85%,
-/// one log and one sqrt in the tails. Several times cheaper than a polar-method normal, which matters
-/// at 300k pixels per frame, and order-independent like Uniform01.
-inline float FastNormal(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
-  const double p = (static_cast<double>(Hash64(seed, stream, index) >> 40) + 0.5) * 0x1.0p-24;
+/// The standard normal quantile at p in (0, 1), by Wichura's algorithm AS 241 (PPND7, Applied
+/// Statistics 37, 1988; |error| < 5e-7): a rational function in the central 85%, one log and one
+/// sqrt in the tails.
+inline double NormalQuantile(double p) {
   const double q = p - 0.5;
   if (std::abs(q) <= 0.425) {
     const double r = 0.180625 - q * q;
-    return static_cast<float>(q * (((59.109374720 * r + 159.29113202) * r + 50.434271938) * r + 3.3871327179) /
-                              (((67.187563600 * r + 78.757757664) * r + 17.895169469) * r + 1.0));
+    return q * (((59.109374720 * r + 159.29113202) * r + 50.434271938) * r + 3.3871327179) /
+           (((67.187563600 * r + 78.757757664) * r + 17.895169469) * r + 1.0);
   }
   double r = std::sqrt(-std::log(q < 0 ? p : 1.0 - p));
   double x;
@@ -93,8 +91,21 @@ inline float FastNormal(std::uint64_t seed, std::uint64_t stream, std::uint64_t 
     x = (((0.017337203997 * r + 0.42868294337) * r + 3.0812263860) * r + 6.6579051150) /
         ((0.012258202635 * r + 0.24197894225) * r + 1.0);
   }
-  return static_cast<float>(q < 0 ? -x : x);
+  return q < 0 ? -x : x;
 }
+/// Standard normal by inversion (NormalQuantile) of a 24-bit uniform from one hash. Several times
+/// cheaper than a polar-method normal, and order-independent like Uniform01.
+inline float FastNormal(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
+  return static_cast<float>(NormalQuantile((static_cast<double>(Hash64(seed, stream, index) >> 40) + 0.5) * 0x1.0p-24));
+}
+/// The normal quantiles of the 65536 16-bit uniforms: entry k is NormalQuantile((k + 0.5) / 65536).
+/// Four normals from one Hash64 at one table load each: a normal discretised to 65536 equiprobable
+/// levels, truncated at +-4.32 sigma (the quantile of 0.5 / 65536), its variance 1 - 2e-5. For the
+/// per-pixel draws of the 300k-pixel camera frames, where a hash and a rational per draw would cost
+/// more than the ray. Built once, on first use.
+const float* Normal16Table();
+/// The k-th 16-bit field (k in 0..3) of a hash.
+inline std::uint32_t Bits16(std::uint64_t h, int k) { return static_cast<std::uint32_t>(h >> (16 * k)) & 0xFFFFu; }
 
 /// A width x height field of unit-variance Gaussian-like noise shared over a K x K window, K = 2
 /// radius_px + 1: white noise averaged over the window centred on each pixel, as the error of a
@@ -154,7 +165,7 @@ inline double FastAcos(float x) {
   return std::sqrt(1.0f - x) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
 }
 /// round(x) for x >= 0, without the library call (half-way cases round up).
-inline double RoundPositive(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
+inline float RoundPositive(float x) { return static_cast<float>(static_cast<std::int64_t>(x + 0.5f)); }
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 

@@ -16,7 +16,7 @@ using detail::FastNormal;
 using detail::Uniform01;
 
 // Independent random streams of one scan (Hash64's `stream` argument).
-enum Stream : std::uint64_t { kCorrelated = 1, kWhite, kDropout, kLateralU, kLateralV, kArtifact, kArtifactOffset };
+enum Stream : std::uint64_t { kCorrelated = 1, kPixel, kArtifact = 6, kArtifactOffset };
 
 class StructuredLightCamera final : public Sensor {
  public:
@@ -68,24 +68,26 @@ class StructuredLightCamera final : public Sensor {
   core::PointCloud Acquire(const SceneRaycaster& rc, const core::Pose& X_WS, const ScanOptions& options) const override;
 
  private:
-  // Per-pixel state between the passes.
-  struct Frame {
-    std::vector<float> t;           // hit distance along the unit ray; inf for none
-    std::vector<float> disparity;   // ideal disparity f b / z, pixels
-    std::vector<Eigen::Vector3f> n_S;  // unit normal facing the camera, sensor frame
-    std::vector<std::uint8_t> shadow;  // 1: the projector does not see the point (empty: all lit)
+  // The measurement model of one scan, its parameters as floats, for the per-pixel hot loop.
+  struct PixelModel {
+    bool noise = true;
+    std::uint64_t seed = 0;
+    const float* normal = nullptr;      // detail::Normal16Table()
+    const float* correlated = nullptr;  // the correlated field, or null
+    Eigen::Matrix3f R, R_SW;            // sensor to world, world to sensor
+    Eigen::Vector3f origin;
+    float fb = 0, inv_fb = 0, inv_fx = 0, inv_fy = 0, cx = 0, cy = 0, min_depth = 0, max_depth = 0;
+    float graze_start = 0, graze_end = 0, max_theta = 0;  // radians
+    float axial_a = 0, axial_b = 0, axial_z0 = 0, axial_angle = 0, lateral_a = 0, lateral_b = 0;
+    float w_corr = 0, w_white = 0, disparity_step = 0, depth_rounding = 0, inv_disparity_step = 0, inv_depth_rounding = 0;
+    std::vector<float> p_material;  // probability that a label's material returns the pattern
+    // The measured point (sensor frame) of pixel i whose ray dir_S met h, or false for no return.
+    bool Measure(std::size_t i, int u, int v, const Eigen::Vector3f& dir_S, const SceneRaycaster::Hit& h,
+                 Eigen::Vector3f& p_S) const;
   };
+  PixelModel Model(const SceneRaycaster& rc, const core::Pose& X_WS, const ScanOptions& options,
+                   const std::vector<float>& correlated) const;
   void AddArtifacts(const SceneRaycaster& rc, const ScanOptions& options, core::PointCloud& c) const;
-
-  double AxialSigma(double z, double theta) const {
-    const double th = std::min(theta, max_noise_incidence_deg_ * M_PI / 180.0);
-    const double g = th / (M_PI / 2 - th);
-    return axial_a_m_ + axial_b_per_m_ * (z - axial_z0_m_) * (z - axial_z0_m_) + axial_angle_m_ / std::sqrt(z) * g * g;
-  }
-  double LateralSigmaPx(double theta) const {
-    const double th = std::min(theta, max_noise_incidence_deg_ * M_PI / 180.0);
-    return lateral_a_px_ + lateral_b_px_ * th / (M_PI / 2 - th);
-  }
 
   detail::Pinhole cam_;
   double baseline_m_ = 0.075;
@@ -131,92 +133,115 @@ void StructuredLightCamera::AddArtifacts(const SceneRaycaster& rc, const ScanOpt
 
 core::PointCloud StructuredLightCamera::Acquire(const SceneRaycaster& rc, const core::Pose& X_WS,
                                                 const ScanOptions& options) const {
-  const int W = cam_.width;
+  const int W = cam_.width, H = cam_.height;
   const std::size_t n = cam_.pixels();
-  const double fb = cam_.fx * baseline_m_;
-  core::PointCloud c = detail::EmptyOrganized(W, cam_.height, X_WS);
-  Frame f;
-  f.t.assign(n, std::numeric_limits<float>::infinity());
-  f.disparity.assign(n, 0.0f);
-  f.n_S.assign(n, Eigen::Vector3f::Zero());
-  const Eigen::Matrix3f R_SW = X_WS.linear().transpose().cast<float>();
+  core::PointCloud c = detail::EmptyOrganized(W, H, X_WS);
+  // The true hit distance and ideal disparity of every pixel with a hit (dropped returns included:
+  // a surface that returns nothing still casts a shadow), for the projector's shadows.
+  std::vector<float> t(n, std::numeric_limits<float>::infinity()), disparity(n, 0.0f);
+  std::vector<float> correlated;
+  if (options.noise && correlated_fraction_ > 0)
+    correlated = detail::CorrelatedField(W, H, matching_window_px_ / 2, options.seed, kCorrelated);
+  const PixelModel m = Model(rc, X_WS, options, correlated);
+  // One pass: each hit is measured (noise, quantisation, dropouts) as soon as its packet returns.
   detail::CastPixels(rc, cam_, X_WS, [&](int u, int v, const Eigen::Vector3f& dir_S, const Eigen::Vector3f&,
                                          const SceneRaycaster::Hit& h) {
     if (!h.hit()) return;
     const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(W) + static_cast<std::size_t>(u);
-    f.t[i] = h.t;
-    f.disparity[i] = static_cast<float>(fb / (h.t * dir_S.z()));
-    f.n_S[i] = R_SW * h.n_W;
+    t[i] = h.t;
+    disparity[i] = m.fb / (h.t * dir_S.z());
+    Eigen::Vector3f p_S;
+    if (!m.Measure(i, u, v, dir_S, h, p_S)) return;
+    c.xyz.col(static_cast<Eigen::Index>(i)) = m.origin + m.R * p_S;
     c.label[i] = h.label;
     c.part[i] = h.part;
   });
-  f.shadow = projector_shadows_ ? detail::HiddenFrom(rc, cam_, X_WS, baseline_m_, f.t, &f.disparity) : std::vector<std::uint8_t>(n, 0);
-
-  std::vector<float> correlated;
-  if (options.noise && correlated_fraction_ > 0)
-    correlated = detail::CorrelatedField(W, cam_.height, matching_window_px_ / 2, options.seed, kCorrelated);
-  const float w_corr = static_cast<float>(std::sqrt(correlated_fraction_));
-  const float w_white = static_cast<float>(std::sqrt(1.0 - correlated_fraction_));
-  const Eigen::Matrix3f R = X_WS.linear().cast<float>();
-  const Eigen::Vector3f origin = X_WS.translation().cast<float>();
-  // The probability that a surface's material returns the pattern, by label.
-  std::vector<double> p_material(rc.max_label() + 1, 1.0);
-  for (std::uint32_t label = 1; label <= rc.max_label(); ++label) {
-    const scenes::Material& m = rc.MaterialOf(label);
-    const double p_dark = dark_reflectivity_ > 0 ? std::max(0.0, 1.0 - m.reflectivity / dark_reflectivity_) : 0.0;
-    p_material[label] = (1 - p_dark) * (1 - specular_dropout_ * m.specular);
+  if (projector_shadows_) {
+    const std::vector<std::uint8_t> shadow = detail::HiddenFrom(rc, cam_, X_WS, baseline_m_, t, &disparity);
+    tbb::parallel_for(0, H, [&](int v) {
+      for (std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(W), end = i + static_cast<std::size_t>(W); i < end; ++i)
+        if (shadow[i]) c.xyz.col(static_cast<Eigen::Index>(i)).setConstant(detail::kNaN), c.label[i] = core::kLabelNone, c.part[i] = 0;
+    });
   }
-  tbb::parallel_for(0, cam_.height, [&](int v) {
-    for (int u = 0; u < W; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(W) + static_cast<std::size_t>(u);
-      auto drop = [&] { c.label[i] = core::kLabelNone, c.part[i] = 0; };
-      if (!std::isfinite(f.t[i]) || f.shadow[i]) {
-        drop();
-        continue;
-      }
-      const Eigen::Vector3f ray = cam_.Ray(u, v);  // z = 1
-      const double z_true = fb / f.disparity[i];
-      Eigen::Vector3f ray_out = ray;
-      double z = z_true;
-      if (options.noise) {
-        const Eigen::Vector3f& n = f.n_S[i];
-        const double theta = detail::FastAcos(std::min(1.0f, std::abs(n.dot(ray.normalized()))));
-        const double p_grazing = detail::Ramp(theta * 180.0 / M_PI, grazing_start_deg_, grazing_end_deg_);
-        const double p_return = (1 - p_grazing) * p_material[c.label[i]];
-        if (Uniform01(options.seed, kDropout, i) >= p_return) {
-          drop();
-          continue;
-        }
-        // Lateral noise: the depth is that of a ray through a jittered pixel position, met on the
-        // surface's tangent plane at the hit.
-        const double sl = LateralSigmaPx(theta);
-        const Eigen::Vector3f jittered =
-            cam_.Ray(u + sl * FastNormal(options.seed, kLateralU, i), v + sl * FastNormal(options.seed, kLateralV, i));
-        const float denom = n.dot(jittered);
-        const float lambda = n.dot(static_cast<float>(z_true) * ray) / (denom != 0.0f ? denom : 1.0f);
-        if (denom < 0.0f && lambda > 0.0f) ray_out = jittered, z = lambda;
-        // Axial noise on the disparity, part of it shared over the correlation window, then the
-        // sub-pixel quantisation and the driver's depth rounding.
-        const double sigma_d = AxialSigma(z, theta) * fb / (z * z);
-        const float e = (correlated.empty() ? 0.0f : w_corr * correlated[i]) + w_white * FastNormal(options.seed, kWhite, i);
-        double d = fb / z + sigma_d * e;
-        if (disparity_step_px_ > 0) d = detail::RoundPositive(d / disparity_step_px_) * disparity_step_px_;
-        if (d <= 0) {
-          drop();
-          continue;
-        }
-        z = fb / d;
-        if (depth_rounding_m_ > 0) z = detail::RoundPositive(z / depth_rounding_m_) * depth_rounding_m_;
-      }
-      if (z < cam_.min_depth_m || z > cam_.max_depth_m) {
-        drop();
-        continue;
-      }
-      c.xyz.col(static_cast<Eigen::Index>(i)) = origin + R * (static_cast<float>(z) * ray_out);
-    }
-  });
   if (options.noise && artifact_density_ > 0) AddArtifacts(rc, options, c);
   return c;
+}
+
+StructuredLightCamera::PixelModel StructuredLightCamera::Model(const SceneRaycaster& rc, const core::Pose& X_WS,
+                                                               const ScanOptions& options,
+                                                               const std::vector<float>& correlated) const {
+  PixelModel m;
+  m.R = X_WS.linear().cast<float>();
+  m.R_SW = m.R.transpose();
+  m.origin = X_WS.translation().cast<float>();
+  m.noise = options.noise;
+  m.seed = options.seed;
+  m.normal = detail::Normal16Table();
+  m.correlated = correlated.empty() ? nullptr : correlated.data();
+  m.fb = static_cast<float>(cam_.fx * baseline_m_);
+  m.inv_fb = static_cast<float>(1 / (cam_.fx * baseline_m_));
+  m.inv_fx = static_cast<float>(1 / cam_.fx), m.inv_fy = static_cast<float>(1 / cam_.fy);
+  m.cx = static_cast<float>(cam_.cx), m.cy = static_cast<float>(cam_.cy);
+  m.min_depth = static_cast<float>(cam_.min_depth_m), m.max_depth = static_cast<float>(cam_.max_depth_m);
+  m.graze_start = static_cast<float>(grazing_start_deg_ * M_PI / 180);
+  m.graze_end = static_cast<float>(grazing_end_deg_ * M_PI / 180);
+  m.max_theta = static_cast<float>(max_noise_incidence_deg_ * M_PI / 180);
+  m.axial_a = static_cast<float>(axial_a_m_), m.axial_b = static_cast<float>(axial_b_per_m_);
+  m.axial_z0 = static_cast<float>(axial_z0_m_), m.axial_angle = static_cast<float>(axial_angle_m_);
+  m.lateral_a = static_cast<float>(lateral_a_px_), m.lateral_b = static_cast<float>(lateral_b_px_);
+  m.w_corr = m.correlated ? static_cast<float>(std::sqrt(correlated_fraction_)) : 0.0f;
+  m.w_white = static_cast<float>(std::sqrt(1.0 - correlated_fraction_));
+  m.disparity_step = static_cast<float>(disparity_step_px_);
+  m.depth_rounding = static_cast<float>(depth_rounding_m_);
+  m.inv_disparity_step = disparity_step_px_ > 0 ? static_cast<float>(1 / disparity_step_px_) : 0.0f;
+  m.inv_depth_rounding = depth_rounding_m_ > 0 ? static_cast<float>(1 / depth_rounding_m_) : 0.0f;
+  m.p_material.assign(rc.max_label() + 1, 1.0f);
+  for (std::uint32_t label = 1; label <= rc.max_label(); ++label) {
+    const scenes::Material& mat = rc.MaterialOf(label);
+    const double p_dark = dark_reflectivity_ > 0 ? std::max(0.0, 1.0 - mat.reflectivity / dark_reflectivity_) : 0.0;
+    m.p_material[label] = static_cast<float>((1 - p_dark) * (1 - specular_dropout_ * mat.specular));
+  }
+  return m;
+}
+
+bool StructuredLightCamera::PixelModel::Measure(std::size_t i, int u, int v, const Eigen::Vector3f& dir_S,
+                                                const SceneRaycaster::Hit& h, Eigen::Vector3f& p_S) const {
+  const Eigen::Vector3f ray((static_cast<float>(u) - cx) * inv_fx, (static_cast<float>(v) - cy) * inv_fy, 1.0f);
+  const float z_true = h.t * dir_S.z();
+  float z = z_true;
+  Eigen::Vector3f ray_out = ray;
+  if (noise) {
+    const Eigen::Vector3f n = R_SW * h.n_W;
+    const float theta = static_cast<float>(detail::FastAcos(std::min(1.0f, std::abs(n.dot(dir_S)))));
+    float p_return = p_material[h.label];
+    if (theta > graze_start) p_return *= theta >= graze_end ? 0.0f : (graze_end - theta) / (graze_end - graze_start);
+    // One hash, four 16-bit draws: the dropout, the two lateral offsets and the white disparity noise.
+    const std::uint64_t bits = detail::Hash64(seed, kPixel, i);
+    if ((static_cast<float>(detail::Bits16(bits, 0)) + 0.5f) * 0x1.0p-16f >= p_return) return false;
+    const float th = std::min(theta, max_theta);
+    const float g = th / (static_cast<float>(M_PI / 2) - th);
+    // Lateral noise: the depth is that of a ray through a jittered pixel position, met on the
+    // surface's tangent plane at the hit.
+    const float sl = lateral_a + lateral_b * g;
+    const Eigen::Vector3f jittered(ray.x() + sl * normal[detail::Bits16(bits, 1)] * inv_fx,
+                                   ray.y() + sl * normal[detail::Bits16(bits, 2)] * inv_fy, 1.0f);
+    const float denom = n.dot(jittered);
+    const float lambda = z_true * n.dot(ray) / (denom != 0.0f ? denom : 1.0f);
+    if (denom < 0.0f && lambda > 0.0f) ray_out = jittered, z = lambda;
+    // Axial noise on the disparity (sigma_d = sigma_z f b / z^2), part of it shared over the
+    // correlation window, then the sub-pixel quantisation and the driver's depth rounding.
+    const float sigma_z = axial_a + axial_b * (z - axial_z0) * (z - axial_z0) + axial_angle / std::sqrt(z) * g * g;
+    const float d_ideal = fb / z;
+    const float e = (correlated ? w_corr * correlated[i] : 0.0f) + w_white * normal[detail::Bits16(bits, 3)];
+    float d = d_ideal + sigma_z * d_ideal * d_ideal * inv_fb * e;
+    if (disparity_step > 0) d = detail::RoundPositive(d * inv_disparity_step) * disparity_step;
+    if (d <= 0.0f) return false;
+    z = fb / d;
+    if (depth_rounding > 0) z = detail::RoundPositive(z * inv_depth_rounding) * depth_rounding;
+  }
+  if (z < min_depth || z > max_depth) return false;
+  p_S = z * ray_out;
+  return true;
 }
 
 }  // namespace
