@@ -49,7 +49,7 @@ std::vector<float> CorrelatedField(int width, int height, int radius_px, std::ui
   });
   // Vertical sums over K rows, in fixed chunks of rows (so the rounding, and the bytes, do not depend
   // on the thread count). The sum of K x K unit-variance values divided by K has variance 1.
-  constexpr int kChunk = 16;
+  constexpr int kChunk = 32;
   const float inv_k = 1.0f / static_cast<float>(K);
   tbb::parallel_for(0, (height + kChunk - 1) / kChunk, [&](int chunk) {
     const int v0 = chunk * kChunk, v1 = std::min(height, v0 + kChunk);

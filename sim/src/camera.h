@@ -114,32 +114,46 @@ inline std::uint32_t Bits16(std::uint64_t h, int k) { return static_cast<std::ui
 /// white noise. Deterministic for a seed and stream, whatever the thread count.
 std::vector<float> CorrelatedField(int width, int height, int radius_px, std::uint64_t seed, std::uint64_t stream);
 
+/// One 16-ray packet of camera pixels and what its rays hit: entries k < n are pixels (u[k], v[k]).
+struct PixelPacket {
+  int n = 0;
+  int u[SceneRaycaster::kPacket], v[SceneRaycaster::kPacket];
+  Eigen::Vector3f dir_S[SceneRaycaster::kPacket], dir_W[SceneRaycaster::kPacket];  ///< unit rays
+  SceneRaycaster::Hit hit[SceneRaycaster::kPacket];
+};
+
 /// Casts one ray per pixel centre, in 4x4 tiles of 16-ray coherent packets, tile rows in parallel,
-/// and calls visit(u, v, dir_S (unit), dir_W (unit), hit) for every pixel.
+/// and calls visit(packet) for every packet.
 template <class Visit>
-void CastPixels(const SceneRaycaster& rc, const Pinhole& cam, const core::Pose& X_WS, Visit&& visit) {
+void CastPixelPackets(const SceneRaycaster& rc, const Pinhole& cam, const core::Pose& X_WS, Visit&& visit) {
   const Eigen::Matrix3f R = X_WS.linear().cast<float>();
   const Eigen::Vector3f origin = X_WS.translation().cast<float>();
   constexpr int kTile = 4;
   const int tiles_x = (cam.width + kTile - 1) / kTile, tiles_y = (cam.height + kTile - 1) / kTile;
   tbb::parallel_for(0, tiles_y, [&](int ty) {
-    Eigen::Vector3f dirs_S[SceneRaycaster::kPacket], dirs_W[SceneRaycaster::kPacket];
-    SceneRaycaster::Hit hits[SceneRaycaster::kPacket];
-    int us[SceneRaycaster::kPacket], vs[SceneRaycaster::kPacket];
+    PixelPacket p;
     for (int tx = 0; tx < tiles_x; ++tx) {
-      int n = 0;
+      p.n = 0;
       for (int dv = 0; dv < kTile; ++dv)
         for (int du = 0; du < kTile; ++du) {
           const int u = tx * kTile + du, v = ty * kTile + dv;
           if (u >= cam.width || v >= cam.height) continue;
-          us[n] = u, vs[n] = v;
-          dirs_S[n] = cam.Ray(u, v).normalized();
-          dirs_W[n] = R * dirs_S[n];
-          ++n;
+          p.u[p.n] = u, p.v[p.n] = v;
+          p.dir_S[p.n] = cam.Ray(u, v).normalized();
+          p.dir_W[p.n] = R * p.dir_S[p.n];
+          ++p.n;
         }
-      rc.Cast16(origin, dirs_W, hits, n, true);
-      for (int k = 0; k < n; ++k) visit(us[k], vs[k], dirs_S[k], dirs_W[k], hits[k]);
+      rc.Cast16(origin, p.dir_W, p.hit, p.n, true);
+      visit(static_cast<const PixelPacket&>(p));
     }
+  });
+}
+
+/// As CastPixelPackets, calling visit(u, v, dir_S (unit), dir_W (unit), hit) for every pixel.
+template <class Visit>
+void CastPixels(const SceneRaycaster& rc, const Pinhole& cam, const core::Pose& X_WS, Visit&& visit) {
+  CastPixelPackets(rc, cam, X_WS, [&](const PixelPacket& p) {
+    for (int k = 0; k < p.n; ++k) visit(p.u[k], p.v[k], p.dir_S[k], p.dir_W[k], p.hit[k]);
   });
 }
 
@@ -161,11 +175,17 @@ std::vector<std::uint8_t> HiddenFrom(const SceneRaycaster& rc, const Pinhole& ca
 
 /// acos(x) for x in [0, 1] to within 6.7e-5 rad (Abramowitz & Stegun 4.4.45): enough for incidence
 /// angles in noise models, several times cheaper than std::acos.
-inline double FastAcos(float x) {
+inline float FastAcos(float x) {
   return std::sqrt(1.0f - x) * (1.5707288f + x * (-0.2121144f + x * (0.0742610f - 0.0187293f * x)));
 }
-/// round(x) for x >= 0, without the library call (half-way cases round up).
-inline float RoundPositive(float x) { return static_cast<float>(static_cast<std::int64_t>(x + 0.5f)); }
+/// Largest argument of RoundPositive.
+constexpr float kRoundMax = 2e9f;
+/// round(x) for 0 <= x <= kRoundMax, without the library call (half-way cases round up); written
+/// so that the compiler can vectorise it (a 32-bit conversion).
+inline float RoundPositive(float x) { return static_cast<float>(static_cast<std::int32_t>(x + 0.5f)); }
+/// min and max as plain selects, which the compiler vectorises (std::min returns a reference).
+inline float Min(float a, float b) { return a < b ? a : b; }
+inline float Max(float a, float b) { return a > b ? a : b; }
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 

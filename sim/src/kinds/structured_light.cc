@@ -68,6 +68,17 @@ class StructuredLightCamera final : public Sensor {
   core::PointCloud Acquire(const SceneRaycaster& rc, const core::Pose& X_WS, const ScanOptions& options) const override;
 
  private:
+  // The 16 pixels of one packet between the stages of the measurement, as arrays (one per quantity)
+  // so that the model's arithmetic runs on all lanes at once.
+  struct Lanes {
+    static constexpr int K = SceneRaycaster::kPacket;
+    alignas(64) float t[K], dz[K], rx[K], ry[K];  // hit distance, ray z (unit ray), ray (rx, ry, 1)
+    alignas(64) float nx[K], ny[K], nz[K];        // unit normal, world frame
+    alignas(64) float corr[K], p_ret[K], u0[K], n1[K], n2[K], n3[K];  // noise draws, material
+    alignas(64) float ox[K], oy[K], oz[K], disparity[K];  // the measured point (ox, oy, 1) oz, sensor frame
+    alignas(64) int live[K], ok[K];                      // a hit; a return
+    std::size_t index[K];
+  };
   // The measurement model of one scan, its parameters as floats, for the per-pixel hot loop.
   struct PixelModel {
     bool noise = true;
@@ -77,13 +88,19 @@ class StructuredLightCamera final : public Sensor {
     Eigen::Matrix3f R, R_SW;            // sensor to world, world to sensor
     Eigen::Vector3f origin;
     float fb = 0, inv_fb = 0, inv_fx = 0, inv_fy = 0, cx = 0, cy = 0, min_depth = 0, max_depth = 0;
-    float graze_start = 0, graze_end = 0, max_theta = 0;  // radians
+    float graze_end = 0, inv_graze_span = 0, max_theta = 0;  // radians; 1 / (end - start), 1e30 for a step
     float axial_a = 0, axial_b = 0, axial_z0 = 0, axial_angle = 0, lateral_a = 0, lateral_b = 0;
     float w_corr = 0, w_white = 0, disparity_step = 0, depth_rounding = 0, inv_disparity_step = 0, inv_depth_rounding = 0;
     std::vector<float> p_material;  // probability that a label's material returns the pattern
-    // The measured point (sensor frame) of pixel i whose ray dir_S met h, or false for no return.
-    bool Measure(std::size_t i, int u, int v, const Eigen::Vector3f& dir_S, const SceneRaycaster::Hit& h,
-                 Eigen::Vector3f& p_S) const;
+    // Measures the pixels of one packet into the cloud c, and records each hit's true distance t and
+    // ideal disparity (for the projector's shadows).
+    void Measure(const detail::PixelPacket& p, std::vector<float>& t, std::vector<float>& disparity,
+                 core::PointCloud& c) const;
+    // Fills the lanes; false when no ray of the packet hit anything.
+    bool Gather(const detail::PixelPacket& p, std::size_t width, Lanes& l) const;
+    template <bool kQuantise, bool kRoundDepth>
+    void Noisy(Lanes& l) const;
+    void Ideal(Lanes& l) const;
   };
   PixelModel Model(const SceneRaycaster& rc, const core::Pose& X_WS, const ScanOptions& options,
                    const std::vector<float>& correlated) const;
@@ -144,18 +161,7 @@ core::PointCloud StructuredLightCamera::Acquire(const SceneRaycaster& rc, const 
     correlated = detail::CorrelatedField(W, H, matching_window_px_ / 2, options.seed, kCorrelated);
   const PixelModel m = Model(rc, X_WS, options, correlated);
   // One pass: each hit is measured (noise, quantisation, dropouts) as soon as its packet returns.
-  detail::CastPixels(rc, cam_, X_WS, [&](int u, int v, const Eigen::Vector3f& dir_S, const Eigen::Vector3f&,
-                                         const SceneRaycaster::Hit& h) {
-    if (!h.hit()) return;
-    const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(W) + static_cast<std::size_t>(u);
-    t[i] = h.t;
-    disparity[i] = m.fb / (h.t * dir_S.z());
-    Eigen::Vector3f p_S;
-    if (!m.Measure(i, u, v, dir_S, h, p_S)) return;
-    c.xyz.col(static_cast<Eigen::Index>(i)) = m.origin + m.R * p_S;
-    c.label[i] = h.label;
-    c.part[i] = h.part;
-  });
+  detail::CastPixelPackets(rc, cam_, X_WS, [&](const detail::PixelPacket& p) { m.Measure(p, t, disparity, c); });
   if (projector_shadows_) {
     const std::vector<std::uint8_t> shadow = detail::HiddenFrom(rc, cam_, X_WS, baseline_m_, t, &disparity);
     tbb::parallel_for(0, H, [&](int v) {
@@ -183,8 +189,9 @@ StructuredLightCamera::PixelModel StructuredLightCamera::Model(const SceneRaycas
   m.inv_fx = static_cast<float>(1 / cam_.fx), m.inv_fy = static_cast<float>(1 / cam_.fy);
   m.cx = static_cast<float>(cam_.cx), m.cy = static_cast<float>(cam_.cy);
   m.min_depth = static_cast<float>(cam_.min_depth_m), m.max_depth = static_cast<float>(cam_.max_depth_m);
-  m.graze_start = static_cast<float>(grazing_start_deg_ * M_PI / 180);
   m.graze_end = static_cast<float>(grazing_end_deg_ * M_PI / 180);
+  m.inv_graze_span = grazing_end_deg_ > grazing_start_deg_
+                         ? static_cast<float>(180 / M_PI / (grazing_end_deg_ - grazing_start_deg_)) : 1e30f;
   m.max_theta = static_cast<float>(max_noise_incidence_deg_ * M_PI / 180);
   m.axial_a = static_cast<float>(axial_a_m_), m.axial_b = static_cast<float>(axial_b_per_m_);
   m.axial_z0 = static_cast<float>(axial_z0_m_), m.axial_angle = static_cast<float>(axial_angle_m_);
@@ -204,44 +211,122 @@ StructuredLightCamera::PixelModel StructuredLightCamera::Model(const SceneRaycas
   return m;
 }
 
-bool StructuredLightCamera::PixelModel::Measure(std::size_t i, int u, int v, const Eigen::Vector3f& dir_S,
-                                                const SceneRaycaster::Hit& h, Eigen::Vector3f& p_S) const {
-  const Eigen::Vector3f ray((static_cast<float>(u) - cx) * inv_fx, (static_cast<float>(v) - cy) * inv_fy, 1.0f);
-  const float z_true = h.t * dir_S.z();
-  float z = z_true;
-  Eigen::Vector3f ray_out = ray;
-  if (noise) {
-    const Eigen::Vector3f n = R_SW * h.n_W;
-    const float theta = static_cast<float>(detail::FastAcos(std::min(1.0f, std::abs(n.dot(dir_S)))));
-    float p_return = p_material[h.label];
-    if (theta > graze_start) p_return *= theta >= graze_end ? 0.0f : (graze_end - theta) / (graze_end - graze_start);
+// In three stages over the packet's 16 lanes: the gather of the inputs (hashes, table lookups), the
+// model itself as branch-free arithmetic on arrays, which the compiler vectorises (and whose 16
+// pixels' chains of divisions overlap), and the scatter of the returns.
+void StructuredLightCamera::PixelModel::Measure(const detail::PixelPacket& p, std::vector<float>& t,
+                                                std::vector<float>& disparity, core::PointCloud& c) const {
+  Lanes l;
+  if (!Gather(p, static_cast<std::size_t>(c.width), l)) return;  // no hits
+  if (!noise)
+    Ideal(l);
+  else if (disparity_step > 0)
+    depth_rounding > 0 ? Noisy<true, true>(l) : Noisy<true, false>(l);
+  else
+    depth_rounding > 0 ? Noisy<false, true>(l) : Noisy<false, false>(l);
+  for (int k = 0; k < p.n; ++k) {
+    if (!l.live[k]) continue;
+    const std::size_t i = l.index[k];
+    t[i] = l.t[k];
+    disparity[i] = l.disparity[k];
+    if (!l.ok[k]) continue;
+    c.xyz.col(static_cast<Eigen::Index>(i)) = origin + R * (l.oz[k] * Eigen::Vector3f(l.ox[k], l.oy[k], 1.0f));
+    c.label[i] = p.hit[k].label;
+    c.part[i] = p.hit[k].part;
+  }
+}
+
+bool StructuredLightCamera::PixelModel::Gather(const detail::PixelPacket& p, std::size_t width, Lanes& l) const {
+  bool any = false;
+  for (int k = 0; k < Lanes::K; ++k) {
+    l.live[k] = k < p.n && p.hit[k].hit();
+    any |= l.live[k] != 0;
+    if (!l.live[k]) {  // harmless values, masked out by live
+      l.rx[k] = l.ry[k] = l.nx[k] = l.ny[k] = l.corr[k] = l.p_ret[k] = l.n1[k] = l.n2[k] = l.n3[k] = 0.0f;
+      l.t[k] = l.dz[k] = l.u0[k] = 1.0f, l.nz[k] = -1.0f, l.index[k] = 0;
+      continue;
+    }
+    const std::size_t i = static_cast<std::size_t>(p.v[k]) * width + static_cast<std::size_t>(p.u[k]);
+    const SceneRaycaster::Hit& h = p.hit[k];
+    l.index[k] = i;
+    l.t[k] = h.t;
+    l.dz[k] = p.dir_S[k].z();
+    l.rx[k] = (static_cast<float>(p.u[k]) - cx) * inv_fx;
+    l.ry[k] = (static_cast<float>(p.v[k]) - cy) * inv_fy;
+    l.nx[k] = h.n_W.x(), l.ny[k] = h.n_W.y(), l.nz[k] = h.n_W.z();
+    l.corr[k] = correlated ? correlated[i] : 0.0f;
+    l.p_ret[k] = p_material[h.label];
     // One hash, four 16-bit draws: the dropout, the two lateral offsets and the white disparity noise.
     const std::uint64_t bits = detail::Hash64(seed, kPixel, i);
-    if ((static_cast<float>(detail::Bits16(bits, 0)) + 0.5f) * 0x1.0p-16f >= p_return) return false;
-    const float th = std::min(theta, max_theta);
-    const float g = th / (static_cast<float>(M_PI / 2) - th);
+    l.u0[k] = (static_cast<float>(detail::Bits16(bits, 0)) + 0.5f) * 0x1.0p-16f;
+    l.n1[k] = normal[detail::Bits16(bits, 1)];
+    l.n2[k] = normal[detail::Bits16(bits, 2)];
+    l.n3[k] = normal[detail::Bits16(bits, 3)];
+  }
+  return any;
+}
+
+void StructuredLightCamera::PixelModel::Ideal(Lanes& l) const {
+  const float fb_ = fb, min_depth_ = min_depth, max_depth_ = max_depth;
+  for (int k = 0; k < Lanes::K; ++k) {
+    const float z = l.t[k] * l.dz[k];
+    l.disparity[k] = fb_ / z;
+    l.ox[k] = l.rx[k], l.oy[k] = l.ry[k], l.oz[k] = z;
+    l.ok[k] = l.live[k] & (z >= min_depth_) & (z <= max_depth_);
+  }
+}
+
+template <bool kQuantise, bool kRoundDepth>
+void StructuredLightCamera::PixelModel::Noisy(Lanes& l) const {
+  using detail::Max;
+  using detail::Min;
+  // The parameters as locals: the compiler then knows that the stores to the lanes leave them be.
+  const float r00 = R_SW(0, 0), r01 = R_SW(0, 1), r02 = R_SW(0, 2), r10 = R_SW(1, 0), r11 = R_SW(1, 1),
+              r12 = R_SW(1, 2), r20 = R_SW(2, 0), r21 = R_SW(2, 1), r22 = R_SW(2, 2);
+  const float fb_ = fb, inv_fb_ = inv_fb, inv_fx_ = inv_fx, inv_fy_ = inv_fy, min_depth_ = min_depth,
+              max_depth_ = max_depth, graze_end_ = graze_end, inv_graze_span_ = inv_graze_span,
+              max_theta_ = max_theta, axial_a_ = axial_a, axial_b_ = axial_b, axial_z0_ = axial_z0,
+              axial_angle_ = axial_angle, lateral_a_ = lateral_a, lateral_b_ = lateral_b, w_corr_ = w_corr,
+              w_white_ = w_white, step = disparity_step, inv_step = inv_disparity_step,
+              rounding = depth_rounding, inv_rounding = inv_depth_rounding;
+  constexpr float kHalfPi = static_cast<float>(M_PI / 2);
+  for (int k = 0; k < Lanes::K; ++k) {
+    const float z_true = l.t[k] * l.dz[k];
+    l.disparity[k] = fb_ / z_true;
+    // The normal in the sensor frame, and the incidence angle (the ray (rx, ry, 1) dz is unit).
+    const float nx = r00 * l.nx[k] + r01 * l.ny[k] + r02 * l.nz[k];
+    const float ny = r10 * l.nx[k] + r11 * l.ny[k] + r12 * l.nz[k];
+    const float nz = r20 * l.nx[k] + r21 * l.ny[k] + r22 * l.nz[k];
+    const float n_dot_ray = nx * l.rx[k] + ny * l.ry[k] + nz;
+    const float cos_i = Min(1.0f, std::abs(n_dot_ray * l.dz[k]));
+    const float theta = detail::FastAcos(cos_i);
+    const float returns = Min(1.0f, Max(0.0f, (graze_end_ - theta) * inv_graze_span_));  // 1 - the grazing ramp
+    const int returned = l.u0[k] < l.p_ret[k] * returns;
+    const float th = Min(theta, max_theta_);
+    const float g = th / (kHalfPi - th);
     // Lateral noise: the depth is that of a ray through a jittered pixel position, met on the
     // surface's tangent plane at the hit.
-    const float sl = lateral_a + lateral_b * g;
-    const Eigen::Vector3f jittered(ray.x() + sl * normal[detail::Bits16(bits, 1)] * inv_fx,
-                                   ray.y() + sl * normal[detail::Bits16(bits, 2)] * inv_fy, 1.0f);
-    const float denom = n.dot(jittered);
-    const float lambda = z_true * n.dot(ray) / (denom != 0.0f ? denom : 1.0f);
-    if (denom < 0.0f && lambda > 0.0f) ray_out = jittered, z = lambda;
+    const float sl = lateral_a_ + lateral_b_ * g;
+    const float jx = l.rx[k] + sl * l.n1[k] * inv_fx_, jy = l.ry[k] + sl * l.n2[k] * inv_fy_;
+    const float denom = nx * jx + ny * jy + nz;
+    const float lambda = z_true * n_dot_ray / (denom != 0.0f ? denom : 1.0f);
+    const bool jitter = (denom < 0.0f) & (lambda > 0.0f);
+    float z = jitter ? lambda : z_true;
+    l.ox[k] = jitter ? jx : l.rx[k];
+    l.oy[k] = jitter ? jy : l.ry[k];
     // Axial noise on the disparity (sigma_d = sigma_z f b / z^2), part of it shared over the
     // correlation window, then the sub-pixel quantisation and the driver's depth rounding.
-    const float sigma_z = axial_a + axial_b * (z - axial_z0) * (z - axial_z0) + axial_angle / std::sqrt(z) * g * g;
-    const float d_ideal = fb / z;
-    const float e = (correlated ? w_corr * correlated[i] : 0.0f) + w_white * normal[detail::Bits16(bits, 3)];
-    float d = d_ideal + sigma_z * d_ideal * d_ideal * inv_fb * e;
-    if (disparity_step > 0) d = detail::RoundPositive(d * inv_disparity_step) * disparity_step;
-    if (d <= 0.0f) return false;
-    z = fb / d;
-    if (depth_rounding > 0) z = detail::RoundPositive(z * inv_depth_rounding) * depth_rounding;
+    const float sigma_z = axial_a_ + axial_b_ * (z - axial_z0_) * (z - axial_z0_) + axial_angle_ * g * g / std::sqrt(z);
+    const float d_ideal = fb_ / z;
+    const float e = w_corr_ * l.corr[k] + w_white_ * l.n3[k];
+    float d = d_ideal + sigma_z * d_ideal * d_ideal * inv_fb_ * e;
+    if constexpr (kQuantise) d = detail::RoundPositive(Min(d * inv_step, detail::kRoundMax)) * step;
+    const int positive = d > 0.0f;
+    z = fb_ / d;
+    if constexpr (kRoundDepth) z = detail::RoundPositive(Min(z * inv_rounding, detail::kRoundMax)) * rounding;
+    l.oz[k] = z;
+    l.ok[k] = l.live[k] & returned & positive & (z >= min_depth_) & (z <= max_depth_);
   }
-  if (z < min_depth || z > max_depth) return false;
-  p_S = z * ray_out;
-  return true;
 }
 
 }  // namespace
