@@ -15,11 +15,11 @@ void AddModelCommand(CLI::App& app) {
   struct Args {
     std::string scan, out;
     std::uint64_t seed = 0;
-    std::vector<double> up{0, 0, 1};
+    std::vector<double> up;
   };
   static Args a;
   cmd->add_option("SCAN", a.scan, "input PCD (x y z [label]; s2g scans are in the world frame)")->required();
-  cmd->add_option("--up", a.up, "up direction in the cloud's frame (default 0 0 1, the world's; 0 -1 0 for a level camera frame)")
+  cmd->add_option("--up", a.up, "up direction in the cloud's frame (0 0 1 for s2g scans, 0 -1 0 for a level camera); default: detected, the dominant plane below the sensor")
       ->expected(3);
   cmd->add_option("-o,--output", a.out, "output model folder (replaced if it exists)")->required();
   cmd->add_option("--seed", a.seed, "seed of the sample-consensus fits")->default_val(0);
@@ -27,13 +27,15 @@ void AddModelCommand(CLI::App& app) {
     const auto cloud = Take(core::ReadPcd(a.scan));
     modeling::AutonomousOptions o;
     o.seed = a.seed;
-    o.up = Eigen::Vector3d(a.up[0], a.up[1], a.up[2]);
+    if (!a.up.empty()) o.up = Eigen::Vector3d(a.up[0], a.up[1], a.up[2]);
     Check(o.Validate());
     const auto r = modeling::ModelScan(cloud, o);
     Check(r.status.ok() ? r.status : core::Status::Fail(a.scan + ": " + r.status.message()));
     Check(modeling::WriteWorldModel(a.out, r.world, r.segments));
     const auto& sp = r.world.support_planes[0].plane.plane;
-    std::cout << "model " << a.scan << ": support plane normal [" << sp.normal.transpose() << "], d = " << sp.d << " m, "
+    std::cout << "model " << a.scan << ": up [" << r.world.derived.up.transpose() << "] (" << r.world.derived.up_source << ", "
+              << r.world.derived.up_from_image_up_deg << " deg from the image's up), support plane normal ["
+              << sp.normal.transpose() << "], d = " << sp.d << " m, "
               << r.world.objects.size() << " objects (noise " << r.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
     for (const auto& obj : r.world.objects)
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "

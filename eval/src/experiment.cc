@@ -202,6 +202,7 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
   t0 = std::chrono::steady_clock::now();
   modeling::AutonomousOptions mo;
   mo.seed = t.seed;
+  mo.up = Eigen::Vector3d::UnitZ();  // s2g scans are in the world frame, z up
   out.model = modeling::ModelScan(out.scan.cloud, mo);
   out.seconds_model = Since(t0);
   if (!out.model.status.ok()) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <unordered_map>
 #include <cmath>
 
 #include "robust_stats.h"
@@ -19,7 +20,12 @@ namespace s2g::modeling {
 using core::Status;
 
 Status AutonomousOptions::Validate() const {
-  if (!(up.norm() > 0.5)) return Status::Fail("AutonomousOptions: up must be a non-zero direction");
+  if (up && !(up->norm() > 0.5)) return Status::Fail("AutonomousOptions: up must be a non-zero direction");
+  if (up_sample_points < 100 || up_plane_threshold_m <= 0 || up_max_planes < 1 ||
+      !(up_min_plane_fraction > 0 && up_min_plane_fraction < 1) ||
+      !(up_max_from_image_up_deg > 0 && up_max_from_image_up_deg <= 180))
+    return Status::Fail("AutonomousOptions: up detection needs up_sample_points >= 100, up_plane_threshold_m > 0, "
+                        "up_max_planes >= 1, up_min_plane_fraction in (0, 1), up_max_from_image_up_deg in (0, 180]");
   if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
   if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
     return Status::Fail("AutonomousOptions: thresholds must be positive");
@@ -141,6 +147,44 @@ core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const 
   return c;
 }
 
+// The largest connected part of the points idx of P, where points in the same or in touching cells
+// of a grid of `cell` metres are connected: Euclidean clustering at about that distance, in linear
+// time (a radius search in a dense plane's inliers returns thousands of points each).
+std::vector<int> LargestConnectedPart(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double cell) {
+  struct Hash {
+    std::size_t operator()(const Eigen::Vector3i& k) const {
+      return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349663u ^
+             static_cast<std::size_t>(k.z()) * 83492791u;
+    }
+  };
+  std::unordered_map<Eigen::Vector3i, int, Hash> cell_of;  // cell -> its index
+  std::vector<int> point_cell(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3i key = (P.col(idx[k]) / cell).array().floor().cast<int>();
+    point_cell[k] = cell_of.emplace(key, static_cast<int>(cell_of.size())).first->second;
+  }
+  std::vector<int> parent(cell_of.size());
+  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
+  auto root = [&](int c) {
+    while (parent[static_cast<std::size_t>(c)] != c) c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
+    return c;
+  };
+  for (const auto& [key, c] : cell_of)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cell_of.find(key + Eigen::Vector3i(dx, dy, dz));
+          if (it != cell_of.end()) parent[static_cast<std::size_t>(root(it->second))] = root(c);
+        }
+  std::vector<std::size_t> size(parent.size(), 0);
+  for (int c : point_cell) ++size[static_cast<std::size_t>(root(c))];
+  const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<int> out;
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    if (root(point_cell[k]) == largest) out.push_back(idx[k]);
+  return out;
+}
+
 struct Candidate {
   ObjectParams params;
   core::TriangleMesh mesh;
@@ -149,6 +193,53 @@ struct Candidate {
   std::vector<double> near;  // distances of the points near the surface
 };
 }  // namespace
+
+UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, const AutonomousOptions& o,
+                     core::Rng& rng) {
+  UpDetection out;
+  const Eigen::Index n = points.cols();
+  const Eigen::Index step = std::max<Eigen::Index>(1, n / o.up_sample_points);
+  Eigen::Matrix3Xd sample(3, (n + step - 1) / step);
+  for (Eigen::Index i = 0, k = 0; i < n; i += step) sample.col(k++) = points.col(i);
+  const Eigen::Vector3d viewpoint = X_WS.translation();
+  const Eigen::Vector3d image_up = -(X_WS.linear() * Eigen::Vector3d::UnitY());
+  const auto min_inliers = static_cast<std::size_t>(o.up_min_plane_fraction * static_cast<double>(sample.cols()));
+  struct Found {
+    Eigen::Vector3d normal;
+    double angle_deg;
+    std::size_t inliers;
+  };
+  std::vector<Found> planes;
+  PlaneFitOptions po;
+  po.inlier_threshold_m = o.up_plane_threshold_m;
+  for (int round = 0; round < o.up_max_planes && static_cast<std::size_t>(sample.cols()) >= std::max<std::size_t>(min_inliers, 3); ++round) {
+    const PlaneFit fit = FitPlane(sample, po, rng);
+    if (!fit.status.ok() || fit.inliers.size() < min_inliers) break;
+    Eigen::Vector3d normal = fit.plane.normal;
+    if (fit.plane.SignedDistance(viewpoint) < 0) normal = -normal;  // towards the sensor
+    planes.push_back({normal, std::acos(std::clamp(normal.dot(image_up), -1.0, 1.0)) * 180 / M_PI, fit.inliers.size()});
+    std::vector<bool> inlier(static_cast<std::size_t>(sample.cols()), false);
+    for (int i : fit.inliers) inlier[static_cast<std::size_t>(i)] = true;
+    Eigen::Matrix3Xd rest(3, sample.cols() - static_cast<Eigen::Index>(fit.inliers.size()));
+    for (Eigen::Index i = 0, k = 0; i < sample.cols(); ++i)
+      if (!inlier[static_cast<std::size_t>(i)]) rest.col(k++) = sample.col(i);
+    sample = std::move(rest);
+  }
+  if (planes.empty()) {
+    out.status = Status::Fail("no plane holds " + std::to_string(static_cast<int>(100 * o.up_min_plane_fraction)) +
+                              "% of the points, so up cannot be detected (give --up)");
+    return out;
+  }
+  const Found* best = nullptr;
+  for (const auto& p : planes)  // the largest below the sensor...
+    if (p.angle_deg <= o.up_max_from_image_up_deg && (!best || p.inliers > best->inliers)) best = &p;
+  if (!best)  // ...or the one nearest to below it
+    best = &*std::min_element(planes.begin(), planes.end(), [](const Found& a, const Found& b) { return a.angle_deg < b.angle_deg; });
+  out.up = best->normal;
+  out.from_image_up_deg = best->angle_deg;
+  out.inliers = best->inliers;
+  return out;
+}
 
 ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
   if (Status s = o.Validate(); !s) throw core::Error(s.message());
@@ -172,15 +263,34 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   for (std::size_t k = 0; k < valid.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = scan.xyz.col(valid[k]).cast<double>();
   core::Rng rng(o.seed, 1);
 
+  // 0. Which way is up: given, or the dominant plane below the sensor.
+  Derived& derived = result.world.derived;
+  if (o.up) {
+    derived.up = o.up->normalized();
+    derived.up_source = "given";
+  } else {
+    const UpDetection up = DetectUp(P, scan.X_WS, o, rng);
+    if (!up.status.ok()) {
+      result.status = Status::Fail("modeling: " + up.status.message());
+      return result;
+    }
+    derived.up = up.up;
+    derived.up_source = "detected";
+  }
+  derived.up_from_image_up_deg =
+      std::acos(std::clamp(derived.up.dot(-(scan.X_WS.linear() * Eigen::Vector3d::UnitY())), -1.0, 1.0)) * 180 / M_PI;
+
   // 1. The support: the dominant horizontal plane. A first fit at the nominal threshold measures the
   //    noise on it; the final inliers lie within 3 sigma of the noise at their range.
   PlaneFitOptions po;
   po.inlier_threshold_m = o.support_threshold_m;
-  po.normal_prior = o.up.normalized();
+  po.normal_prior = derived.up;
   po.max_angle_deg = o.support_max_tilt_deg;
   PlaneFit support = FitPlane(P, po, rng);
   if (!support.status.ok() || support.inliers.size() < 0.05 * static_cast<double>(valid.size())) {
-    result.status = Status::Fail("modeling: no horizontal support plane found (" + support.status.message() + ")");
+    result.status = Status::Fail("modeling: no support plane within " + std::to_string(static_cast<int>(o.support_max_tilt_deg)) +
+                                 " deg of up (" + derived.up_source + ") holds 5% of the points" +
+                                 (support.status.ok() ? "" : ": " + support.status.message()));
     return result;
   }
   // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
@@ -207,6 +317,8 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     return b < sigma_by_bin.size() ? sigma_by_bin[b] : sigma_by_bin.back();
   };
   const double thr = std::max(o.min_inlier_threshold_m, 3.0 * result.noise_sigma_m);
+  derived.noise_sigma_m = result.noise_sigma_m;
+  derived.inlier_threshold_m = thr;
   std::vector<int> support_idx, rest;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
     const double d = support.plane.SignedDistance(P.col(i)), sigma = sigma_at(i);
@@ -232,24 +344,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     if (!wall.status.ok() || wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     // A wall is one connected region: keep the largest connected part of the inliers, so that a
     // plane through several separate objects (two pipes) does not pass as one.
-    {
-      Cloud::Ptr inl = ToPcl(Columns(R, wall.inliers));
-      pcl::search::KdTree<pcl::PointXYZ>::Ptr t(new pcl::search::KdTree<pcl::PointXYZ>);
-      t->setInputCloud(inl);
-      std::vector<pcl::PointIndices> parts;
-      pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-      ec.setClusterTolerance(3.0 * o.cluster_tolerance_m);
-      ec.setMinClusterSize(1);
-      ec.setMaxClusterSize(std::numeric_limits<int>::max());
-      ec.setSearchMethod(t);
-      ec.setInputCloud(inl);
-      ec.extract(parts);
-      if (parts.empty()) break;
-      std::vector<int> largest;
-      for (int i : parts.front().indices) largest.push_back(wall.inliers[static_cast<std::size_t>(i)]);
-      std::sort(largest.begin(), largest.end());
-      wall.inliers = std::move(largest);
-    }
+    wall.inliers = LargestConnectedPart(R, wall.inliers, 3.0 * o.cluster_tolerance_m);
     if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
     const PlaneFrame f(wall.plane);

@@ -166,6 +166,11 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
     return s;
   };
   json j = {{"format", "s2g-world/1"}, {"frame", "world, metres"}};
+  j["derived"] = {{"up", Vec(model.derived.up)},
+                  {"up_source", model.derived.up_source},
+                  {"up_from_image_up_deg", model.derived.up_from_image_up_deg},
+                  {"noise_sigma_m", model.derived.noise_sigma_m},
+                  {"inlier_threshold_m", model.derived.inlier_threshold_m}};
   j["support_planes"] = json::array();
   for (const auto& s : model.support_planes)
     j["support_planes"].push_back({{"label", s.label},
@@ -209,6 +214,14 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
   try {
     const json& fmt = At(j, "format", "world");
     if (fmt != "s2g-world/1") return Status::Fail(file.string() + ": format is " + fmt.dump() + ", expected \"s2g-world/1\"");
+    if (j.contains("derived")) {  // absent in files of earlier releases
+      const json& d = j["derived"];
+      w.derived.up = V3(d, "up", "derived").normalized();
+      w.derived.up_source = At(d, "up_source", "derived").get<std::string>();
+      w.derived.up_from_image_up_deg = Num(d, "up_from_image_up_deg", "derived");
+      w.derived.noise_sigma_m = Num(d, "noise_sigma_m", "derived");
+      w.derived.inlier_threshold_m = Num(d, "inlier_threshold_m", "derived");
+    }
     const json& sp = At(j, "support_planes", "world");
     for (std::size_t i = 0; i < sp.size(); ++i) {
       const std::string where = "support_planes[" + std::to_string(i) + "]";

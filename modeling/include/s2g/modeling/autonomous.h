@@ -3,6 +3,8 @@
 /// first, minimal form): normals, support plane, large structural planes, Euclidean clusters above
 /// the support, and per cluster the better of a cylinder and an oriented box standing on the support,
 /// completed to closed primitives.
+#include <optional>
+
 #include "s2g/core/rng.h"
 #include "s2g/modeling/fitting.h"
 #include "s2g/modeling/world_model.h"
@@ -13,9 +15,18 @@ struct AutonomousOptions {
   std::uint64_t seed = 0;
   int normal_neighbours = 30;        ///< k nearest neighbours for PCL normal estimation
   double support_threshold_m = 0.01; ///< support plane RANSAC inlier distance
-  /// The up direction (against gravity) in the cloud's frame: world +z for s2g scans; for clouds in a
-  /// camera frame, e.g. -y for a level camera (x right, y down, z forward).
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  /// The up direction (against gravity) in the cloud's frame, when known: world +z for s2g scans;
+  /// e.g. -y for a level camera (x right, y down, z forward). Unset: detected from the data, as the
+  /// normal of the dominant plane below the sensor (see DetectUp).
+  std::optional<Eigen::Vector3d> up;
+  /// Up detection: planes are found on at most this many points (an even subsample of the scan)...
+  int up_sample_points = 20000;
+  double up_plane_threshold_m = 0.02;  ///< ...at this inlier distance,
+  double up_min_plane_fraction = 0.05; ///< ...down to this share of the sample,
+  int up_max_planes = 4;
+  /// ...and the support is the largest within this angle of the image's up direction (the sensor
+  /// frame's -y), or else the one nearest to it.
+  double up_max_from_image_up_deg = 60.0;
   double support_max_tilt_deg = 15;  ///< the support is horizontal (normal within this of `up`)
   /// Points this far above the support belong to objects (below: to the support).
   double above_support_m = 0.008;
@@ -31,6 +42,20 @@ struct AutonomousOptions {
   core::Status Validate() const;
 };
 
+/// The up direction of a scan without one: planes are extracted one after another by RANSAC on an
+/// even subsample; each normal is turned towards the sensor (`X_WS`, the cloud's VIEWPOINT), and the
+/// support is the largest plane within `up_max_from_image_up_deg` of the image's up direction
+/// (X_WS applied to -y), or the one nearest to it when none is. Fails when no plane holds
+/// `up_min_plane_fraction` of the points.
+struct UpDetection {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double from_image_up_deg = 0.0;
+  std::size_t inliers = 0;  ///< of the subsample
+  core::Status status;
+};
+UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, const AutonomousOptions& options,
+                     core::Rng& rng);
+
 struct ModelingResult {
   WorldModel world;
   core::PointCloud segments;  ///< the input cloud with label = segment (same size and order)
@@ -39,7 +64,7 @@ struct ModelingResult {
   core::Status status;
 };
 
-/// Models a scan (organized or not, NaN = no return; `options.up` is up).
+/// Models a scan (organized or not, NaN = no return; up is `options.up`, or detected).
 ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& options);
 
 }  // namespace s2g::modeling

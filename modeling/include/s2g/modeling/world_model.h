@@ -38,7 +38,18 @@ struct ModeledObject {
   std::string type() const;
 };
 
+/// What the modeller derived from the scan itself, recorded in world.json ("derived").
+struct Derived {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< the up direction used, in the cloud's frame
+  /// "given" (an option) or "detected" (the dominant plane below the sensor).
+  std::string up_source = "given";
+  double up_from_image_up_deg = 0.0;  ///< angle between `up` and the sensor image's up direction
+  double noise_sigma_m = 0.0;         ///< robust residual of the support plane
+  double inlier_threshold_m = 0.0;    ///< the fits' inlier threshold
+};
+
 struct WorldModel {
+  Derived derived;
   std::vector<SupportPlane> support_planes;
   std::vector<ModeledObject> objects;
   /// The whole scene as one mesh: support planes (as polygons) and all objects.

@@ -1,0 +1,123 @@
+// The autonomous modeller on real scans (issue 6, "Real data"): every scan of ../shared/data/real,
+// in its camera frame and without --up, is modeled without failing, and the labelled mOSD scans'
+// segments are scored by IoU against their labels. Also the up detection on simulated scans, in the
+// world frame and in the camera frame.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "s2g/core/io.h"
+#include "s2g/eval/segmentation_iou.h"
+#include "s2g/modeling/autonomous.h"
+#include "s2g/scenes/scene.h"
+#include "s2g/sim/sensor.h"
+
+namespace s2g::modeling {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kReal = fs::path(S2G_SHARED_DIR) / "data" / "real";
+
+double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
+}
+
+// mOSD labels (README beside the scans): 0 no return, 1-9 parts of the table, L >= 20 a part of object
+// L / 10. As ScoreSegmentation wants them: 0, 1 the table, 2.. the objects.
+std::vector<std::uint32_t> MosdTruth(const std::vector<std::uint32_t>& label) {
+  std::vector<std::uint32_t> out(label.size());
+  for (std::size_t i = 0; i < label.size(); ++i)
+    out[i] = label[i] == 0 ? 0u : label[i] < 10 ? core::kLabelSupport : label[i] / 10;
+  return out;
+}
+
+TEST(modeling_RealScans, EveryRealScanIsModeledWithoutUp) {
+  if (!fs::is_directory(kReal)) GTEST_SKIP() << "no real scans at " << kReal << " (../shared/data absent)";
+  int scans = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kReal)) {
+    if (e.path().extension() != ".pcd") continue;
+    auto cloud = core::ReadPcd(e.path());
+    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
+    const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
+    ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
+    EXPECT_EQ(r.world.derived.up_source, "detected");
+    EXPECT_FALSE(r.world.support_planes.empty());
+    // The support's normal is the detected up to within the support fit's tilt.
+    EXPECT_LT(Degrees(r.world.support_planes[0].plane.plane.normal, r.world.derived.up), 2.0) << e.path();
+    std::cout << e.path().filename().string() << ": up " << r.world.derived.up_from_image_up_deg
+              << " deg from the image's up, " << r.world.objects.size() << " objects, " << r.seconds << " s\n";
+    ++scans;
+  }
+  EXPECT_EQ(scans, 12);  // 11 mOSD learn scans and the PCL stereo mug
+}
+
+TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabels) {
+  const fs::path dir = kReal / "mosd-learn";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "no real scans at " << dir << " (../shared/data absent)";
+  double table_sum = 0, object_sum = 0, table_min = 1;
+  int scans = 0, objects = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".pcd") continue;
+    auto cloud = core::ReadPcd(e.path());
+    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
+    ASSERT_TRUE(cloud.value().has_labels()) << e.path();
+    const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
+    ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
+    const eval::SegmentationIoU s = eval::ScoreSegmentation(MosdTruth(cloud.value().label), r.segments.label);
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(3) << e.path().filename().string() << ": table IoU " << s.support_iou
+         << ", objects";
+    for (const auto& [label, iou] : s.object_iou) line << " " << iou;
+    std::cout << line.str() << "\n";
+    table_sum += s.support_iou;
+    table_min = std::min(table_min, s.support_iou);
+    for (const auto& [label, iou] : s.object_iou) object_sum += iou, ++objects;
+    ++scans;
+  }
+  ASSERT_EQ(scans, 11);
+  const double table = table_sum / scans, object = object_sum / objects;
+  std::cout << "mean table IoU " << table << " (min " << table_min << "), mean object IoU " << object << " over "
+            << objects << " objects\n";
+  // Measured on this release (issue 6's goals are 0.98 and 0.90).
+  EXPECT_GT(table, 0.985);
+  EXPECT_GT(table_min, 0.97);
+  EXPECT_GT(object, 0.76);
+}
+
+// Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a
+// real camera delivers them (VIEWPOINT identity). Up is detected in both.
+TEST(modeling_DetectUp, FindsTheTableInWorldAndCameraFrames) {
+  auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/mixed").value()).value();
+  const sim::SceneRaycaster rc(scene);
+  const core::Pose X_WS = sim::SensorPose(scene.sensor);
+  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), X_WS, sim::ScanOptions{});
+  const ModelingResult world = ModelScan(scan.cloud, AutonomousOptions{});
+  ASSERT_TRUE(world.status.ok()) << world.status.message();
+  EXPECT_LT(Degrees(world.world.derived.up, Eigen::Vector3d::UnitZ()), 0.5);
+
+  core::PointCloud camera = scan.cloud;
+  camera.xyz = (X_WS.inverse().cast<float>() * scan.cloud.xyz.colwise().homogeneous()).eval();
+  camera.X_WS = core::Pose::Identity();
+  const ModelingResult cam = ModelScan(camera, AutonomousOptions{});
+  ASSERT_TRUE(cam.status.ok()) << cam.status.message();
+  const Eigen::Vector3d up_S = X_WS.linear().transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(Degrees(cam.world.derived.up, up_S), 0.5);
+  EXPECT_EQ(cam.world.objects.size(), world.world.objects.size());
+}
+
+TEST(modeling_DetectUp, CloudWithoutAPlaneSaysSo) {
+  core::PointCloud c = core::PointCloud::Unorganized(3000);
+  core::Rng rng(7, 0);
+  for (Eigen::Index i = 0; i < c.xyz.cols(); ++i)  // points filling a 2 m cube: no plane holds 5% of them
+    c.xyz.col(i) = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(1, 3)).cast<float>();
+  const ModelingResult r = ModelScan(c, AutonomousOptions{});
+  ASSERT_FALSE(r.status.ok());
+  EXPECT_NE(r.status.message().find("up cannot be detected"), std::string::npos) << r.status.message();
+}
+
+}  // namespace
+}  // namespace s2g::modeling
