@@ -16,6 +16,7 @@ void AddModelCommand(CLI::App& app) {
     std::string scan, out;
     std::uint64_t seed = 0;
     std::vector<double> up;
+    bool timings = false;
   };
   static Args a;
   cmd->add_option("SCAN", a.scan, "input PCD (x y z [label]; s2g scans are in the world frame)")->required();
@@ -23,6 +24,7 @@ void AddModelCommand(CLI::App& app) {
       ->expected(3);
   cmd->add_option("-o,--output", a.out, "output model folder (replaced if it exists)")->required();
   cmd->add_option("--seed", a.seed, "seed of the sample-consensus fits")->default_val(0);
+  cmd->add_flag("--timings", a.timings, "print the time of each stage of the pipeline");
   cmd->callback([] {
     const auto cloud = Take(core::ReadPcd(a.scan));
     modeling::AutonomousOptions o;
@@ -40,6 +42,8 @@ void AddModelCommand(CLI::App& app) {
     for (const auto& obj : r.world.objects)
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
                 << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << "\n";
+    if (a.timings)
+      for (const auto& [stage, seconds] : r.timings) std::cout << "  time " << stage << ": " << seconds * 1000 << " ms\n";
     std::cout << "-> " << a.out << "\n";
   });
 }

@@ -1,6 +1,7 @@
 #include "s2g/core/io.h"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <array>
@@ -119,11 +120,17 @@ Result<PointCloud> ReadPcd(const fs::path& path) {
   int version = 0;
   pcl::PCDReader reader;
   int rc;
+  // PCL's own console messages would come as a second, unnamed line beside ours: its failures are
+  // reported below with the file's name.
+  const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     rc = reader.read(path.string(), c2, origin, orientation, version);
   } catch (const std::exception& e) {
+    pcl::console::setVerbosityLevel(verbosity);
     return Status::Fail(Quote(path) + ": cannot parse PCD: " + e.what());
   }
+  pcl::console::setVerbosityLevel(verbosity);
   if (rc < 0) return Status::Fail(Quote(path) + ": cannot parse PCD (PCL reader error " + std::to_string(rc) + ")");
   std::map<std::string, const pcl::PCLPointField*> fields;
   for (const auto& f : c2.fields) fields[f.name] = &f;

@@ -241,101 +241,88 @@ UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, con
   return out;
 }
 
-ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
-  if (Status s = o.Validate(); !s) throw core::Error(s.message());
-  scan.CheckConsistent();
-  const auto t0 = std::chrono::steady_clock::now();
-  ModelingResult result;
-  result.segments = scan;
-  result.segments.normals.resize(3, 0);
-  result.segments.label.assign(scan.size(), core::kLabelNone);
-  auto& seg = result.segments.label;
-
-  // Valid points, as doubles, with their index in the scan.
-  std::vector<int> valid;
+namespace {
+// ---------------------------------------------------------------------------------------- stages
+// The scan's points with a return, as doubles, and the index of each in the scan.
+struct ValidPoints {
+  Eigen::Matrix3Xd P;
+  std::vector<int> index;
+};
+ValidPoints Valid(const core::PointCloud& scan) {
+  ValidPoints v;
   for (std::size_t i = 0; i < scan.size(); ++i)
-    if (scan.valid(i)) valid.push_back(static_cast<int>(i));
-  if (valid.size() < 100) {
-    result.status = Status::Fail("modeling: the scan has only " + std::to_string(valid.size()) + " valid points");
-    return result;
-  }
-  Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(valid.size()));
-  for (std::size_t k = 0; k < valid.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = scan.xyz.col(valid[k]).cast<double>();
-  core::Rng rng(o.seed, 1);
+    if (scan.valid(i)) v.index.push_back(static_cast<int>(i));
+  v.P.resize(3, static_cast<Eigen::Index>(v.index.size()));
+  for (std::size_t k = 0; k < v.index.size(); ++k) v.P.col(static_cast<Eigen::Index>(k)) = scan.xyz.col(v.index[k]).cast<double>();
+  return v;
+}
 
-  // 0. Which way is up: given, or the dominant plane below the sensor.
-  Derived& derived = result.world.derived;
-  if (o.up) {
-    derived.up = o.up->normalized();
-    derived.up_source = "given";
-  } else {
-    const UpDetection up = DetectUp(P, scan.X_WS, o, rng);
-    if (!up.status.ok()) {
-      result.status = Status::Fail("modeling: " + up.status.message());
-      return result;
-    }
-    derived.up = up.up;
-    derived.up_source = "detected";
-  }
-  derived.up_from_image_up_deg =
-      std::acos(std::clamp(derived.up.dot(-(scan.X_WS.linear() * Eigen::Vector3d::UnitY())), -1.0, 1.0)) * 180 / M_PI;
+// A modeled object and its points (indices into the valid points).
+struct Segment {
+  ModeledObject object;
+  std::vector<int> points;
+};
 
-  // 1. The support: the dominant horizontal plane. A first fit at the nominal threshold measures the
-  //    noise on it; the final inliers lie within 3 sigma of the noise at their range.
+// Stage "support": the dominant plane within support_max_tilt_deg of up. A first fit at the nominal
+// threshold measures the noise on it; the final inliers lie within 3 sigma of the noise at their range.
+struct Support {
+  PlaneFit fit;
+  BoundedPlane bounded;
+  std::vector<int> inliers, above;  // points on the support, and clearly above it
+  double noise_sigma_m = 0.0, threshold_m = 0.0;
+  Status status;
+};
+Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, const Derived& derived,
+                    const AutonomousOptions& o, core::Rng& rng) {
+  Support s;
   PlaneFitOptions po;
   po.inlier_threshold_m = o.support_threshold_m;
   po.normal_prior = derived.up;
   po.max_angle_deg = o.support_max_tilt_deg;
-  PlaneFit support = FitPlane(P, po, rng);
-  if (!support.status.ok() || support.inliers.size() < 0.05 * static_cast<double>(valid.size())) {
-    result.status = Status::Fail("modeling: no support plane within " + std::to_string(static_cast<int>(o.support_max_tilt_deg)) +
-                                 " deg of up (" + derived.up_source + ") holds 5% of the points" +
-                                 (support.status.ok() ? "" : ": " + support.status.message()));
-    return result;
+  s.fit = FitPlane(P, po, rng);
+  if (!s.fit.status.ok() || s.fit.inliers.size() < 0.05 * static_cast<double>(P.cols())) {
+    s.status = Status::Fail("no support plane within " + std::to_string(static_cast<int>(o.support_max_tilt_deg)) +
+                            " deg of up (" + derived.up_source + ") holds 5% of the points" +
+                            (s.fit.status.ok() ? "" : ": " + s.fit.status.message()));
+    return s;
   }
   // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
   // range bin: robust sigma (1.4826 x median |d|) of the points near the plane.
-  const Eigen::Vector3d viewpoint = scan.X_WS.translation();
   constexpr double kBin = 0.25;  // metres of range per bin
   auto bin_of = [&](Eigen::Index i) { return static_cast<std::size_t>((P.col(i) - viewpoint).norm() / kBin); };
   std::vector<std::vector<double>> near_by_bin;
   std::vector<double> near;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = std::abs(support.plane.SignedDistance(P.col(i)));
+    const double d = std::abs(s.fit.plane.SignedDistance(P.col(i)));
     if (d >= 3 * o.support_threshold_m) continue;
     near.push_back(d);
     const std::size_t b = bin_of(i);
     if (near_by_bin.size() <= b) near_by_bin.resize(b + 1);
     near_by_bin[b].push_back(d);
   }
-  result.noise_sigma_m = MadSigma(near);
-  std::vector<double> sigma_by_bin(near_by_bin.size(), result.noise_sigma_m);
+  s.noise_sigma_m = MadSigma(near);
+  std::vector<double> sigma_by_bin(near_by_bin.size(), s.noise_sigma_m);
   for (std::size_t b = 0; b < near_by_bin.size(); ++b)
     if (near_by_bin[b].size() >= 200) sigma_by_bin[b] = MadSigma(near_by_bin[b]);
   auto sigma_at = [&](Eigen::Index i) {
     const std::size_t b = bin_of(i);
     return b < sigma_by_bin.size() ? sigma_by_bin[b] : sigma_by_bin.back();
   };
-  const double thr = std::max(o.min_inlier_threshold_m, 3.0 * result.noise_sigma_m);
-  derived.noise_sigma_m = result.noise_sigma_m;
-  derived.inlier_threshold_m = thr;
-  std::vector<int> support_idx, rest;
+  s.threshold_m = std::max(o.min_inlier_threshold_m, 3.0 * s.noise_sigma_m);
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = support.plane.SignedDistance(P.col(i)), sigma = sigma_at(i);
-    if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) support_idx.push_back(static_cast<int>(i));
-    else if (d > std::max(o.above_support_m, 3.0 * sigma)) rest.push_back(static_cast<int>(i));
+    const double d = s.fit.plane.SignedDistance(P.col(i)), sigma = sigma_at(i);
+    if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) s.inliers.push_back(static_cast<int>(i));
+    else if (d > std::max(o.above_support_m, 3.0 * sigma)) s.above.push_back(static_cast<int>(i));
   }
-  SupportPlane sp;
-  sp.plane = Bound(support.plane, P, support_idx);
-  result.world.support_planes.push_back(sp);
-  for (int i : support_idx) seg[static_cast<std::size_t>(valid[static_cast<std::size_t>(i)])] = core::kLabelSupport;
+  s.bounded = Bound(s.fit.plane, P, s.inliers);
+  return s;
+}
 
-  std::uint32_t next_label = core::kFirstObjectLabel;
-  auto assign = [&](const std::vector<int>& idx_in_P, std::uint32_t label) {
-    for (int i : idx_in_P) seg[static_cast<std::size_t>(valid[static_cast<std::size_t>(i)])] = label;
-  };
-
-  // 2. World structure: large planes among the points above the support (walls).
+// Stage "structure": large connected planes among the points `rest` (walls); removes their points
+// from `rest`.
+std::vector<Segment> ExtractStructure(const Eigen::Matrix3Xd& P, std::vector<int>& rest, double thr,
+                                      const AutonomousOptions& o, core::Rng& rng) {
+  std::vector<Segment> walls;
   for (int round = 0; round < 4 && rest.size() >= static_cast<std::size_t>(o.structure_plane_min_points); ++round) {
     const Eigen::Matrix3Xd R = Columns(P, rest);
     PlaneFitOptions wo;
@@ -348,11 +335,6 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
     const PlaneFrame f(wall.plane);
-    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-    for (const auto& b : bp.boundary) {
-      lo = lo.cwiseMin(f.To2d(b));
-      hi = hi.cwiseMax(f.To2d(b));
-    }
     // Extent along the plane's own principal directions (the hull's bounding box in a fixed frame
     // would over-estimate a diagonal strip).
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
@@ -366,38 +348,42 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov / static_cast<double>(wall.inliers.size())).eigenvalues();
     // The extent of a uniform strip of width w has variance w^2 / 12.
     if (std::sqrt(12.0 * ev.minCoeff()) < o.structure_plane_min_extent_m) break;
-    std::vector<int> in_P, keep;
+    Segment seg;
+    std::vector<int> keep;
     std::vector<bool> is_in(rest.size(), false);
     for (int i : wall.inliers) is_in[static_cast<std::size_t>(i)] = true;
-    for (std::size_t k = 0; k < rest.size(); ++k) (is_in[k] ? in_P : keep).push_back(rest[k]);
-    ModeledObject obj;
-    obj.label = next_label++;
-    obj.params = bp;
-    obj.mesh = PlaneMesh(bp);
-    obj.completion = "none";
-    obj.fit_inliers = in_P.size();
-    obj.fit_rms_m = wall.rms_m;
-    obj.segment_points = in_P.size();
-    obj.visible_fraction = 1.0;  // a plane bounded by its own inliers' hull is seen by construction
-    assign(in_P, obj.label);
-    result.world.objects.push_back(std::move(obj));
+    for (std::size_t k = 0; k < rest.size(); ++k) (is_in[k] ? seg.points : keep).push_back(rest[k]);
+    seg.object.params = bp;
+    seg.object.mesh = PlaneMesh(bp);
+    seg.object.completion = "none";
+    seg.object.fit_inliers = seg.points.size();
+    seg.object.fit_rms_m = wall.rms_m;
+    seg.object.visible_fraction = 1.0;  // a plane bounded by its own inliers' hull is seen by construction
+    walls.push_back(std::move(seg));
     rest = std::move(keep);
   }
+  return walls;
+}
 
-  // 3. Object candidates: points above the support whose projection falls inside its bounds.
-  {
-    const PlaneFrame f(support.plane);
-    std::vector<Eigen::Vector2d> hull;
-    for (const auto& b : sp.plane.boundary) hull.push_back(f.To2d(b));
-    std::vector<int> inside;
-    for (int i : rest)
-      if (InsidePolygon(hull, f.To2d(P.col(i)), 0.02)) inside.push_back(i);
-    rest = std::move(inside);
-  }
-  if (rest.empty()) {
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return result;
-  }
+// Stage "over support": the points of `rest` whose projection falls inside the support's bounds.
+std::vector<int> OverSupport(const Eigen::Matrix3Xd& P, const std::vector<int>& rest, const BoundedPlane& support) {
+  const PlaneFrame f(support.plane);
+  std::vector<Eigen::Vector2d> hull;
+  for (const auto& b : support.boundary) hull.push_back(f.To2d(b));
+  std::vector<int> inside;
+  for (int i : rest)
+    if (InsidePolygon(hull, f.To2d(P.col(i)), 0.02)) inside.push_back(i);
+  return inside;
+}
+
+// Stage "clusters": PCL normals (oriented to the viewpoint) and Euclidean clusters of the points
+// `rest`; each cluster's points with a normal.
+struct Cluster {
+  OrientedPoints points;
+  std::vector<int> index;  // into the valid points
+};
+std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector<int>& rest,
+                                    const Eigen::Vector3d& viewpoint, const AutonomousOptions& o) {
   const Eigen::Matrix3Xd Q = Columns(P, rest);
   Cloud::Ptr qcloud = ToPcl(Q);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
@@ -408,7 +394,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     ne.setInputCloud(qcloud);
     ne.setSearchMethod(tree);
     ne.setKSearch(o.normal_neighbours);
-    const Eigen::Vector3f vp = scan.X_WS.translation().cast<float>();
+    const Eigen::Vector3f vp = viewpoint.cast<float>();
     ne.setViewPoint(vp.x(), vp.y(), vp.z());
     ne.compute(normals);
   }
@@ -422,91 +408,175 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     ec.setInputCloud(qcloud);
     ec.extract(clusters);
   }
-
-  // 4. Per cluster: the better of an upright cylinder and a box standing on the support.
+  std::vector<Cluster> out;
   for (const auto& cl : clusters) {
-    OrientedPoints op;
-    std::vector<int> in_P;
-    for (int i : cl.indices) {
+    Cluster c;
+    std::vector<int> with_normal;
+    for (int i : cl.indices)
+      if (std::isfinite(normals[static_cast<std::size_t>(i)].normal_x)) with_normal.push_back(i);
+    c.points.p.resize(3, static_cast<Eigen::Index>(with_normal.size()));
+    c.points.n.resize(3, static_cast<Eigen::Index>(with_normal.size()));
+    for (std::size_t k = 0; k < with_normal.size(); ++k) {
+      const int i = with_normal[k];
       const auto& nn = normals[static_cast<std::size_t>(i)];
-      if (!std::isfinite(nn.normal_x)) continue;
-      in_P.push_back(rest[static_cast<std::size_t>(i)]);
+      c.points.p.col(static_cast<Eigen::Index>(k)) = Q.col(i);
+      c.points.n.col(static_cast<Eigen::Index>(k)) = Eigen::Vector3d(nn.normal_x, nn.normal_y, nn.normal_z).normalized();
+      c.index.push_back(rest[static_cast<std::size_t>(i)]);
     }
-    op.p.resize(3, static_cast<Eigen::Index>(in_P.size()));
-    op.n.resize(3, static_cast<Eigen::Index>(in_P.size()));
-    {
-      Eigen::Index k = 0;
-      for (int i : cl.indices) {
-        const auto& nn = normals[static_cast<std::size_t>(i)];
-        if (!std::isfinite(nn.normal_x)) continue;
-        op.p.col(k) = Q.col(i);
-        op.n.col(k++) = Eigen::Vector3d(nn.normal_x, nn.normal_y, nn.normal_z).normalized();
-      }
-    }
-    if (op.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
-    // Fit both primitives at a threshold; score each completed primitive by the cluster points on its
-    // surface, then by residual.
-    auto fit_all = [&](double t) {
-      std::vector<Candidate> cands;
-      CylinderFitOptions co;
-      co.inlier_threshold_m = t;
-      co.axis_prior = support.plane.normal;
-      const CylinderFit cf = FitCylinder(op, co, rng);
-      if (cf.status.ok()) {
-        const core::Cylinder c = StandCylinder(cf.cylinder, op, support.plane, t);
-        cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}});
-      }
-      BoxFitOptions bo;
-      bo.inlier_threshold_m = t;
-      const BoxFit bf = FitBoxOnPlane(op, support.plane, bo, rng);
-      if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}});
-      for (auto& c : cands) {
-        double ss = 0;
-        for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
-          const double d = std::holds_alternative<core::Box>(c.params)
-                               ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
-                               : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
-          if (d < 3 * t) c.near.push_back(d);
-          if (d < t) {
-            ++c.inliers;
-            ss += d * d;
-          }
-        }
-        c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
-      }
-      return cands;
-    };
-    auto better = [](const Candidate& a, const Candidate& b) {
-      return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms;
-    };
-    double t_cluster = thr;
-    std::vector<Candidate> cands = fit_all(t_cluster);
-    if (cands.empty()) continue;
-    // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
-    // and fit again at 3 sigma if that is clearly above the support's threshold.
-    {
-      const double sigma_c = MadSigma(std::max_element(cands.begin(), cands.end(), better)->near);
-      if (3.0 * sigma_c > 1.2 * thr) {
-        t_cluster = 3.0 * sigma_c;
-        std::vector<Candidate> again = fit_all(t_cluster);
-        if (!again.empty()) cands = std::move(again);
-      }
-    }
-    const auto best = std::max_element(cands.begin(), cands.end(), better);
-    ModeledObject obj;
-    obj.label = next_label++;
-    obj.params = best->params;
-    obj.mesh = best->mesh;
-    obj.completion = "primitive";
-    obj.fit_inliers = best->inliers;
-    obj.fit_rms_m = best->rms;
-    obj.segment_points = in_P.size();
-    obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * t_cluster, o.seed + obj.label);
-    assign(in_P, obj.label);
-    result.world.objects.push_back(std::move(obj));
+    if (c.points.size() >= static_cast<std::size_t>(o.min_cluster_points)) out.push_back(std::move(c));
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return out;
+}
+
+// Stage "fit": the better of an upright cylinder and a box standing on the support, completed to a
+// closed primitive; nullopt when neither fits.
+std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Plane& support, double thr,
+                                        core::Rng& rng, std::uint64_t visibility_seed) {
+  // Fit both primitives at a threshold; score each completed primitive by the cluster points on its
+  // surface, then by residual.
+  auto fit_all = [&](double t) {
+    std::vector<Candidate> cands;
+    CylinderFitOptions co;
+    co.inlier_threshold_m = t;
+    co.axis_prior = support.normal;
+    const CylinderFit cf = FitCylinder(op, co, rng);
+    if (cf.status.ok()) {
+      const core::Cylinder c = StandCylinder(cf.cylinder, op, support, t);
+      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}});
+    }
+    BoxFitOptions bo;
+    bo.inlier_threshold_m = t;
+    const BoxFit bf = FitBoxOnPlane(op, support, bo, rng);
+    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}});
+    for (auto& c : cands) {
+      double ss = 0;
+      for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+        const double d = std::holds_alternative<core::Box>(c.params)
+                             ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
+                             : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
+        if (d < 3 * t) c.near.push_back(d);
+        if (d < t) {
+          ++c.inliers;
+          ss += d * d;
+        }
+      }
+      c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
+    }
+    return cands;
+  };
+  auto better = [](const Candidate& a, const Candidate& b) {
+    return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms;
+  };
+  double t_cluster = thr;
+  std::vector<Candidate> cands = fit_all(t_cluster);
+  if (cands.empty()) return std::nullopt;
+  // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
+  // and fit again at 3 sigma if that is clearly above the support's threshold.
+  {
+    const double sigma_c = MadSigma(std::max_element(cands.begin(), cands.end(), better)->near);
+    if (3.0 * sigma_c > 1.2 * thr) {
+      t_cluster = 3.0 * sigma_c;
+      std::vector<Candidate> again = fit_all(t_cluster);
+      if (!again.empty()) cands = std::move(again);
+    }
+  }
+  const auto best = std::max_element(cands.begin(), cands.end(), better);
+  ModeledObject obj;
+  obj.params = best->params;
+  obj.mesh = best->mesh;
+  obj.completion = "primitive";
+  obj.fit_inliers = best->inliers;
+  obj.fit_rms_m = best->rms;
+  obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * t_cluster, visibility_seed);
+  return obj;
+}
+
+// Wall-clock time of the named stages.
+class StageClock {
+ public:
+  explicit StageClock(std::vector<std::pair<std::string, double>>& out) : out_(out) {}
+  void Stage(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.emplace_back(name, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>>& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+}  // namespace
+
+ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
+  if (Status s = o.Validate(); !s) throw core::Error(s.message());
+  scan.CheckConsistent();
+  const auto t0 = std::chrono::steady_clock::now();
+  ModelingResult result;
+  StageClock clock(result.timings);
+  auto done = [&](Status status) {
+    result.status = std::move(status);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(result);
+  };
+  result.segments = scan;
+  result.segments.normals.resize(3, 0);
+  result.segments.label.assign(scan.size(), core::kLabelNone);
+  const ValidPoints valid = Valid(scan);
+  const Eigen::Matrix3Xd& P = valid.P;
+  auto assign = [&](const std::vector<int>& idx_in_P, std::uint32_t label) {
+    for (int i : idx_in_P) result.segments.label[static_cast<std::size_t>(valid.index[static_cast<std::size_t>(i)])] = label;
+  };
+  if (valid.index.size() < 100)
+    return done(Status::Fail("modeling: the scan has only " + std::to_string(valid.index.size()) +
+                             " points with a return (at least 100 are needed)"));
+  core::Rng rng(o.seed, 1);
+  const Eigen::Vector3d viewpoint = scan.X_WS.translation();
+  clock.Stage("valid points");
+
+  // Which way is up: given, or the dominant plane below the sensor.
+  Derived& derived = result.world.derived;
+  if (o.up) {
+    derived.up = o.up->normalized();
+    derived.up_source = "given";
+  } else {
+    const UpDetection up = DetectUp(P, scan.X_WS, o, rng);
+    if (!up.status.ok()) return done(Status::Fail("modeling: " + up.status.message()));
+    derived.up = up.up;
+    derived.up_source = "detected";
+  }
+  derived.up_from_image_up_deg =
+      std::acos(std::clamp(derived.up.dot(-(scan.X_WS.linear() * Eigen::Vector3d::UnitY())), -1.0, 1.0)) * 180 / M_PI;
+  clock.Stage("up");
+
+  Support support = FindSupport(P, viewpoint, derived, o, rng);
+  if (!support.status.ok()) return done(Status::Fail("modeling: " + support.status.message()));
+  result.noise_sigma_m = derived.noise_sigma_m = support.noise_sigma_m;
+  derived.inlier_threshold_m = support.threshold_m;
+  result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, support.bounded});
+  assign(support.inliers, core::kLabelSupport);
+  clock.Stage("support");
+
+  std::uint32_t next_label = core::kFirstObjectLabel;
+  auto add = [&](ModeledObject obj, const std::vector<int>& points) {
+    obj.label = next_label++;
+    obj.segment_points = points.size();
+    assign(points, obj.label);
+    result.world.objects.push_back(std::move(obj));
+  };
+  std::vector<int> rest = std::move(support.above);
+  for (Segment& wall : ExtractStructure(P, rest, support.threshold_m, o, rng)) add(std::move(wall.object), wall.points);
+  clock.Stage("structure");
+
+  rest = OverSupport(P, rest, support.bounded);
+  if (rest.empty()) return done(Status::Ok());
+  const std::vector<Cluster> clusters = ClusterObjects(P, rest, viewpoint, o);
+  clock.Stage("normals and clusters");
+
+  for (const Cluster& c : clusters)
+    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, rng, o.seed + next_label))
+      add(std::move(*obj), c.index);
+  clock.Stage("fits");
+  return done(Status::Ok());
 }
 
 }  // namespace s2g::modeling

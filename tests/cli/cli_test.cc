@@ -248,9 +248,13 @@ TEST_F(cli_EndToEnd, BadMultiViewOptionsNameTheOptionAndExit2) {
 
 TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 2 -o scan.pcd").status, 0);
-  ASSERT_EQ(S2g("model scan.pcd -o model").status, 0);
+  const Ran mr = S2g("model scan.pcd -o model --timings");
+  ASSERT_EQ(mr.status, 0) << mr.err;
   for (const char* f : {"world.json", "model.ply", "segments.pcd", "objects/2.ply", "objects/3.ply"})
     EXPECT_TRUE(fs::exists(dir_ / "model" / f)) << f;
+  for (const char* stage : {"valid points", "up", "support", "structure", "normals and clusters", "fits"})
+    EXPECT_NE(mr.out.find(std::string("  time ") + stage + ": "), std::string::npos) << stage << " in\n" << mr.out;
+  EXPECT_NE(Slurp(dir_ / "model" / "world.json").find("\"up_source\": \"detected\""), std::string::npos);
   const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 1 -o grasps.json");
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_NE(Slurp(dir_ / "grasps.json").find("\"success\": true"), std::string::npos);
@@ -260,6 +264,28 @@ TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   EXPECT_NE(m.find("\"chamfer_mm\""), std::string::npos);
   EXPECT_NE(m.find("\"model_type\": \"cylinder\""), std::string::npos);
   EXPECT_NE(m.find("\"model_type\": \"box\""), std::string::npos);
+}
+
+// An empty cloud, one of NaNs only and one of a single point: exit 2, the file and what is missing
+// named, no model folder left.
+TEST_F(cli_EndToEnd, ModelOfDegenerateCloudsSaysWhatIsMissing) {
+  auto pcd = [](int n, const std::string& point) {
+    std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+                    std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) + "\nDATA ascii\n";
+    for (int i = 0; i < n; ++i) s += point + "\n";
+    return s;
+  };
+  Write("empty.pcd", pcd(0, ""));
+  Write("nan.pcd", pcd(50, "nan nan nan"));
+  Write("one.pcd", pcd(1, "0.1 0.2 1.0"));
+  for (const char* name : {"empty.pcd", "nan.pcd", "one.pcd"}) {
+    const Ran r = S2g(std::string("model ") + name + " -o model");
+    EXPECT_EQ(r.status, 2) << name;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("points with a return"), std::string::npos) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+  }
+  ExpectOnly({"empty.pcd", "nan.pcd", "one.pcd"});
 }
 
 TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {

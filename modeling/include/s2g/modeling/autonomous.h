@@ -4,6 +4,9 @@
 /// the support, and per cluster the better of a cylinder and an oriented box standing on the support,
 /// completed to closed primitives.
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "s2g/core/rng.h"
 #include "s2g/modeling/fitting.h"
@@ -61,6 +64,8 @@ struct ModelingResult {
   core::PointCloud segments;  ///< the input cloud with label = segment (same size and order)
   double noise_sigma_m = 0.0; ///< robust residual of the support plane
   double seconds = 0.0;
+  /// Wall-clock seconds of the pipeline's stages, in order (`s2g model --timings`).
+  std::vector<std::pair<std::string, double>> timings;
   core::Status status;
 };
 
