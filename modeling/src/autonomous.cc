@@ -491,6 +491,50 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
   return obj;
 }
 
+// Stage "join": pieces of one object that a gap in the data split into several clusters (a dropout
+// along an edge, an occluder in front) are joined when one primitive explains them together: for
+// clusters whose bounding boxes come within kJoinGapM, the union is fitted, and kept when its inliers
+// are at least kJoinInlierShare of the two fits' together (issue 6, step 4: "joined where one
+// primitive explains several pieces"). Both constants are assumed, not from the paper.
+constexpr double kJoinGapM = 0.03;
+constexpr double kJoinInlierShare = 0.9;
+struct Fitted {
+  ModeledObject object;
+  Cluster cluster;
+};
+bool Near(const Cluster& a, const Cluster& b, double gap) {
+  const Eigen::Vector3d a_lo = a.points.p.rowwise().minCoeff(), a_hi = a.points.p.rowwise().maxCoeff();
+  const Eigen::Vector3d b_lo = b.points.p.rowwise().minCoeff(), b_hi = b.points.p.rowwise().maxCoeff();
+  return ((a_lo.array() - gap) <= b_hi.array()).all() && ((b_lo.array() - gap) <= a_hi.array()).all();
+}
+Cluster Union(const Cluster& a, const Cluster& b) {
+  Cluster u;
+  u.points.p.resize(3, a.points.p.cols() + b.points.p.cols());
+  u.points.n.resize(3, a.points.n.cols() + b.points.n.cols());
+  u.points.p << a.points.p, b.points.p;
+  u.points.n << a.points.n, b.points.n;
+  u.index = a.index;
+  u.index.insert(u.index.end(), b.index.begin(), b.index.end());
+  return u;
+}
+void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double thr, core::Rng& rng,
+                std::uint64_t seed) {
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (std::size_t i = 0; i < fitted.size() && !joined; ++i)
+      for (std::size_t j = i + 1; j < fitted.size() && !joined; ++j) {
+        if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM)) continue;
+        Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
+        auto obj = FitCluster(u.points, support, thr, rng, seed + i);
+        const double apart = static_cast<double>(fitted[i].object.fit_inliers + fitted[j].object.fit_inliers);
+        if (!obj || static_cast<double>(obj->fit_inliers) < kJoinInlierShare * apart) continue;
+        fitted[i] = {std::move(*obj), std::move(u)};
+        fitted.erase(fitted.begin() + static_cast<std::ptrdiff_t>(j));
+        joined = true;
+      }
+  }
+}
+
 // Wall-clock time of the named stages.
 class StageClock {
  public:
@@ -572,10 +616,14 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   const std::vector<Cluster> clusters = ClusterObjects(P, rest, viewpoint, o);
   clock.Stage("normals and clusters");
 
+  std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, rng, o.seed + next_label))
-      add(std::move(*obj), c.index);
+    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, rng, o.seed + next_label + fitted.size()))
+      fitted.push_back({std::move(*obj), c});
   clock.Stage("fits");
+  JoinPieces(fitted, support.fit.plane, support.threshold_m, rng, o.seed + 1000);
+  for (Fitted& f : fitted) add(std::move(f.object), f.cluster.index);
+  clock.Stage("join");
   return done(Status::Ok());
 }
 

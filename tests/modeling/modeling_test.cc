@@ -132,6 +132,29 @@ TEST(modeling_Fitting, PlaneRansacFindsTheTableNotTheBox) {
   EXPECT_LE(f.inliers.size(), 2100u);
 }
 
+// industrial/corner_pipes at 2.2-2.5 m, where the Kinect's depth steps are 14-18 mm: Euclidean
+// clustering breaks the pipes into dozens of pieces (43-44 model objects for 5 before the join);
+// joined where one primitive explains them, each pipe is one cylinder. Up is detected (walls and
+// floor in view).
+TEST(modeling_Pipeline, CornerPipesPiecesJoinIntoOneCylinderEach) {
+  const auto [scene, r, gt_labels] = ScanAndModel("industrial/corner_pipes", 1);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_LT(std::acos(std::min(1.0, r.world.derived.up.z())) * 180 / M_PI, 1.0);
+  EXPECT_LE(r.world.objects.size(), 5u);
+  for (const auto& gt : scene.objects) {
+    if (gt.shape != scenes::Shape::kCylinder) continue;
+    const auto& c_gt = std::get<core::Cylinder>(gt.primitive);
+    const ModeledObject* m = nullptr;
+    for (const auto& o : r.world.objects)
+      if (o.type() == "cylinder" && (std::get<core::Cylinder>(o.params).center - c_gt.center).norm() < 0.1) m = &o;
+    ASSERT_NE(m, nullptr) << gt.name;
+    const auto e = eval::CompareCylinders(std::get<core::Cylinder>(m->params), c_gt);
+    std::cout << gt.name << ": radius error " << e.radius_m * 1000 << " mm, axis " << e.axis_angle_deg << " deg\n";
+    EXPECT_LT(std::abs(e.radius_m), 0.004) << gt.name;
+    EXPECT_LT(e.axis_angle_deg, 0.5) << gt.name;
+  }
+}
+
 TEST(modeling_Pipeline, SameSeedSameWorld) {
   const auto a = ScanAndModel("tabletop/box_can", 9).result;
   const auto b = ScanAndModel("tabletop/box_can", 9).result;

@@ -85,7 +85,7 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabels) {
   // Measured on this release (issue 6's goals are 0.98 and 0.90).
   EXPECT_GT(table, 0.985);
   EXPECT_GT(table_min, 0.97);
-  EXPECT_GT(object, 0.76);
+  EXPECT_GT(object, 0.80);
 }
 
 // Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a
