@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "robust_stats.h"
+#include "s2g/modeling/free_space.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -191,6 +192,7 @@ struct Candidate {
   std::size_t inliers = 0;
   double rms = 0.0;
   std::vector<double> near;  // distances of the points near the surface
+  double plausibility = 1.0;  // 1 - its share of surface in observed free space
 };
 }  // namespace
 
@@ -430,8 +432,18 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
 
 // Stage "fit": the better of an upright cylinder and a box standing on the support, completed to a
 // closed primitive; nullopt when neither fits.
+// Verification (the paper's free-space check): a candidate with more than kMaxFreeFraction of its
+// surface in observed free space (kFreeMargin inlier thresholds in front of the measured depth) is
+// rejected when another has at most kPlausibleFreeFraction there; kFreeSamples surface samples per
+// candidate. All assumed: correct models of the real mOSD objects keep 80-99% of their surface out
+// of free space, a thin-walled bowl's cylinder about 56% (its cavity).
+constexpr double kMaxFreeFraction = 0.5;
+constexpr double kPlausibleFreeFraction = 0.25;
+constexpr double kFreeMargin = 2.0;
+constexpr std::size_t kFreeSamples = 1500;
+
 std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Plane& support, double thr,
-                                        core::Rng& rng, std::uint64_t visibility_seed) {
+                                        const FreeSpace* free_space, core::Rng& rng, std::uint64_t visibility_seed) {
   // Fit both primitives at a threshold; score each completed primitive by the cluster points on its
   // surface, then by residual.
   auto fit_all = [&](double t) {
@@ -442,12 +454,12 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
     const CylinderFit cf = FitCylinder(op, co, rng);
     if (cf.status.ok()) {
       const core::Cylinder c = StandCylinder(cf.cylinder, op, support, t);
-      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}});
+      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}, 1.0});
     }
     BoxFitOptions bo;
     bo.inlier_threshold_m = t;
     const BoxFit bf = FitBoxOnPlane(op, support, bo, rng);
-    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}});
+    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}, 1.0});
     for (auto& c : cands) {
       double ss = 0;
       for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
@@ -480,8 +492,20 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
       if (!again.empty()) cands = std::move(again);
     }
   }
+  // Verification: candidates mostly in observed free space are rejected in favour of a plausible
+  // one; otherwise (a bowl's cavity is free space for both primitives) the choice stays with the
+  // inliers and the object is flagged by its plausibility.
+  if (free_space && free_space->status().ok()) {
+    core::Rng vrng(visibility_seed, 0xF5EE);
+    for (auto& c : cands)
+      c.plausibility = 1.0 - free_space->Test(c.mesh, kFreeMargin * t_cluster, kFreeSamples, vrng).free_fraction();
+    auto implausible = [](const Candidate& c) { return c.plausibility < 1.0 - kMaxFreeFraction; };
+    if (std::any_of(cands.begin(), cands.end(), [](const Candidate& c) { return c.plausibility >= 1.0 - kPlausibleFreeFraction; }))
+      cands.erase(std::remove_if(cands.begin(), cands.end(), implausible), cands.end());
+  }
   const auto best = std::max_element(cands.begin(), cands.end(), better);
   ModeledObject obj;
+  obj.plausibility = best->plausibility;
   obj.params = best->params;
   obj.mesh = best->mesh;
   obj.completion = "primitive";
@@ -525,7 +549,7 @@ void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double 
       for (std::size_t j = i + 1; j < fitted.size() && !joined; ++j) {
         if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM)) continue;
         Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
-        auto obj = FitCluster(u.points, support, thr, rng, seed + i);
+        auto obj = FitCluster(u.points, support, thr, nullptr, rng, seed + i);
         const double apart = static_cast<double>(fitted[i].object.fit_inliers + fitted[j].object.fit_inliers);
         if (!obj || static_cast<double>(obj->fit_inliers) < kJoinInlierShare * apart) continue;
         fitted[i] = {std::move(*obj), std::move(u)};
@@ -616,14 +640,24 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   const std::vector<Cluster> clusters = ClusterObjects(P, rest, viewpoint, o);
   clock.Stage("normals and clusters");
 
+  const FreeSpace free_space(scan);
+  const FreeSpace* verify = free_space.status().ok() ? &free_space : nullptr;
+  // Fits decide which clusters are one object; then each object's model is chosen again with the
+  // free-space verification.
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, rng, o.seed + next_label + fitted.size()))
+    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, nullptr, rng, o.seed + next_label + fitted.size()))
       fitted.push_back({std::move(*obj), c});
   clock.Stage("fits");
   JoinPieces(fitted, support.fit.plane, support.threshold_m, rng, o.seed + 1000);
-  for (Fitted& f : fitted) add(std::move(f.object), f.cluster.index);
   clock.Stage("join");
+  for (Fitted& f : fitted) {
+    if (verify)
+      if (auto obj = FitCluster(f.cluster.points, support.fit.plane, support.threshold_m, verify, rng, o.seed + next_label))
+        f.object = std::move(*obj);
+    add(std::move(f.object), f.cluster.index);
+  }
+  clock.Stage("verify");
   return done(Status::Ok());
 }
 

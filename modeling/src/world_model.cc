@@ -186,6 +186,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"params", Params(o.params)},
                             {"mesh", mesh},
                             {"visible_fraction", o.visible_fraction},
+                            {"plausibility", o.plausibility},
                             {"completion", o.completion},
                             {"segment_points", o.segment_points},
                             {"fit", {{"inliers", o.fit_inliers}, {"rms", o.fit_rms_m}}}});
@@ -242,6 +243,7 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       if (!type.is_string()) throw FieldError{where + ".type: expected a string"};
       m.params = ParseParams(type.get<std::string>(), At(o, "params", where), where + ".params");
       m.visible_fraction = Num(o, "visible_fraction", where);
+      if (o.contains("plausibility")) m.plausibility = Num(o, "plausibility", where);  // since issue 6
       m.completion = At(o, "completion", where).get<std::string>();
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));

@@ -30,6 +30,9 @@ struct ModeledObject {
   ObjectParams params;
   core::TriangleMesh mesh;        ///< closed for completed primitives, world frame
   double visible_fraction = 0.0;  ///< fraction of the model's surface that the scan observed
+  /// 1 - the fraction of the model's surface (of samples that fall on pixels with a return) lying in
+  /// space the sensor saw through (FreeSpace); 1 when the scan cannot tell (unorganized).
+  double plausibility = 1.0;
   std::string completion;         ///< how the unseen side was completed ("primitive", "none")
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;

@@ -1,0 +1,49 @@
+#pragma once
+/// Verification against the free space the sensor saw (the single-view modeling paper's check of
+/// its models, Sec. IV): a model surface point that lies in front of what the sensor measured along
+/// the same ray sits in space the sensor saw through, so a model with many such points is wrong.
+/// For organized scans the test is made in the image: the scan's own pinhole is recovered from its
+/// points (u = fx x/z + cx, v = fy y/z + cy by least squares), each model sample is projected to its
+/// pixel, and compared with the nearest depth measured in the pixel's 3 x 3 neighbourhood. Pixels
+/// without a return say nothing.
+#include <optional>
+
+#include "s2g/core/rng.h"
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+
+namespace s2g::modeling {
+
+class FreeSpace {
+ public:
+  /// Fails (status) for unorganized clouds and for organized ones whose points do not follow a
+  /// pinhole to within max_rms_px (3 px leaves room for a sensor's lateral noise, such as the
+  /// simulated Kinect's 0.8 px and more at grazing incidence).
+  explicit FreeSpace(const core::PointCloud& scan, double max_rms_px = 3.0);
+  const core::Status& status() const { return status_; }
+
+  struct Check {
+    std::size_t samples = 0;  ///< model samples that project onto a pixel with a return
+    std::size_t free = 0;     ///< ...of which lie more than the margin in front of the measured depth
+    double free_fraction() const { return samples ? static_cast<double>(free) / static_cast<double>(samples) : 0.0; }
+  };
+  /// Samples n points of the mesh's surface (world frame) and counts those in observed free space,
+  /// more than margin_m in front of the measured depth.
+  Check Test(const core::TriangleMesh& mesh, double margin_m, std::size_t n, core::Rng& rng) const;
+
+  double fx() const { return fx_; }
+  double fy() const { return fy_; }
+  double cx() const { return cx_; }
+  double cy() const { return cy_; }
+
+ private:
+  const core::PointCloud* scan_ = nullptr;
+  core::Pose X_SW_ = core::Pose::Identity();
+  double fx_ = 0, fy_ = 0, cx_ = 0, cy_ = 0;
+  /// Per pixel, the nearest depth (z, sensor frame) measured in its 3 x 3 neighbourhood; NaN where
+  /// the pixel has no return.
+  std::vector<float> depth_;
+  core::Status status_;
+};
+
+}  // namespace s2g::modeling
