@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <unordered_map>
@@ -432,6 +433,45 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
 
 // Stage "fit": the better of an upright cylinder and a box standing on the support, completed to a
 // closed primitive; nullopt when neither fits.
+// The faces of a box (bit k for face k: -x, +x, -y, +y, -z, +z of the box frame) on which at least
+// kFaceMinPoints, or kFaceMinShare of the cluster, lie within `thr` with their normal (turned to the
+// sensor) within kFaceNormalDeg of the face's outward normal (all assumed).
+constexpr std::size_t kFaceMinPoints = 30;
+constexpr double kFaceMinShare = 0.05;
+constexpr double kFaceNormalDeg = 30;
+int SeenFaces(const core::Box& box, const OrientedPoints& op, double thr) {
+  std::array<std::size_t, 6> count{};
+  const Eigen::Vector3d h = 0.5 * box.size;
+  const double cos_max = std::cos(kFaceNormalDeg * M_PI / 180);
+  for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+    const Eigen::Vector3d q = box.rotation.transpose() * (op.p.col(i) - box.center);
+    const Eigen::Vector3d n = box.rotation.transpose() * op.n.col(i);
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      if (std::abs(q[u]) > h[u] + thr || std::abs(q[v]) > h[v] + thr) continue;
+      // The points' normals face the sensor, as a seen face's outward normal does.
+      if (n[axis] < -cos_max && std::abs(q[axis] + h[axis]) < thr) ++count[static_cast<std::size_t>(2 * axis)];
+      if (n[axis] > cos_max && std::abs(q[axis] - h[axis]) < thr) ++count[static_cast<std::size_t>(2 * axis + 1)];
+    }
+  }
+  const auto min_points = std::max(kFaceMinPoints, static_cast<std::size_t>(kFaceMinShare * static_cast<double>(op.size())));
+  int seen = 0;
+  for (std::size_t k = 0; k < count.size(); ++k)
+    if (count[k] >= min_points) seen |= 1 << k;
+  return seen;
+}
+// Seen from one side only: of the faces, just one vertical one (neither the top nor a second side);
+// `up` is the support's normal.
+bool OneSideOnly(const core::Box& box, int seen, const Eigen::Vector3d& up) {
+  int vertical = 0, horizontal = 0;
+  for (int k = 0; k < 6; ++k) {
+    if (!(seen >> k & 1)) continue;
+    const bool is_horizontal = std::abs(box.rotation.col(k / 2).dot(up)) > std::cos(M_PI / 4);
+    (is_horizontal ? horizontal : vertical) += 1;
+  }
+  return vertical == 1 && horizontal == 0;
+}
+
 // Verification (the paper's free-space check): a candidate with more than kMaxFreeFraction of its
 // surface in observed free space (kFreeMargin inlier thresholds in front of the measured depth) is
 // rejected when another has at most kPlausibleFreeFraction there; kFreeSamples surface samples per
@@ -506,6 +546,11 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
   const auto best = std::max_element(cands.begin(), cands.end(), better);
   ModeledObject obj;
   obj.plausibility = best->plausibility;
+  if (const auto* box = std::get_if<core::Box>(&best->params)) {
+    const int seen = SeenFaces(*box, op, t_cluster);
+    for (int k = 0; k < 6; ++k) obj.seen_faces += seen >> k & 1;
+    obj.one_side_only = OneSideOnly(*box, seen, support.normal);
+  }
   obj.params = best->params;
   obj.mesh = best->mesh;
   obj.completion = "primitive";

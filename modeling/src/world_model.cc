@@ -187,6 +187,8 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"mesh", mesh},
                             {"visible_fraction", o.visible_fraction},
                             {"plausibility", o.plausibility},
+                            {"seen_faces", o.seen_faces},
+                            {"one_side_only", o.one_side_only},
                             {"completion", o.completion},
                             {"segment_points", o.segment_points},
                             {"fit", {{"inliers", o.fit_inliers}, {"rms", o.fit_rms_m}}}});
@@ -244,6 +246,8 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       m.params = ParseParams(type.get<std::string>(), At(o, "params", where), where + ".params");
       m.visible_fraction = Num(o, "visible_fraction", where);
       if (o.contains("plausibility")) m.plausibility = Num(o, "plausibility", where);  // since issue 6
+      if (o.contains("seen_faces")) m.seen_faces = static_cast<int>(Num(o, "seen_faces", where));
+      if (o.contains("one_side_only")) m.one_side_only = At(o, "one_side_only", where).get<bool>();
       m.completion = At(o, "completion", where).get<std::string>();
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));

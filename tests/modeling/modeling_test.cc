@@ -6,6 +6,7 @@
 #include "s2g/eval/primitive_errors.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
+#include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
 
 namespace s2g::modeling {
@@ -152,6 +153,41 @@ TEST(modeling_Pipeline, CornerPipesPiecesJoinIntoOneCylinderEach) {
     std::cout << gt.name << ": radius error " << e.radius_m * 1000 << " mm, axis " << e.axis_angle_deg << " deg\n";
     EXPECT_LT(std::abs(e.radius_m), 0.004) << gt.name;
     EXPECT_LT(e.axis_angle_deg, 0.5) << gt.name;
+  }
+}
+
+// A tall box seen face on from below its top: only its front face is in view, so its depth is not
+// observed and the model says so (issue 6, "Must show"); the box of box_can, seen on two sides and
+// the top, is not flagged.
+TEST(modeling_Pipeline, BoxSeenFromOneSideOnlyIsFlagged) {
+  const auto spec = scenes::ParseSceneSpec(
+      "name: one_side\n"
+      "support: {size: [1.2, 0.8, 0.05], height: 0.75}\n"
+      "objects:\n"
+      "  - {name: box, shape: box, size: [0.20, 0.10, 0.40], position: [0.0, 0.1]}\n"
+      "sensor: {model: kinect_v1, position: [0.0, -0.9, 1.05], look_at: [0.0, 0.1, 0.85]}\n",
+      "one_side.yaml", ".");
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  const auto scene = scenes::CompileScene(spec.value()).value();
+  const sim::SceneRaycaster rc(scene);
+  sim::ScanOptions so;
+  so.seed = 1;
+  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), so);
+  AutonomousOptions mo;
+  mo.up = Eigen::Vector3d::UnitZ();
+  const ModelingResult r = ModelScan(scan.cloud, mo);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.world.objects.size(), 1u);
+  const ModeledObject& box = r.world.objects[0];
+  std::cout << "face on: " << box.type() << ", " << box.seen_faces << " faces seen\n";
+  EXPECT_EQ(box.type(), "box");
+  EXPECT_EQ(box.seen_faces, 1);
+  EXPECT_TRUE(box.one_side_only);
+
+  const auto box_can = ScanAndModel("tabletop/box_can", 1).result;
+  for (const auto& o : box_can.world.objects) {
+    EXPECT_FALSE(o.one_side_only) << o.type();
+    if (o.type() == "box") EXPECT_EQ(o.seen_faces, 3);  // two sides and the top
   }
 }
 

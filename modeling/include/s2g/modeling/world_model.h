@@ -33,6 +33,12 @@ struct ModeledObject {
   /// 1 - the fraction of the model's surface (of samples that fall on pixels with a return) lying in
   /// space the sensor saw through (FreeSpace); 1 when the scan cannot tell (unorganized).
   double plausibility = 1.0;
+  /// Faces of a box model that the scan's points support (of -x, +x, -y, +y, -z, +z in the box
+  /// frame; 0 for other types), and whether the box was seen from one side only: one vertical face
+  /// and neither the top nor a second side, so that its depth is not observed but assumed (the
+  /// single-view modeling paper's first difficulty). world.json "seen_faces", "one_side_only".
+  int seen_faces = 0;
+  bool one_side_only = false;
   std::string completion;         ///< how the unseen side was completed ("primitive", "none")
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;
