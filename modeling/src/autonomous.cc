@@ -4,7 +4,6 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -149,42 +148,72 @@ core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const 
   return c;
 }
 
-// The largest connected part of the points idx of P, where points in the same or in touching cells
-// of a grid of `cell` metres are connected: Euclidean clustering at about that distance, in linear
-// time (a radius search in a dense plane's inliers returns thousands of points each).
-std::vector<int> LargestConnectedPart(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double cell) {
+// Euclidean clusters: the connected components of the points of P (columns idx) where two points
+// closer than `tolerance` are connected, as PCL's EuclideanClusterExtraction finds them, largest
+// first, each sorted, those outside [min_size, max_size] dropped. In a grid of cells tolerance / sqrt(3)
+// wide every cell is connected within itself, so only pairs of nearby cells not yet joined need a
+// search for one close pair of points: near linear time on dense scans, where a radius search
+// returns hundreds of neighbours per point.
+std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double tolerance,
+                                                std::size_t min_size, std::size_t max_size) {
   struct Hash {
     std::size_t operator()(const Eigen::Vector3i& k) const {
       return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349663u ^
              static_cast<std::size_t>(k.z()) * 83492791u;
     }
   };
+  const double cell = tolerance / std::sqrt(3.0);
   std::unordered_map<Eigen::Vector3i, int, Hash> cell_of;  // cell -> its index
-  std::vector<int> point_cell(idx.size());
+  std::vector<Eigen::Vector3i> keys;
+  std::vector<std::vector<int>> members;  // positions in idx, per cell
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3i key = (P.col(idx[k]) / cell).array().floor().cast<int>();
-    point_cell[k] = cell_of.emplace(key, static_cast<int>(cell_of.size())).first->second;
+    const auto [it, fresh] = cell_of.emplace(key, static_cast<int>(keys.size()));
+    if (fresh) keys.push_back(key), members.emplace_back();
+    members[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(k));
   }
-  std::vector<int> parent(cell_of.size());
+  std::vector<int> parent(keys.size());
   for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
   auto root = [&](int c) {
-    while (parent[static_cast<std::size_t>(c)] != c) c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
+    while (parent[static_cast<std::size_t>(c)] != c)
+      c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
     return c;
   };
-  for (const auto& [key, c] : cell_of)
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cell_of.find(key + Eigen::Vector3i(dx, dy, dz));
-          if (it != cell_of.end()) parent[static_cast<std::size_t>(root(it->second))] = root(c);
+  const double tol2 = tolerance * tolerance;
+  for (std::size_t a = 0; a < keys.size(); ++a)
+    for (int dx = -2; dx <= 2; ++dx)  // cells two apart can still hold points closer than the tolerance
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dz = -2; dz <= 2; ++dz) {
+          const auto it = cell_of.find(keys[a] + Eigen::Vector3i(dx, dy, dz));
+          if (it == cell_of.end() || it->second <= static_cast<int>(a)) continue;  // each pair once
+          const int ra = root(static_cast<int>(a)), rb = root(it->second);
+          if (ra == rb) continue;
+          bool close = false;
+          for (int i : members[a]) {
+            for (int j : members[static_cast<std::size_t>(it->second)])
+              if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
+                close = true;
+                break;
+              }
+            if (close) break;
+          }
+          if (close) parent[static_cast<std::size_t>(rb)] = ra;
         }
-  std::vector<std::size_t> size(parent.size(), 0);
-  for (int c : point_cell) ++size[static_cast<std::size_t>(root(c))];
-  const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
-  std::vector<int> out;
-  for (std::size_t k = 0; k < idx.size(); ++k)
-    if (root(point_cell[k]) == largest) out.push_back(idx[k]);
-  return out;
+  std::unordered_map<int, std::vector<int>> by_root;
+  for (std::size_t c = 0; c < keys.size(); ++c) {
+    auto& out = by_root[root(static_cast<int>(c))];
+    for (int k : members[c]) out.push_back(idx[static_cast<std::size_t>(k)]);
+  }
+  std::vector<std::vector<int>> clusters;
+  for (auto& [r, pts] : by_root)
+    if (pts.size() >= min_size && pts.size() <= max_size) {
+      std::sort(pts.begin(), pts.end());
+      clusters.push_back(std::move(pts));
+    }
+  std::sort(clusters.begin(), clusters.end(), [](const auto& x, const auto& y) {
+    return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
+  });
+  return clusters;
 }
 
 struct Candidate {
@@ -334,7 +363,9 @@ std::vector<Segment> ExtractStructure(const Eigen::Matrix3Xd& P, std::vector<int
     if (!wall.status.ok() || wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     // A wall is one connected region: keep the largest connected part of the inliers, so that a
     // plane through several separate objects (two pipes) does not pass as one.
-    wall.inliers = LargestConnectedPart(R, wall.inliers, 3.0 * o.cluster_tolerance_m);
+    const auto parts = EuclideanClusters(R, wall.inliers, 3.0 * o.cluster_tolerance_m, 1, wall.inliers.size());
+    if (parts.empty()) break;
+    wall.inliers = parts.front();
     if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
     const PlaneFrame f(wall.plane);
@@ -401,21 +432,15 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
     ne.setViewPoint(vp.x(), vp.y(), vp.z());
     ne.compute(normals);
   }
-  std::vector<pcl::PointIndices> clusters;
-  {
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(o.cluster_tolerance_m);
-    ec.setMinClusterSize(o.min_cluster_points);
-    ec.setMaxClusterSize(o.max_cluster_points);
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(qcloud);
-    ec.extract(clusters);
-  }
+  std::vector<int> all(rest.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  const auto clusters = EuclideanClusters(Q, all, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points),
+                                          static_cast<std::size_t>(o.max_cluster_points));
   std::vector<Cluster> out;
   for (const auto& cl : clusters) {
     Cluster c;
     std::vector<int> with_normal;
-    for (int i : cl.indices)
+    for (int i : cl)
       if (std::isfinite(normals[static_cast<std::size_t>(i)].normal_x)) with_normal.push_back(i);
     c.points.p.resize(3, static_cast<Eigen::Index>(with_normal.size()));
     c.points.n.resize(3, static_cast<Eigen::Index>(with_normal.size()));
