@@ -10,10 +10,10 @@
 #include <array>
 #include <chrono>
 #include <limits>
-#include <unordered_map>
 #include <cmath>
 
 #include "robust_stats.h"
+#include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
 #include "s2g/core/mesh.h"
 
@@ -146,74 +146,6 @@ core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const 
   c.height = std::max(top, 1e-3);
   c.center = base + 0.5 * c.height * c.axis;
   return c;
-}
-
-// Euclidean clusters: the connected components of the points of P (columns idx) where two points
-// closer than `tolerance` are connected, as PCL's EuclideanClusterExtraction finds them, largest
-// first, each sorted, those outside [min_size, max_size] dropped. In a grid of cells tolerance / sqrt(3)
-// wide every cell is connected within itself, so only pairs of nearby cells not yet joined need a
-// search for one close pair of points: near linear time on dense scans, where a radius search
-// returns hundreds of neighbours per point.
-std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double tolerance,
-                                                std::size_t min_size, std::size_t max_size) {
-  struct Hash {
-    std::size_t operator()(const Eigen::Vector3i& k) const {
-      return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349663u ^
-             static_cast<std::size_t>(k.z()) * 83492791u;
-    }
-  };
-  const double cell = tolerance / std::sqrt(3.0);
-  std::unordered_map<Eigen::Vector3i, int, Hash> cell_of;  // cell -> its index
-  std::vector<Eigen::Vector3i> keys;
-  std::vector<std::vector<int>> members;  // positions in idx, per cell
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3i key = (P.col(idx[k]) / cell).array().floor().cast<int>();
-    const auto [it, fresh] = cell_of.emplace(key, static_cast<int>(keys.size()));
-    if (fresh) keys.push_back(key), members.emplace_back();
-    members[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(k));
-  }
-  std::vector<int> parent(keys.size());
-  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
-  auto root = [&](int c) {
-    while (parent[static_cast<std::size_t>(c)] != c)
-      c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
-    return c;
-  };
-  const double tol2 = tolerance * tolerance;
-  for (std::size_t a = 0; a < keys.size(); ++a)
-    for (int dx = -2; dx <= 2; ++dx)  // cells two apart can still hold points closer than the tolerance
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dz = -2; dz <= 2; ++dz) {
-          const auto it = cell_of.find(keys[a] + Eigen::Vector3i(dx, dy, dz));
-          if (it == cell_of.end() || it->second <= static_cast<int>(a)) continue;  // each pair once
-          const int ra = root(static_cast<int>(a)), rb = root(it->second);
-          if (ra == rb) continue;
-          bool close = false;
-          for (int i : members[a]) {
-            for (int j : members[static_cast<std::size_t>(it->second)])
-              if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
-                close = true;
-                break;
-              }
-            if (close) break;
-          }
-          if (close) parent[static_cast<std::size_t>(rb)] = ra;
-        }
-  std::unordered_map<int, std::vector<int>> by_root;
-  for (std::size_t c = 0; c < keys.size(); ++c) {
-    auto& out = by_root[root(static_cast<int>(c))];
-    for (int k : members[c]) out.push_back(idx[static_cast<std::size_t>(k)]);
-  }
-  std::vector<std::vector<int>> clusters;
-  for (auto& [r, pts] : by_root)
-    if (pts.size() >= min_size && pts.size() <= max_size) {
-      std::sort(pts.begin(), pts.end());
-      clusters.push_back(std::move(pts));
-    }
-  std::sort(clusters.begin(), clusters.end(), [](const auto& x, const auto& y) {
-    return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
-  });
-  return clusters;
 }
 
 struct Candidate {
