@@ -388,8 +388,6 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
   return out;
 }
 
-// Stage "fit": the better of an upright cylinder and a box standing on the support, completed to a
-// closed primitive; nullopt when neither fits.
 // The faces of a box (bit k for face k: -x, +x, -y, +y, -z, +z of the box frame) on which at least
 // kFaceMinPoints, or kFaceMinShare of the cluster, lie within `thr` with their normal (turned to the
 // sensor) within kFaceNormalDeg of the face's outward normal (all assumed).
@@ -439,10 +437,19 @@ constexpr double kPlausibleFreeFraction = 0.25;
 constexpr double kFreeMargin = 2.0;
 constexpr std::size_t kFreeSamples = 1500;
 
-std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Plane& support, double thr,
-                                        const FreeSpace* free_space, core::Rng& rng, std::uint64_t visibility_seed) {
-  // Fit both primitives at a threshold; score each completed primitive by the cluster points on its
-  // surface, then by residual.
+// Orders candidates: fewer inliers, then larger residual, is worse.
+bool Worse(const Candidate& a, const Candidate& b) { return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms; }
+
+// A cluster's candidate primitives, fitted at its inlier threshold.
+struct Fits {
+  std::vector<Candidate> cands;
+  double threshold_m = 0.0;
+  const Candidate& Best() const { return *std::max_element(cands.begin(), cands.end(), Worse); }
+};
+
+// Stage "fits": an upright cylinder and a box standing on the support, each completed to a closed
+// primitive and scored by the cluster points on its surface; nullopt when neither fits.
+std::optional<Fits> FitCandidates(const OrientedPoints& op, const core::Plane& support, double thr, core::Rng& rng) {
   auto fit_all = [&](double t) {
     std::vector<Candidate> cands;
     CylinderFitOptions co;
@@ -473,47 +480,49 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
     }
     return cands;
   };
-  auto better = [](const Candidate& a, const Candidate& b) {
-    return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms;
-  };
-  double t_cluster = thr;
-  std::vector<Candidate> cands = fit_all(t_cluster);
-  if (cands.empty()) return std::nullopt;
+  Fits fits;
+  fits.threshold_m = thr;
+  fits.cands = fit_all(thr);
+  if (fits.cands.empty()) return std::nullopt;
   // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
   // and fit again at 3 sigma if that is clearly above the support's threshold.
-  {
-    const double sigma_c = MadSigma(std::max_element(cands.begin(), cands.end(), better)->near);
-    if (3.0 * sigma_c > 1.2 * thr) {
-      t_cluster = 3.0 * sigma_c;
-      std::vector<Candidate> again = fit_all(t_cluster);
-      if (!again.empty()) cands = std::move(again);
-    }
+  const double sigma_c = MadSigma(fits.Best().near);
+  if (3.0 * sigma_c > 1.2 * thr) {
+    std::vector<Candidate> again = fit_all(3.0 * sigma_c);
+    if (!again.empty()) fits.cands = std::move(again), fits.threshold_m = 3.0 * sigma_c;
   }
-  // Verification: candidates mostly in observed free space are rejected in favour of a plausible
-  // one; otherwise (a bowl's cavity is free space for both primitives) the choice stays with the
-  // inliers and the object is flagged by its plausibility.
-  if (free_space && free_space->status().ok()) {
-    core::Rng vrng(visibility_seed, 0xF5EE);
+  return fits;
+}
+
+// Stage "verify": the model among the candidates, after the verification against the free space
+// the sensor saw (when the scan allows it): candidates mostly in observed free space are rejected in
+// favour of a plausible one; otherwise (a bowl's cavity is free space for both primitives) the
+// choice stays with the inliers and the object is flagged by its plausibility.
+ModeledObject Choose(Fits fits, const OrientedPoints& op, const core::Plane& support, const FreeSpace* free_space,
+                     std::uint64_t seed) {
+  auto& cands = fits.cands;
+  if (free_space) {
+    core::Rng vrng(seed, 0xF5EE);
     for (auto& c : cands)
-      c.plausibility = 1.0 - free_space->Test(c.mesh, kFreeMargin * t_cluster, kFreeSamples, vrng).free_fraction();
+      c.plausibility = 1.0 - free_space->Test(c.mesh, kFreeMargin * fits.threshold_m, kFreeSamples, vrng).free_fraction();
     auto implausible = [](const Candidate& c) { return c.plausibility < 1.0 - kMaxFreeFraction; };
     if (std::any_of(cands.begin(), cands.end(), [](const Candidate& c) { return c.plausibility >= 1.0 - kPlausibleFreeFraction; }))
       cands.erase(std::remove_if(cands.begin(), cands.end(), implausible), cands.end());
   }
-  const auto best = std::max_element(cands.begin(), cands.end(), better);
+  const Candidate& best = fits.Best();
   ModeledObject obj;
-  obj.plausibility = best->plausibility;
-  if (const auto* box = std::get_if<core::Box>(&best->params)) {
-    const int seen = SeenFaces(*box, op, t_cluster);
+  obj.plausibility = best.plausibility;
+  if (const auto* box = std::get_if<core::Box>(&best.params)) {
+    const int seen = SeenFaces(*box, op, fits.threshold_m);
     for (int k = 0; k < 6; ++k) obj.seen_faces += seen >> k & 1;
     obj.one_side_only = OneSideOnly(*box, seen, support.normal);
   }
-  obj.params = best->params;
-  obj.mesh = best->mesh;
+  obj.params = best.params;
+  obj.mesh = best.mesh;
   obj.completion = "primitive";
-  obj.fit_inliers = best->inliers;
-  obj.fit_rms_m = best->rms;
-  obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * t_cluster, visibility_seed);
+  obj.fit_inliers = best.inliers;
+  obj.fit_rms_m = best.rms;
+  obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * fits.threshold_m, seed);
   return obj;
 }
 
@@ -525,7 +534,7 @@ std::optional<ModeledObject> FitCluster(const OrientedPoints& op, const core::Pl
 constexpr double kJoinGapM = 0.03;
 constexpr double kJoinInlierShare = 0.9;
 struct Fitted {
-  ModeledObject object;
+  Fits fits;
   Cluster cluster;
 };
 bool Near(const Cluster& a, const Cluster& b, double gap) {
@@ -543,18 +552,17 @@ Cluster Union(const Cluster& a, const Cluster& b) {
   u.index.insert(u.index.end(), b.index.begin(), b.index.end());
   return u;
 }
-void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double thr, core::Rng& rng,
-                std::uint64_t seed) {
+void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double thr, core::Rng& rng) {
   for (bool joined = true; joined;) {
     joined = false;
     for (std::size_t i = 0; i < fitted.size() && !joined; ++i)
       for (std::size_t j = i + 1; j < fitted.size() && !joined; ++j) {
         if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM)) continue;
         Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
-        auto obj = FitCluster(u.points, support, thr, nullptr, rng, seed + i);
-        const double apart = static_cast<double>(fitted[i].object.fit_inliers + fitted[j].object.fit_inliers);
-        if (!obj || static_cast<double>(obj->fit_inliers) < kJoinInlierShare * apart) continue;
-        fitted[i] = {std::move(*obj), std::move(u)};
+        auto fits = FitCandidates(u.points, support, thr, rng);
+        const double apart = static_cast<double>(fitted[i].fits.Best().inliers + fitted[j].fits.Best().inliers);
+        if (!fits || static_cast<double>(fits->Best().inliers) < kJoinInlierShare * apart) continue;
+        fitted[i] = {std::move(*fits), std::move(u)};
         fitted.erase(fitted.begin() + static_cast<std::ptrdiff_t>(j));
         joined = true;
       }
@@ -642,22 +650,19 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   const std::vector<Cluster> clusters = ClusterObjects(P, rest, viewpoint, o);
   clock.Stage("normals and clusters");
 
-  const FreeSpace free_space(scan);
-  const FreeSpace* verify = free_space.status().ok() ? &free_space : nullptr;
-  // Fits decide which clusters are one object; then each object's model is chosen again with the
+  // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto obj = FitCluster(c.points, support.fit.plane, support.threshold_m, nullptr, rng, o.seed + next_label + fitted.size()))
-      fitted.push_back({std::move(*obj), c});
+    if (auto fits = FitCandidates(c.points, support.fit.plane, support.threshold_m, rng)) fitted.push_back({std::move(*fits), c});
   clock.Stage("fits");
-  JoinPieces(fitted, support.fit.plane, support.threshold_m, rng, o.seed + 1000);
+  JoinPieces(fitted, support.fit.plane, support.threshold_m, rng);
   clock.Stage("join");
+  const FreeSpace free_space(scan);
+  const FreeSpace* verify = free_space.status().ok() ? &free_space : nullptr;
   for (Fitted& f : fitted) {
-    if (verify)
-      if (auto obj = FitCluster(f.cluster.points, support.fit.plane, support.threshold_m, verify, rng, o.seed + next_label))
-        f.object = std::move(*obj);
-    add(std::move(f.object), f.cluster.index);
+    const std::uint64_t seed = o.seed + next_label;
+    add(Choose(std::move(f.fits), f.cluster.points, support.fit.plane, verify, seed), f.cluster.index);
   }
   clock.Stage("verify");
   return done(Status::Ok());

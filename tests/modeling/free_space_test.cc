@@ -74,7 +74,7 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
 }
 
 // The lathes of tabletop/mixed, modeled as cylinders until the rotational fitter exists, cover their
-// cavities, which the sensor sees into: the verification flags them (README: bowl 0.56-0.58, mug
+// cavities, which the sensor sees into: the verification flags them (README: bowl 0.55-0.58, mug
 // 0.86-0.90, box and can 0.98-1.00 over seeds 1-3).
 TEST(modeling_FreeSpace, CylindersOverCavitiesAreFlagged) {
   auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/mixed").value()).value();
