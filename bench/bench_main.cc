@@ -18,6 +18,9 @@
 #include <map>
 #include <string>
 
+#include "s2g/core/io.h"
+#include "s2g/core/memory.h"
+#include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
 #include "s2g/sim/scan_bench.h"
 #include "s2g/sim/sensor.h"
@@ -151,6 +154,25 @@ void BM_Cylinder_PeerPclSacFromNormals(benchmark::State& state) {
 }
 BENCHMARK(BM_Cylinder_PeerPclSacFromNormals)->Unit(benchmark::kMillisecond);
 
+// ------------------------------------------------------------------------------ modeling real scans
+// The autonomous modeller, up detected, on each labelled mOSD scan (README "The modeller on real
+// scans"). Skipped when ../shared/data is absent.
+constexpr const char* kMosdScans[] = {"learn0",  "learn5",  "learn10", "learn17", "learn22", "learn25",
+                                      "learn30", "learn33", "learn36", "learn40", "learn44"};
+void BM_Model_Mosd(benchmark::State& state) {
+  const std::string name = kMosdScans[state.range(0)];
+  const auto cloud = core::ReadPcd(std::string(S2G_SHARED_DIR) + "/data/real/mosd-learn/" + name + ".pcd");
+  if (!cloud.ok()) {
+    state.SkipWithError(cloud.status().message().c_str());
+    return;
+  }
+  std::size_t objects = 0;
+  for (auto _ : state) objects = modeling::ModelScan(cloud.value(), modeling::AutonomousOptions{}).world.objects.size();
+  state.SetLabel(name);
+  state.counters["objects"] = static_cast<double>(objects);
+}
+BENCHMARK(BM_Model_Mosd)->DenseRange(0, static_cast<int>(std::size(kMosdScans)) - 1)->Unit(benchmark::kMillisecond);
+
 // Records each benchmark's real time per iteration while printing the usual table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -167,6 +189,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  core::KeepFreedBuffers();  // as the s2g program runs
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

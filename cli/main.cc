@@ -2,22 +2,17 @@
 // runs a whole experiment. Bad input exits with status 2 and one message naming the file and problem.
 #include <CLI/CLI.hpp>
 
-#include <malloc.h>
-
 #include <iostream>
 
 #include "commands.h"
+#include "s2g/core/memory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "scan2grasp: a ground-truth testbed for single-view 3D modeling and grasping.\n"
       "Stages: scenes -> scan -> model -> grasp -> eval; `s2g run` runs them all into a report.",
       "s2g"};
-  // Keep freed scan-sized buffers (a few MB each) in the heap instead of returning them to the
-  // system: otherwise every scan pays thousands of page faults to map fresh memory again, which
-  // tripled the Kinect's scan time in `s2g bench scan` on tabletop/mixed.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  s2g::core::KeepFreedBuffers();
   app.require_subcommand(1);
   app.set_version_flag("--version", "s2g 0.1.0");
   s2g::cli::AddScenesCommand(app);

@@ -38,7 +38,7 @@ void AddModelCommand(CLI::App& app) {
     std::cout << "model " << a.scan << ": up [" << r.world.derived.up.transpose() << "] (" << r.world.derived.up_source << ", "
               << r.world.derived.up_from_image_up_deg << " deg from the image's up), support plane normal ["
               << sp.normal.transpose() << "], d = " << sp.d << " m, "
-              << r.world.objects.size() << " objects (noise " << r.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
+              << r.world.objects.size() << " objects (noise " << r.world.derived.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
     for (const auto& obj : r.world.objects)
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
                 << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << "\n";

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <limits>
+#include <set>
 #include <cmath>
 
 #include "robust_stats.h"
@@ -158,6 +159,11 @@ struct Candidate {
 };
 }  // namespace
 
+double AngleFromImageUp(const Eigen::Vector3d& direction, const core::Pose& X_WS) {
+  const Eigen::Vector3d image_up = -(X_WS.linear() * Eigen::Vector3d::UnitY());
+  return std::acos(std::clamp(direction.normalized().dot(image_up), -1.0, 1.0)) * 180 / M_PI;
+}
+
 UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, const AutonomousOptions& o,
                      core::Rng& rng) {
   UpDetection out;
@@ -166,7 +172,6 @@ UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, con
   Eigen::Matrix3Xd sample(3, (n + step - 1) / step);
   for (Eigen::Index i = 0, k = 0; i < n; i += step) sample.col(k++) = points.col(i);
   const Eigen::Vector3d viewpoint = X_WS.translation();
-  const Eigen::Vector3d image_up = -(X_WS.linear() * Eigen::Vector3d::UnitY());
   const auto min_inliers = static_cast<std::size_t>(o.up_min_plane_fraction * static_cast<double>(sample.cols()));
   struct Found {
     Eigen::Vector3d normal;
@@ -181,7 +186,7 @@ UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, con
     if (!fit.status.ok() || fit.inliers.size() < min_inliers) break;
     Eigen::Vector3d normal = fit.plane.normal;
     if (fit.plane.SignedDistance(viewpoint) < 0) normal = -normal;  // towards the sensor
-    planes.push_back({normal, std::acos(std::clamp(normal.dot(image_up), -1.0, 1.0)) * 180 / M_PI, fit.inliers.size()});
+    planes.push_back({normal, AngleFromImageUp(normal, X_WS), fit.inliers.size()});
     std::vector<bool> inlier(static_cast<std::size_t>(sample.cols()), false);
     for (int i : fit.inliers) inlier[static_cast<std::size_t>(i)] = true;
     Eigen::Matrix3Xd rest(3, sample.cols() - static_cast<Eigen::Index>(fit.inliers.size()));
@@ -200,8 +205,6 @@ UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, con
   if (!best)  // ...or the one nearest to below it
     best = &*std::min_element(planes.begin(), planes.end(), [](const Found& a, const Found& b) { return a.angle_deg < b.angle_deg; });
   out.up = best->normal;
-  out.from_image_up_deg = best->angle_deg;
-  out.inliers = best->inliers;
   return out;
 }
 
@@ -347,6 +350,7 @@ std::vector<int> OverSupport(const Eigen::Matrix3Xd& P, const std::vector<int>& 
 struct Cluster {
   OrientedPoints points;
   std::vector<int> index;  // into the valid points
+  Eigen::Vector3d lo, hi;  // bounding box of the points
 };
 std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector<int>& rest,
                                     const Eigen::Vector3d& viewpoint, const AutonomousOptions& o) {
@@ -383,7 +387,10 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
       c.points.n.col(static_cast<Eigen::Index>(k)) = Eigen::Vector3d(nn.normal_x, nn.normal_y, nn.normal_z).normalized();
       c.index.push_back(rest[static_cast<std::size_t>(i)]);
     }
-    if (c.points.size() >= static_cast<std::size_t>(o.min_cluster_points)) out.push_back(std::move(c));
+    if (c.points.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
+    c.lo = c.points.p.rowwise().minCoeff();
+    c.hi = c.points.p.rowwise().maxCoeff();
+    out.push_back(std::move(c));
   }
   return out;
 }
@@ -536,11 +543,10 @@ constexpr double kJoinInlierShare = 0.9;
 struct Fitted {
   Fits fits;
   Cluster cluster;
+  int id = 0;  // new for every union, so that a pair tried once is not fitted again
 };
 bool Near(const Cluster& a, const Cluster& b, double gap) {
-  const Eigen::Vector3d a_lo = a.points.p.rowwise().minCoeff(), a_hi = a.points.p.rowwise().maxCoeff();
-  const Eigen::Vector3d b_lo = b.points.p.rowwise().minCoeff(), b_hi = b.points.p.rowwise().maxCoeff();
-  return ((a_lo.array() - gap) <= b_hi.array()).all() && ((b_lo.array() - gap) <= a_hi.array()).all();
+  return ((a.lo.array() - gap) <= b.hi.array()).all() && ((b.lo.array() - gap) <= a.hi.array()).all();
 }
 Cluster Union(const Cluster& a, const Cluster& b) {
   Cluster u;
@@ -550,19 +556,25 @@ Cluster Union(const Cluster& a, const Cluster& b) {
   u.points.n << a.points.n, b.points.n;
   u.index = a.index;
   u.index.insert(u.index.end(), b.index.begin(), b.index.end());
+  u.lo = a.lo.cwiseMin(b.lo);
+  u.hi = a.hi.cwiseMax(b.hi);
   return u;
 }
 void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double thr, core::Rng& rng) {
+  int next_id = 0;
+  for (Fitted& f : fitted) f.id = next_id++;
+  std::set<std::pair<int, int>> tried;  // pairs whose union did not pass
   for (bool joined = true; joined;) {
     joined = false;
     for (std::size_t i = 0; i < fitted.size() && !joined; ++i)
       for (std::size_t j = i + 1; j < fitted.size() && !joined; ++j) {
-        if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM)) continue;
+        if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM) || !tried.insert({fitted[i].id, fitted[j].id}).second)
+          continue;
         Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
         auto fits = FitCandidates(u.points, support, thr, rng);
         const double apart = static_cast<double>(fitted[i].fits.Best().inliers + fitted[j].fits.Best().inliers);
         if (!fits || static_cast<double>(fits->Best().inliers) < kJoinInlierShare * apart) continue;
-        fitted[i] = {std::move(*fits), std::move(u)};
+        fitted[i] = {std::move(*fits), std::move(u), next_id++};
         fitted.erase(fitted.begin() + static_cast<std::ptrdiff_t>(j));
         joined = true;
       }
@@ -622,13 +634,12 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     derived.up = up.up;
     derived.up_source = "detected";
   }
-  derived.up_from_image_up_deg =
-      std::acos(std::clamp(derived.up.dot(-(scan.X_WS.linear() * Eigen::Vector3d::UnitY())), -1.0, 1.0)) * 180 / M_PI;
+  derived.up_from_image_up_deg = AngleFromImageUp(derived.up, scan.X_WS);
   clock.Stage("up");
 
   Support support = FindSupport(P, viewpoint, derived, o, rng);
   if (!support.status.ok()) return done(Status::Fail("modeling: " + support.status.message()));
-  result.noise_sigma_m = derived.noise_sigma_m = support.noise_sigma_m;
+  derived.noise_sigma_m = support.noise_sigma_m;
   derived.inlier_threshold_m = support.threshold_m;
   result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, support.bounded});
   assign(support.inliers, core::kLabelSupport);
@@ -654,7 +665,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   // free-space verification.
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto fits = FitCandidates(c.points, support.fit.plane, support.threshold_m, rng)) fitted.push_back({std::move(*fits), c});
+    if (auto fits = FitCandidates(c.points, support.fit.plane, support.threshold_m, rng)) fitted.push_back({std::move(*fits), c, 0});
   clock.Stage("fits");
   JoinPieces(fitted, support.fit.plane, support.threshold_m, rng);
   clock.Stage("join");

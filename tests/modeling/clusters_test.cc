@@ -10,19 +10,18 @@
 #include "s2g/modeling/clusters.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
+#include "kinect_scan.h"
 
 namespace s2g::modeling {
 namespace {
 
 TEST(modeling_Clusters, SameAsPclEuclideanClusterExtraction) {
-  auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/mixed").value()).value();
-  const sim::SceneRaycaster rc(scene);
-  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), {});
+  const core::PointCloud scan = testing::KinectScan(testing::BuiltInScene("tabletop/mixed"), 0);
   // The points above the table top (z 0.75 m), as the pipeline clusters them.
   std::vector<Eigen::Vector3d> pts;
-  for (std::size_t i = 0; i < scan.cloud.size(); ++i)
-    if (scan.cloud.valid(i) && scan.cloud.xyz(2, static_cast<Eigen::Index>(i)) > 0.76f)
-      pts.push_back(scan.cloud.xyz.col(static_cast<Eigen::Index>(i)).cast<double>());
+  for (std::size_t i = 0; i < scan.size(); ++i)
+    if (scan.valid(i) && scan.xyz(2, static_cast<Eigen::Index>(i)) > 0.76f)
+      pts.push_back(scan.xyz.col(static_cast<Eigen::Index>(i)).cast<double>());
   ASSERT_GT(pts.size(), 5000u);
   Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(pts.size()));
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);

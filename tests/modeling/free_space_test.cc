@@ -10,6 +10,7 @@
 #include "s2g/modeling/free_space.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
+#include "kinect_scan.h"
 
 namespace s2g::modeling {
 namespace {
@@ -19,12 +20,9 @@ struct Scanned {
   core::PointCloud cloud;
 };
 Scanned ScanBoxCan() {
-  auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/box_can").value()).value();
-  const sim::SceneRaycaster rc(scene);
-  sim::ScanOptions so;
-  so.seed = 3;
-  auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), so);
-  return {std::move(scene), std::move(scan.cloud)};
+  auto scene = testing::BuiltInScene("tabletop/box_can");
+  auto cloud = testing::KinectScan(scene, 3);
+  return {std::move(scene), std::move(cloud)};
 }
 
 TEST(modeling_FreeSpace, RecoversThePinholeAndFindsACylinderInFreeSpace) {
@@ -77,20 +75,17 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
 // cavities, which the sensor sees into: the verification flags them (README: bowl 0.55-0.58, mug
 // 0.86-0.90, box and can 0.98-1.00 over seeds 1-3).
 TEST(modeling_FreeSpace, CylindersOverCavitiesAreFlagged) {
-  auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/mixed").value()).value();
-  const sim::SceneRaycaster rc(scene);
-  sim::ScanOptions so;
-  so.seed = 1;
-  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), so);
+  const auto scene = testing::BuiltInScene("tabletop/mixed");
+  const core::PointCloud cloud = testing::KinectScan(scene, 1);
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
-  const ModelingResult r = ModelScan(scan.cloud, o);
+  const ModelingResult r = ModelScan(cloud, o);
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   for (const auto& gt : scene.objects) {
     // The model object holding most of the object's points.
     std::map<std::uint32_t, std::size_t> votes;
-    for (std::size_t i = 0; i < scan.cloud.size(); ++i)
-      if (scan.cloud.label[i] == gt.label) ++votes[r.segments.label[i]];
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (cloud.label[i] == gt.label) ++votes[r.segments.label[i]];
     const auto best = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     ASSERT_NE(best, votes.end()) << gt.name;
     const ModeledObject* m = r.world.FindObject(best->first);

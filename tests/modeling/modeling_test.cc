@@ -8,6 +8,7 @@
 #include "s2g/modeling/fitting.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
+#include "kinect_scan.h"
 
 namespace s2g::modeling {
 namespace {
@@ -19,14 +20,11 @@ struct Scanned {
 };
 
 Scanned ScanAndModel(const std::string& scene_name, std::uint64_t seed) {
-  auto scene = scenes::CompileScene(scenes::LoadSceneSpec(scene_name).value()).value();
-  const sim::SceneRaycaster rc(scene);
-  sim::ScanOptions so;
-  so.seed = seed;
-  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), so);
+  auto scene = testing::BuiltInScene(scene_name);
+  const core::PointCloud cloud = testing::KinectScan(scene, seed);
   AutonomousOptions mo;
   mo.seed = seed;
-  return {scene, ModelScan(scan.cloud, mo), scan.cloud.label};
+  return {scene, ModelScan(cloud, mo), cloud.label};
 }
 
 // The modeled object that most of the ground-truth object's points were assigned to.
@@ -152,7 +150,7 @@ TEST(modeling_Pipeline, CornerPipesPiecesJoinIntoOneCylinderEach) {
     const auto e = eval::CompareCylinders(std::get<core::Cylinder>(m->params), c_gt);
     std::cout << gt.name << ": radius error " << e.radius_m * 1000 << " mm, axis " << e.axis_angle_deg << " deg\n";
     EXPECT_LT(std::abs(e.radius_m), 0.004) << gt.name;
-    EXPECT_LT(e.axis_angle_deg, 0.5) << gt.name;
+    EXPECT_LT(e.axis_angle_deg, 0.25) << gt.name;  // 0.03 and 0.12 measured
   }
 }
 
@@ -169,13 +167,9 @@ TEST(modeling_Pipeline, BoxSeenFromOneSideOnlyIsFlagged) {
       "one_side.yaml", ".");
   ASSERT_TRUE(spec.ok()) << spec.status().message();
   const auto scene = scenes::CompileScene(spec.value()).value();
-  const sim::SceneRaycaster rc(scene);
-  sim::ScanOptions so;
-  so.seed = 1;
-  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), sim::SensorPose(scene.sensor), so);
   AutonomousOptions mo;
   mo.up = Eigen::Vector3d::UnitZ();
-  const ModelingResult r = ModelScan(scan.cloud, mo);
+  const ModelingResult r = ModelScan(testing::KinectScan(scene, 1), mo);
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   ASSERT_EQ(r.world.objects.size(), 1u);
   const ModeledObject& box = r.world.objects[0];
@@ -187,7 +181,9 @@ TEST(modeling_Pipeline, BoxSeenFromOneSideOnlyIsFlagged) {
   const auto box_can = ScanAndModel("tabletop/box_can", 1).result;
   for (const auto& o : box_can.world.objects) {
     EXPECT_FALSE(o.one_side_only) << o.type();
-    if (o.type() == "box") EXPECT_EQ(o.seen_faces, 3);  // two sides and the top
+    if (o.type() == "box") {
+      EXPECT_EQ(o.seen_faces, 3);  // two sides and the top
+    }
   }
 }
 

@@ -11,7 +11,6 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -23,6 +22,7 @@
 #include "s2g/modeling/autonomous.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
+#include "kinect_scan.h"
 
 namespace s2g::modeling {
 namespace {
@@ -99,19 +99,26 @@ TEST(modeling_RealScans, EveryRealScanIsModeledWithoutUp) {
     EXPECT_EQ(r.world.derived.up_source, "detected");
     EXPECT_FALSE(r.world.support_planes.empty());
     // The support's normal is the detected up to within the support fit's tilt.
-    EXPECT_LT(Degrees(r.world.support_planes[0].plane.plane.normal, r.world.derived.up), 2.0) << e.path();
-    std::cout << e.path().filename().string() << ": up " << r.world.derived.up_from_image_up_deg
+    const double off = Degrees(r.world.support_planes[0].plane.plane.normal, r.world.derived.up);
+    EXPECT_LT(off, 1.0) << e.path();  // at most 0.67 deg measured (the stereo mug)
+    std::cout << e.path().filename().string() << ": support " << off << " deg from the detected up, up "
+              << r.world.derived.up_from_image_up_deg
               << " deg from the image's up, " << r.world.objects.size() << " objects, " << r.seconds << " s\n";
     ++scans;
   }
   EXPECT_EQ(scans, 12);  // 11 mOSD learn scans and the PCL stereo mug
 }
 
-TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabels) {
+// Our segments, and beside them the PCL peer of issue 6 on the same scans: a RANSAC support plane
+// (1 cm) and Euclidean clusters of the rest (2 cm, at least 200 points), the tutorial way.
+TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
   const fs::path dir = kReal / "mosd-learn";
   if (!fs::is_directory(dir)) GTEST_SKIP() << "no real scans at " << dir << " (../shared/data absent)";
-  double table_sum = 0, object_sum = 0, table_min = 1;
-  int scans = 0, objects = 0;
+  struct Row {
+    double table = 0, table_min = 1, object = 0;
+    int objects = 0;
+  } ours, peer;
+  int scans = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".pcd") continue;
     auto cloud = core::ReadPcd(e.path());
@@ -119,81 +126,52 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabels) {
     ASSERT_TRUE(cloud.value().has_labels()) << e.path();
     const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
     ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
-    const eval::SegmentationIoU s = eval::ScoreSegmentation(MosdTruth(cloud.value().label), r.segments.label);
-    std::ostringstream line;
-    line << std::fixed << std::setprecision(3) << e.path().filename().string() << ": table IoU " << s.support_iou
-         << ", objects";
-    for (const auto& [label, iou] : s.object_iou) line << " " << iou;
-    std::cout << line.str() << "\n";
-    table_sum += s.support_iou;
-    table_min = std::min(table_min, s.support_iou);
-    for (const auto& [label, iou] : s.object_iou) object_sum += iou, ++objects;
-    ++scans;
-  }
-  ASSERT_EQ(scans, 11);
-  const double table = table_sum / scans, object = object_sum / objects;
-  std::cout << "mean table IoU " << table << " (min " << table_min << "), mean object IoU " << object << " over "
-            << objects << " objects\n";
-  // Measured on this release (issue 6's goals are 0.98 and 0.90).
-  EXPECT_GT(table, 0.985);
-  EXPECT_GT(table_min, 0.97);
-  EXPECT_GT(object, 0.80);
-}
-
-// The PCL peer of issue 6 on the same scans, in the same run: a RANSAC support plane (1 cm) and
-// Euclidean clusters of the rest (2 cm, at least 200 points), the tutorial way.
-TEST(modeling_Peers, BeatsPclEuclideanClustersOnMosd) {
-  const fs::path dir = fs::path(S2G_SHARED_DIR) / "data" / "real" / "mosd-learn";
-  if (!fs::is_directory(dir)) GTEST_SKIP() << "no real scans at " << dir << " (../shared/data absent)";
-  struct Row {
-    double table = 0, object = 0, seconds = 0;
-    int objects = 0;
-  } ours, peer;
-  int scans = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".pcd") continue;
-    const auto cloud = core::ReadPcd(e.path()).value();
-    const auto truth = MosdTruth(cloud.label);
-    auto t0 = std::chrono::steady_clock::now();
-    const ModelingResult r = ModelScan(cloud, AutonomousOptions{});
-    ours.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ASSERT_TRUE(r.status.ok()) << r.status.message();
-    t0 = std::chrono::steady_clock::now();
-    const auto peer_labels = PclPeer(cloud);
-    peer.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto truth = MosdTruth(cloud.value().label);
+    const auto peer_labels = PclPeer(cloud.value());
     for (auto [row, labels] : {std::pair{&ours, &r.segments.label}, std::pair{&peer, &peer_labels}}) {
-      const auto s = eval::ScoreSegmentation(truth, *labels);
+      const eval::SegmentationIoU s = eval::ScoreSegmentation(truth, *labels);
       row->table += s.support_iou;
+      row->table_min = std::min(row->table_min, s.support_iou);
       for (const auto& [label, iou] : s.object_iou) row->object += iou, ++row->objects;
+      if (row != &ours) continue;
+      std::ostringstream line;
+      line << std::fixed << std::setprecision(3) << e.path().filename().string() << ": table IoU " << s.support_iou
+           << ", objects";
+      for (const auto& [label, iou] : s.object_iou) line << " " << iou;
+      std::cout << line.str() << "\n";
     }
     ++scans;
   }
   ASSERT_EQ(scans, 11);
   for (auto [name, row] : {std::pair{"s2g", &ours}, std::pair{"pcl_euclidean", &peer}})
-    std::cout << "method=" << name << " table_iou=" << row->table / scans << " object_iou=" << row->object / row->objects
-              << " s_per_scan=" << row->seconds / scans << "\n";
-  EXPECT_GT(ours.object / ours.objects, peer.object / peer.objects);
+    std::cout << "method=" << name << " table_iou=" << row->table / scans << " (min " << row->table_min
+              << ") object_iou=" << row->object / row->objects << " over " << row->objects << " objects\n";
+  // Measured on this release (issue 6's goals are 0.98 and 0.90, above both peers).
   EXPECT_GT(ours.table / scans, 0.985);
+  EXPECT_GT(ours.table_min, 0.97);
+  EXPECT_GT(ours.object / ours.objects, 0.80);
+  EXPECT_GT(ours.object / ours.objects, peer.object / peer.objects);
 }
 
 // Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a
 // real camera delivers them (VIEWPOINT identity). Up is detected in both.
 TEST(modeling_DetectUp, FindsTheTableInWorldAndCameraFrames) {
-  auto scene = scenes::CompileScene(scenes::LoadSceneSpec("tabletop/mixed").value()).value();
-  const sim::SceneRaycaster rc(scene);
+  const auto scene = testing::BuiltInScene("tabletop/mixed");
   const core::Pose X_WS = sim::SensorPose(scene.sensor);
-  const auto scan = sim::ScanScene(scene, rc, *sim::MakeSensor("kinect_v1").value(), X_WS, sim::ScanOptions{});
-  const ModelingResult world = ModelScan(scan.cloud, AutonomousOptions{});
+  const core::PointCloud cloud = testing::KinectScan(scene, 0);
+  const ModelingResult world = ModelScan(cloud, AutonomousOptions{});
   ASSERT_TRUE(world.status.ok()) << world.status.message();
-  EXPECT_LT(Degrees(world.world.derived.up, Eigen::Vector3d::UnitZ()), 0.5);
+  std::cout << "world frame: up " << Degrees(world.world.derived.up, Eigen::Vector3d::UnitZ()) << " deg off\n";
+  EXPECT_LT(Degrees(world.world.derived.up, Eigen::Vector3d::UnitZ()), 0.3);  // 0.17 measured
 
-  core::PointCloud camera = scan.cloud;
-  camera.xyz = (X_WS.inverse().cast<float>() * scan.cloud.xyz.colwise().homogeneous()).eval();
+  core::PointCloud camera = cloud;
+  camera.xyz = (X_WS.inverse().cast<float>() * cloud.xyz.colwise().homogeneous()).eval();
   camera.X_WS = core::Pose::Identity();
   const ModelingResult cam = ModelScan(camera, AutonomousOptions{});
   ASSERT_TRUE(cam.status.ok()) << cam.status.message();
   const Eigen::Vector3d up_S = X_WS.linear().transpose() * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(Degrees(cam.world.derived.up, up_S), 0.5);
+  std::cout << "camera frame: up " << Degrees(cam.world.derived.up, up_S) << " deg off\n";
+  EXPECT_LT(Degrees(cam.world.derived.up, up_S), 0.3);
   EXPECT_EQ(cam.world.objects.size(), world.world.objects.size());
 }
 

@@ -52,17 +52,16 @@ struct AutonomousOptions {
 /// `up_min_plane_fraction` of the points.
 struct UpDetection {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double from_image_up_deg = 0.0;
-  std::size_t inliers = 0;  ///< of the subsample
   core::Status status;
 };
+/// The angle (degrees) between a direction and the image's up direction (X_WS applied to -y).
+double AngleFromImageUp(const Eigen::Vector3d& direction, const core::Pose& X_WS);
 UpDetection DetectUp(const Eigen::Matrix3Xd& points, const core::Pose& X_WS, const AutonomousOptions& options,
                      core::Rng& rng);
 
 struct ModelingResult {
   WorldModel world;
   core::PointCloud segments;  ///< the input cloud with label = segment (same size and order)
-  double noise_sigma_m = 0.0; ///< robust residual of the support plane
   double seconds = 0.0;
   /// Wall-clock seconds of the pipeline's stages, in order (`s2g model --timings`).
   std::vector<std::pair<std::string, double>> timings;
