@@ -284,6 +284,10 @@ std::vector<ObjectRow> ObjectRows(const TrialOutcome& o, const std::string& run_
       r.axis_error_deg = m.cylinder->axis_angle_deg;
       r.center_error_mm = m.cylinder->center_m * 1000;
     }
+    if (m.profile) {
+      r.profile_rms_mm = m.profile->rms_m * 1000;
+      r.axis_error_deg = m.profile->axis_angle_deg;
+    }
     if (m.box) {
       r.size_error_mm = m.box->max_abs_size_m * 1000;
       r.rotation_error_deg = m.box->rotation_deg;

@@ -25,7 +25,7 @@ std::string Str(const Eigen::MatrixXd& m) {
 Eigen::Vector3d UnitAxis(const Eigen::Vector3d& axis, const char* what) {
   const double n = axis.norm();
   if (!(n > 0.0) || !std::isfinite(n)) {
-    throw core::Error(std::string("CompareCylinders: ") + what + " axis " + Str(axis.transpose()) +
+    throw core::Error(std::string(what) + " axis " + Str(axis.transpose()) +
                       " is zero or not finite");
   }
   return axis / n;
@@ -51,8 +51,8 @@ double RotationAngleDeg(const Eigen::Matrix3d& r) {
 }  // namespace
 
 CylinderError CompareCylinders(const core::Cylinder& model, const core::Cylinder& gt) {
-  const Eigen::Vector3d a = UnitAxis(model.axis, "model");
-  const Eigen::Vector3d b = UnitAxis(gt.axis, "ground-truth");
+  const Eigen::Vector3d a = UnitAxis(model.axis, "CompareCylinders: model");
+  const Eigen::Vector3d b = UnitAxis(gt.axis, "CompareCylinders: ground-truth");
   CylinderError e;
   e.radius_m = model.radius - gt.radius;
   e.height_m = model.height - gt.height;
@@ -104,6 +104,50 @@ SphereError CompareSpheres(const core::Sphere& model, const core::Sphere& gt) {
   SphereError e;
   e.radius_m = model.radius - gt.radius;
   e.center_m = (model.center - gt.center).norm();
+  return e;
+}
+
+double OuterRadiusAt(const core::Rotational& shape, double h) {
+  const auto& p = shape.profile;
+  double r = 0.0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const Eigen::Vector2d a = p[i], b = p[i + 1];
+    if (h < std::min(a.y(), b.y()) || h > std::max(a.y(), b.y())) continue;
+    if (a.y() == b.y()) {
+      r = std::max({r, a.x(), b.x()});
+    } else {
+      r = std::max(r, a.x() + (b.x() - a.x()) * (h - a.y()) / (b.y() - a.y()));
+    }
+  }
+  return r;
+}
+
+core::Rotational AsRotational(const core::Cylinder& c) {
+  core::Rotational r;
+  r.axis = c.axis.normalized();
+  r.base = c.center - 0.5 * c.height * r.axis;
+  r.profile = {{c.radius, 0.0}, {c.radius, c.height}};
+  return r;
+}
+
+ProfileError CompareProfiles(const core::Rotational& model, const core::Rotational& gt) {
+  if (model.profile.empty() || gt.profile.empty()) throw core::Error("CompareProfiles: empty profile");
+  constexpr int kProfileHeights = 50;
+  double top = 0.0;
+  for (const auto& q : gt.profile) top = std::max(top, q.y());
+  ProfileError e;
+  double ss = 0.0;
+  for (int k = 0; k < kProfileHeights; ++k) {
+    const double h = top * (k + 0.5) / kProfileHeights;
+    const double d = OuterRadiusAt(model, h) - OuterRadiusAt(gt, h);
+    ss += d * d;
+    e.max_m = std::max(e.max_m, std::abs(d));
+  }
+  e.rms_m = std::sqrt(ss / kProfileHeights);
+  const Eigen::Vector3d ua = UnitAxis(model.axis, "CompareProfiles: model"), ub = UnitAxis(gt.axis, "CompareProfiles: ground-truth");
+  e.axis_angle_deg = std::acos(std::clamp(std::abs(ua.dot(ub)), 0.0, 1.0)) * 180.0 / M_PI;
+  const Eigen::Vector3d mid = gt.base + 0.5 * top * ub, d = mid - model.base;
+  e.axis_offset_m = (d - d.dot(ua) * ua).norm();
   return e;
 }
 

@@ -11,7 +11,7 @@
 namespace s2g::eval {
 namespace {
 
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;  // 2: object_metrics.profile_rms_mm
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS runs(
@@ -58,6 +58,7 @@ CREATE TABLE IF NOT EXISTS object_metrics(
   size_error_mm REAL,
   rotation_error_deg REAL,
   center_error_mm REAL,
+  profile_rms_mm REAL,
   grasp_success INTEGER,
   PRIMARY KEY(run_id, trial_id, object_name),
   FOREIGN KEY(run_id, trial_id) REFERENCES trials(run_id, trial_id));
@@ -84,8 +85,8 @@ constexpr const char* kInsertTrial =
 constexpr const char* kInsertObject =
     "INSERT INTO object_metrics(run_id, trial_id, object_name, gt_type, model_type, chamfer_mm, "
     "hausdorff_mm, fscore, precision, recall, radius_error_mm, height_error_mm, axis_error_deg, "
-    "size_error_mm, rotation_error_deg, center_error_mm, grasp_success) "
-    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+    "size_error_mm, rotation_error_deg, center_error_mm, profile_rms_mm, grasp_success) "
+    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertGrasp =
     "INSERT INTO grasp_trials(run_id, trial_id, object_name, grasp_index, epsilon, success, "
     "lift_m) "
@@ -276,6 +277,7 @@ struct ResultsStore::Impl {
     st.Bind(o.size_error_mm);
     st.Bind(o.rotation_error_deg);
     st.Bind(o.center_error_mm);
+    st.Bind(o.profile_rms_mm);
     st.Bind(o.grasp_success);
     return StepDone(st, "insert object '" + o.object_name + "' of trial " +
                             std::to_string(o.trial_id) + " of run '" + o.run_id + "'");
@@ -524,7 +526,7 @@ core::Result<std::vector<ObjectRow>> ResultsStore::Objects(const std::string& ru
       "SELECT run_id, trial_id, object_name, gt_type, model_type, chamfer_mm, hausdorff_mm, "
       "fscore, "
       "precision, recall, radius_error_mm, height_error_mm, axis_error_deg, size_error_mm, "
-      "rotation_error_deg, center_error_mm, grasp_success FROM object_metrics WHERE run_id = ? "
+      "rotation_error_deg, center_error_mm, profile_rms_mm, grasp_success FROM object_metrics WHERE run_id = ? "
       "ORDER BY trial_id, rowid",
       "read object metrics of run '" + run_id + "'", [&](Statement& st) { st.Bind(run_id); },
       [&](Statement& st) {
@@ -545,7 +547,8 @@ core::Result<std::vector<ObjectRow>> ResultsStore::Objects(const std::string& ru
         o.size_error_mm = st.OptReal(13);
         o.rotation_error_deg = st.OptReal(14);
         o.center_error_mm = st.OptReal(15);
-        o.grasp_success = st.OptBool(16);
+        o.profile_rms_mm = st.OptReal(16);
+        o.grasp_success = st.OptBool(17);
         rows.push_back(std::move(o));
       });
   if (!s.ok()) return s;

@@ -113,6 +113,10 @@ SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldMode
       if (const auto* gc = std::get_if<core::Cylinder>(&g.primitive)) {
         if (const auto* mc = std::get_if<core::Cylinder>(&best->params)) om.cylinder = CompareCylinders(*mc, *gc);
       }
+      if (const auto* gr = std::get_if<core::Rotational>(&g.primitive)) {
+        if (const auto* mr = std::get_if<core::Rotational>(&best->params)) om.profile = CompareProfiles(*mr, *gr);
+        if (const auto* mc = std::get_if<core::Cylinder>(&best->params)) om.profile = CompareProfiles(AsRotational(*mc), *gr);
+      }
       if (const auto* gb = std::get_if<core::Box>(&g.primitive)) {
         if (const auto* mb = std::get_if<core::Box>(&best->params)) om.box = CompareBoxes(*mb, *gb);
       }
@@ -176,6 +180,9 @@ std::string MetricsToJson(const SceneMetrics& m) {
       e["parameter_errors"] = {{"size_mm", {o.box->size_m.x() * 1000, o.box->size_m.y() * 1000, o.box->size_m.z() * 1000}},
                                {"max_size_mm", o.box->max_abs_size_m * 1000}, {"rotation_deg", o.box->rotation_deg},
                                {"center_mm", o.box->center_m * 1000}};
+    if (o.profile)
+      e["parameter_errors"] = {{"profile_rms_mm", o.profile->rms_m * 1000}, {"profile_max_mm", o.profile->max_m * 1000},
+                               {"axis_deg", o.profile->axis_angle_deg}, {"axis_offset_mm", o.profile->axis_offset_m * 1000}};
     e["segment_precision"] = opt(o.segment_precision);
     e["segment_recall"] = opt(o.segment_recall);
     objs.push_back(e);

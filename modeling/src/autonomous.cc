@@ -13,6 +13,8 @@
 #include <set>
 #include <cmath>
 
+#include "candidates.h"
+#include "freeform.h"
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
@@ -28,6 +30,7 @@ Status AutonomousOptions::Validate() const {
       !(up_max_from_image_up_deg > 0 && up_max_from_image_up_deg <= 180))
     return Status::Fail("AutonomousOptions: up detection needs up_sample_points >= 100, up_plane_threshold_m > 0, "
                         "up_max_planes >= 1, up_min_plane_fraction in (0, 1), up_max_from_image_up_deg in (0, 180]");
+  if (mesh_segments < 3) return Status::Fail("AutonomousOptions: mesh_segments must be at least 3");
   if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
   if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
     return Status::Fail("AutonomousOptions: thresholds must be positive");
@@ -40,6 +43,7 @@ namespace {
 using internal::MadSigma;
 using internal::RobustExtreme;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using internal::Candidate;
 
 Cloud::Ptr ToPcl(const Eigen::Matrix3Xd& p) {
   Cloud::Ptr c(new Cloud);
@@ -127,36 +131,6 @@ double VisibleFraction(const core::TriangleMesh& mesh, const Cloud::Ptr& observe
   return static_cast<double>(seen) / static_cast<double>(s.cols());
 }
 
-// Completes a fitted cylinder to stand on the support: base on the plane, top at the top cap.
-core::Cylinder StandCylinder(core::Cylinder c, const OrientedPoints& pts, const core::Plane& support, double thr) {
-  if (c.axis.dot(support.normal) < 0) c.axis = -c.axis;
-  const double denom = c.axis.dot(support.normal);
-  const Eigen::Vector3d base = c.center - (support.SignedDistance(c.center) / denom) * c.axis;
-  std::vector<double> cap, all;
-  for (Eigen::Index i = 0; i < pts.p.cols(); ++i) {
-    const double h = (pts.p.col(i) - base).dot(c.axis);
-    all.push_back(h);
-    if (pts.n.col(i).dot(c.axis) > std::cos(20.0 * M_PI / 180)) cap.push_back(h);
-  }
-  double top;
-  if (const auto cap_height = PlanarFacePosition(cap, 30, thr)) {
-    top = *cap_height;
-  } else {  // no top cap seen: the highest points
-    top = RobustExtreme(std::move(all), true);
-  }
-  c.height = std::max(top, 1e-3);
-  c.center = base + 0.5 * c.height * c.axis;
-  return c;
-}
-
-struct Candidate {
-  ObjectParams params;
-  core::TriangleMesh mesh;
-  std::size_t inliers = 0;
-  double rms = 0.0;
-  std::vector<double> near;  // distances of the points near the surface
-  double plausibility = 1.0;  // 1 - its share of surface in observed free space
-};
 }  // namespace
 
 double AngleFromImageUp(const Eigen::Vector3d& direction, const core::Pose& X_WS) {
@@ -438,86 +412,139 @@ bool OneSideOnly(const core::Box& box, int seen, const Eigen::Vector3d& up) {
 // surface in observed free space (kFreeMargin inlier thresholds in front of the measured depth) is
 // rejected when another has at most kPlausibleFreeFraction there; kFreeSamples surface samples per
 // candidate. All assumed: correct models of the real mOSD objects keep 80-99% of their surface out
-// of free space, a thin-walled bowl's cylinder about 56% (its cavity).
-constexpr double kMaxFreeFraction = 0.5;
+// of free space; the cylinders over a bowl's cavity (tabletop/mixed) and in front of a concave panel
+// have 42-50% of theirs in it.
+constexpr double kMaxFreeFraction = 0.4;
 constexpr double kPlausibleFreeFraction = 0.25;
 constexpr double kFreeMargin = 2.0;
 constexpr std::size_t kFreeSamples = 1500;
+// A candidate explains its cluster when at least this share of the points are its inliers (assumed).
+// When none explains it plausibly, the paper falls back to triangulating the points (Sec. IV, iii):
+// every kFreeformStride-th pixel of the organized scan, edges up to kFreeformMaxEdge inlier
+// thresholds (assumed; stride 4 gives a 5000-point cluster about 600 faces).
+constexpr double kMinExplainedShare = 0.5;
+constexpr int kFreeformStride = 4;
+constexpr double kFreeformMaxEdge = 5.0;
 
-// Orders candidates: fewer inliers, then larger residual, is worse.
-bool Worse(const Candidate& a, const Candidate& b) { return a.inliers != b.inliers ? a.inliers < b.inliers : a.rms > b.rms; }
+// The choice (the paper: by inliers, residual and verification): the score of a candidate is its
+// inliers weighted by its plausibility; a candidate with more parameters replaces a simpler one only
+// when it scores kRicherModelGain more (a surface of revolution also fits a can, by a few points);
+// equal scores go to the smaller residual. The gain is assumed: on simulated Kinect scans (mixed,
+// seeds 1-3) a can's surface of revolution scores between 0.3% below and 1.6% above its cylinder (the
+// plausibility's sampling noise), a mug's 13% above.
+constexpr double kRicherModelGain = 0.05;
+double Score(const Candidate& c) { return static_cast<double>(c.inliers) * c.plausibility; }
+bool Better(const Candidate& a, const Candidate& b) {
+  const double need = a.parameters > b.parameters ? (1 + kRicherModelGain) * Score(b) : Score(b);
+  return Score(a) > need || (Score(a) == need && a.parameters <= b.parameters && a.rms < b.rms);
+}
 
-// A cluster's candidate primitives, fitted at its inlier threshold.
-struct Fits {
-  std::vector<Candidate> cands;
-  double threshold_m = 0.0;
-  const Candidate& Best() const { return *std::max_element(cands.begin(), cands.end(), Worse); }
+// What the fits of every cluster share.
+struct FitContext {
+  const core::Plane& support;
+  double threshold_m;  // the support's; a cluster may raise its own
+  int mesh_segments;
+  const FreeSpace* free_space;  // null when the scan cannot tell (unorganized)
 };
 
-// Stage "fits": an upright cylinder and a box standing on the support, each completed to a closed
-// primitive and scored by the cluster points on its surface; nullopt when neither fits.
-std::optional<Fits> FitCandidates(const OrientedPoints& op, const core::Plane& support, double thr, core::Rng& rng) {
-  auto fit_all = [&](double t) {
-    std::vector<Candidate> cands;
-    CylinderFitOptions co;
-    co.inlier_threshold_m = t;
-    co.axis_prior = support.normal;
-    const CylinderFit cf = FitCylinder(op, co, rng);
-    if (cf.status.ok()) {
-      const core::Cylinder c = StandCylinder(cf.cylinder, op, support, t);
-      cands.push_back({c, core::MakeCylinderMesh(c, 64), 0, 0.0, {}, 1.0});
-    }
-    BoxFitOptions bo;
-    bo.inlier_threshold_m = t;
-    const BoxFit bf = FitBoxOnPlane(op, support, bo, rng);
-    if (bf.status.ok()) cands.push_back({bf.box, core::MakeBoxMesh(bf.box), 0, 0.0, {}, 1.0});
-    for (auto& c : cands) {
-      double ss = 0;
-      for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
-        const double d = std::holds_alternative<core::Box>(c.params)
-                             ? DistanceToBox(std::get<core::Box>(c.params), op.p.col(i))
-                             : DistanceToCylinder(std::get<core::Cylinder>(c.params), op.p.col(i));
-        if (d < 3 * t) c.near.push_back(d);
-        if (d < t) {
-          ++c.inliers;
-          ss += d * d;
-        }
+// A cluster's verified candidates, fitted at its inlier threshold.
+struct Fits {
+  std::vector<Candidate> cands;
+  std::vector<RejectedModel> rejected;  // by the verification
+  double threshold_m = 0.0;
+  std::size_t points = 0;  // in the cluster
+  const Candidate& Best() const {
+    const Candidate* best = &cands.front();
+    for (const Candidate& c : cands)
+      if (Better(c, *best)) best = &c;
+    return *best;
+  }
+};
+
+// Every registered fitter's candidate (closed, completed on the unseen side), scored by the cluster
+// points on its surface.
+std::vector<Candidate> FitAll(const OrientedPoints& op, const FitContext& ctx, double t, core::Rng& rng) {
+  std::vector<Candidate> cands;
+  const internal::CandidateInput input{op, ctx.support, t, ctx.mesh_segments};
+  for (const auto& fitter : internal::CandidateFitters())
+    if (auto c = fitter.fit(input, rng)) cands.push_back(std::move(*c));
+  for (auto& c : cands) {
+    double ss = 0;
+    for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+      const double d = c.distance(op.p.col(i));
+      if (d < 3 * t) c.near.push_back(d);
+      if (d < t) {
+        ++c.inliers;
+        ss += d * d;
       }
-      c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
     }
-    return cands;
-  };
+    c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
+  }
+  return cands;
+}
+
+// The verification against the free space the sensor saw: each candidate's plausibility, and those
+// mostly in free space rejected in favour of a plausible one; otherwise (a bowl's cavity is free
+// space for both primitives) the choice stays with the scores and the object is flagged by its
+// plausibility.
+void Verify(Fits& fits, const FreeSpace& free_space, core::Rng& rng) {
+  auto& cands = fits.cands;
+  for (auto& c : cands)
+    c.plausibility = 1.0 - free_space.Test(c.mesh, kFreeMargin * fits.threshold_m, kFreeSamples, rng).free_fraction();
+  auto implausible = [](const Candidate& c) { return c.plausibility < 1.0 - kMaxFreeFraction; };
+  const double explained = kMinExplainedShare * static_cast<double>(fits.points);
+  if (std::none_of(cands.begin(), cands.end(), [&](const Candidate& c) {
+        return c.plausibility >= 1.0 - kPlausibleFreeFraction && static_cast<double>(c.inliers) >= explained;
+      }))
+    return;
+  for (const auto& c : cands)
+    if (implausible(c)) fits.rejected.push_back({ObjectType(c.params), c.plausibility, c.inliers});
+  cands.erase(std::remove_if(cands.begin(), cands.end(), implausible), cands.end());
+}
+
+// Stage "fits": a cluster's candidates, verified; nullopt when none fits.
+std::optional<Fits> FitCandidates(const OrientedPoints& op, const FitContext& ctx, core::Rng& rng) {
   Fits fits;
-  fits.threshold_m = thr;
-  fits.cands = fit_all(thr);
+  fits.threshold_m = ctx.threshold_m;
+  fits.points = op.size();
+  fits.cands = FitAll(op, ctx, ctx.threshold_m, rng);
   if (fits.cands.empty()) return std::nullopt;
   // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
   // and fit again at 3 sigma if that is clearly above the support's threshold.
   const double sigma_c = MadSigma(fits.Best().near);
-  if (3.0 * sigma_c > 1.2 * thr) {
-    std::vector<Candidate> again = fit_all(3.0 * sigma_c);
+  if (3.0 * sigma_c > 1.2 * ctx.threshold_m) {
+    std::vector<Candidate> again = FitAll(op, ctx, 3.0 * sigma_c, rng);
     if (!again.empty()) fits.cands = std::move(again), fits.threshold_m = 3.0 * sigma_c;
   }
+  if (ctx.free_space) Verify(fits, *ctx.free_space, rng);
   return fits;
 }
 
-// Stage "verify": the model among the candidates, after the verification against the free space
-// the sensor saw (when the scan allows it): candidates mostly in observed free space are rejected in
-// favour of a plausible one; otherwise (a bowl's cavity is free space for both primitives) the
-// choice stays with the inliers and the object is flagged by its plausibility.
-ModeledObject Choose(Fits fits, const OrientedPoints& op, const core::Plane& support, const FreeSpace* free_space,
-                     std::uint64_t seed) {
-  auto& cands = fits.cands;
-  if (free_space) {
-    core::Rng vrng(seed, 0xF5EE);
-    for (auto& c : cands)
-      c.plausibility = 1.0 - free_space->Test(c.mesh, kFreeMargin * fits.threshold_m, kFreeSamples, vrng).free_fraction();
-    auto implausible = [](const Candidate& c) { return c.plausibility < 1.0 - kMaxFreeFraction; };
-    if (std::any_of(cands.begin(), cands.end(), [](const Candidate& c) { return c.plausibility >= 1.0 - kPlausibleFreeFraction; }))
-      cands.erase(std::remove_if(cands.begin(), cands.end(), implausible), cands.end());
-  }
+// Stage "choose": the object from its best verified candidate, with the faces a box was seen on and
+// the fraction of the model that the scan observed; or, when that candidate does not explain the
+// cluster plausibly and the scan is organized, the triangulated points (`freeform`, open).
+ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::PointCloud& scan, const ValidPoints& valid,
+                     const core::Plane& support, std::uint64_t seed) {
+  const OrientedPoints& op = cluster.points;
   const Candidate& best = fits.Best();
   ModeledObject obj;
+  obj.rejected = fits.rejected;
+  const bool explains = static_cast<double>(best.inliers) >= kMinExplainedShare * static_cast<double>(op.size()) &&
+                        best.plausibility >= 1.0 - kMaxFreeFraction;
+  if (!explains) {
+    std::vector<int> scan_index;
+    for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
+    core::TriangleMesh surface = internal::TriangulateOnGrid(scan, scan_index, kFreeformStride, kFreeformMaxEdge * fits.threshold_m);
+    if (!surface.empty()) {
+      for (const auto& c : fits.cands) obj.rejected.push_back({ObjectType(c.params), c.plausibility, c.inliers});
+      obj.params = Freeform{};
+      obj.mesh = std::move(surface);
+      obj.completion = "none";
+      obj.fit_inliers = op.size();
+      obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * fits.threshold_m, seed);
+      return obj;
+    }
+  }
   obj.plausibility = best.plausibility;
   if (const auto* box = std::get_if<core::Box>(&best.params)) {
     const int seen = SeenFaces(*box, op, fits.threshold_m);
@@ -535,8 +562,8 @@ ModeledObject Choose(Fits fits, const OrientedPoints& op, const core::Plane& sup
 
 // Stage "join": pieces of one object that a gap in the data split into several clusters (a dropout
 // along an edge, an occluder in front) are joined when one primitive explains them together: for
-// clusters whose bounding boxes come within kJoinGapM, the union is fitted, and kept when its inliers
-// are at least kJoinInlierShare of the two fits' together (issue 6, step 4: "joined where one
+// clusters whose bounding boxes come within kJoinGapM, the union is fitted, and kept when its best
+// verified candidate has at least kJoinInlierShare of the inliers of the two pieces' best together (issue 6, step 4: "joined where one
 // primitive explains several pieces"). Both constants are assumed, not from the paper.
 constexpr double kJoinGapM = 0.03;
 constexpr double kJoinInlierShare = 0.9;
@@ -560,7 +587,7 @@ Cluster Union(const Cluster& a, const Cluster& b) {
   u.hi = a.hi.cwiseMax(b.hi);
   return u;
 }
-void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double thr, core::Rng& rng) {
+void JoinPieces(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& rng) {
   int next_id = 0;
   for (Fitted& f : fitted) f.id = next_id++;
   std::set<std::pair<int, int>> tried;  // pairs whose union did not pass
@@ -571,7 +598,7 @@ void JoinPieces(std::vector<Fitted>& fitted, const core::Plane& support, double 
         if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM) || !tried.insert({fitted[i].id, fitted[j].id}).second)
           continue;
         Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
-        auto fits = FitCandidates(u.points, support, thr, rng);
+        auto fits = FitCandidates(u.points, ctx, rng);
         const double apart = static_cast<double>(fitted[i].fits.Best().inliers + fitted[j].fits.Best().inliers);
         if (!fits || static_cast<double>(fits->Best().inliers) < kJoinInlierShare * apart) continue;
         fitted[i] = {std::move(*fits), std::move(u), next_id++};
@@ -663,19 +690,17 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.
+  const FreeSpace free_space(scan);
+  const FitContext ctx{support.fit.plane, support.threshold_m, o.mesh_segments,
+                       free_space.status().ok() ? &free_space : nullptr};
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto fits = FitCandidates(c.points, support.fit.plane, support.threshold_m, rng)) fitted.push_back({std::move(*fits), c, 0});
+    if (auto fits = FitCandidates(c.points, ctx, rng)) fitted.push_back({std::move(*fits), c, 0});
   clock.Stage("fits");
-  JoinPieces(fitted, support.fit.plane, support.threshold_m, rng);
+  JoinPieces(fitted, ctx, rng);
   clock.Stage("join");
-  const FreeSpace free_space(scan);
-  const FreeSpace* verify = free_space.status().ok() ? &free_space : nullptr;
-  for (Fitted& f : fitted) {
-    const std::uint64_t seed = o.seed + next_label;
-    add(Choose(std::move(f.fits), f.cluster.points, support.fit.plane, verify, seed), f.cluster.index);
-  }
-  clock.Stage("verify");
+  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, support.fit.plane, o.seed + next_label), f.cluster.index);
+  clock.Stage("choose");
   return done(Status::Ok());
 }
 

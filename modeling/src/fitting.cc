@@ -1,5 +1,6 @@
 #include "s2g/modeling/fitting.h"
 
+#include "least_squares.h"
 #include "robust_stats.h"
 
 #include <Eigen/Eigenvalues>
@@ -110,57 +111,23 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
 
 // --------------------------------------------------------------------------------------- cylinder
 core::Cylinder RefineCylinder(const Eigen::Matrix3Xd& pts, const core::Cylinder& init, int iterations) {
-  core::Cylinder c = init;
-  c.axis.normalize();
-  auto residuals = [&](const core::Cylinder& cyl, Eigen::VectorXd& r) {
+  core::Cylinder c0 = init;
+  c0.axis.normalize();
+  // Parameters around the initial estimate: axis tilt (2), axis shift (2), radius (1).
+  const Eigen::Vector3d u = core::AnyOrthogonal(c0.axis), v = c0.axis.cross(u);
+  auto apply = [&](const Eigen::Matrix<double, 5, 1>& x) {
+    core::Cylinder out = c0;
+    out.axis = (c0.axis + x[0] * u + x[1] * v).normalized();
+    out.center = c0.center + x[2] * u + x[3] * v;
+    out.radius = c0.radius + x[4];
+    return out;
+  };
+  auto residuals = [&](const Eigen::Matrix<double, 5, 1>& x, Eigen::VectorXd& r) {
+    const core::Cylinder cyl = apply(x);
     r.resize(pts.cols());
     for (Eigen::Index i = 0; i < pts.cols(); ++i) r[i] = RadialDistance(cyl, pts.col(i)) - cyl.radius;
   };
-  // Parameters around the current estimate: axis tilt (2), axis shift (2), radius (1).
-  auto apply = [](const core::Cylinder& base, const Eigen::Matrix<double, 5, 1>& x) {
-    const Eigen::Vector3d u = core::AnyOrthogonal(base.axis), v = base.axis.cross(u);
-    core::Cylinder out = base;
-    out.axis = (base.axis + x[0] * u + x[1] * v).normalized();
-    out.center = base.center + x[2] * u + x[3] * v;
-    out.radius = base.radius + x[4];
-    return out;
-  };
-  Eigen::VectorXd r, r_new;
-  residuals(c, r);
-  double cost = r.squaredNorm(), lambda = 1e-3;
-  Eigen::MatrixXd J(pts.cols(), 5);
-  for (int it = 0; it < iterations; ++it) {
-    constexpr double h = 1e-7;
-    for (int k = 0; k < 5; ++k) {
-      Eigen::Matrix<double, 5, 1> dx = Eigen::Matrix<double, 5, 1>::Zero();
-      dx[k] = h;
-      residuals(apply(c, dx), r_new);
-      J.col(k) = (r_new - r) / h;
-    }
-    const Eigen::Matrix<double, 5, 5> JtJ = J.transpose() * J;
-    const Eigen::Matrix<double, 5, 1> g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 10 && !improved; ++tries) {
-      Eigen::Matrix<double, 5, 5> A = JtJ;
-      A.diagonal() *= 1.0 + lambda;
-      const Eigen::Matrix<double, 5, 1> dx = A.ldlt().solve(-g);
-      const core::Cylinder cand = apply(c, dx);
-      residuals(cand, r_new);
-      if (r_new.squaredNorm() < cost) {
-        c = cand;
-        r = r_new;
-        const double old = cost;
-        cost = r.squaredNorm();
-        lambda = std::max(1e-9, lambda / 10);
-        improved = true;
-        if (old - cost < 1e-14 * std::max(1.0, old)) return c;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  return c;
+  return apply(internal::MinimizeLevenbergMarquardt<5>(residuals, Eigen::Matrix<double, 5, 1>::Zero(), iterations));
 }
 
 CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, core::Rng& rng) {

@@ -12,14 +12,20 @@ namespace fs = std::filesystem;
 using core::Status;
 using nlohmann::json;
 
-std::string ModeledObject::type() const {
-  switch (params.index()) {
-    case 0: return "box";
-    case 1: return "cylinder";
-    case 2: return "sphere";
-    case 3: return "rotational";
-    default: return "plane";
-  }
+std::string ModeledObject::type() const { return ObjectType(params); }
+
+std::string ObjectType(const ObjectParams& params) {
+  return std::visit(
+      [](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, core::Box>) return "box";
+        if constexpr (std::is_same_v<T, core::Cylinder>) return "cylinder";
+        if constexpr (std::is_same_v<T, core::Sphere>) return "sphere";
+        if constexpr (std::is_same_v<T, core::Rotational>) return "rotational";
+        if constexpr (std::is_same_v<T, BoundedPlane>) return "plane";
+        if constexpr (std::is_same_v<T, Freeform>) return "freeform";
+      },
+      params);
 }
 
 const ModeledObject* WorldModel::FindObject(std::uint32_t label) const {
@@ -79,6 +85,8 @@ json Params(const ObjectParams& params) {
           json prof = json::array();
           for (const auto& rh : v.profile) prof.push_back(json::array({rh.x(), rh.y()}));
           return {{"base", Vec(v.base)}, {"axis", Vec(v.axis)}, {"profile", prof}};
+        } else if constexpr (std::is_same_v<T, Freeform>) {
+          return json::object();
         } else {
           return {{"normal", Vec(v.plane.normal)}, {"d", v.plane.d}, {"boundary", Boundary(v.boundary)}};
         }
@@ -142,6 +150,7 @@ ObjectParams ParseParams(const std::string& type, const json& p, const std::stri
     }
     return r;
   }
+  if (type == "freeform") return Freeform{};
   if (type == "plane") {
     BoundedPlane bp;
     bp.plane.normal = V3(p, "normal", where).normalized();
@@ -181,6 +190,9 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
   for (const auto& o : model.objects) {
     const std::string mesh = "objects/" + std::to_string(o.label) + ".ply";
     if (Status s = core::WriteMesh(tmp / mesh, o.mesh); !s) return fail(s);
+    json rejected = json::array();
+    for (const auto& r : o.rejected)
+      rejected.push_back({{"type", r.type}, {"plausibility", r.plausibility}, {"inliers", r.inliers}});
     j["objects"].push_back({{"label", o.label},
                             {"type", o.type()},
                             {"params", Params(o.params)},
@@ -189,6 +201,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"plausibility", o.plausibility},
                             {"seen_faces", o.seen_faces},
                             {"one_side_only", o.one_side_only},
+                            {"rejected", rejected},
                             {"completion", o.completion},
                             {"segment_points", o.segment_points},
                             {"fit", {{"inliers", o.fit_inliers}, {"rms", o.fit_rms_m}}}});
@@ -248,6 +261,14 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       if (o.contains("plausibility")) m.plausibility = Num(o, "plausibility", where);  // since issue 6
       if (o.contains("seen_faces")) m.seen_faces = static_cast<int>(Num(o, "seen_faces", where));
       if (o.contains("one_side_only")) m.one_side_only = At(o, "one_side_only", where).get<bool>();
+      if (o.contains("rejected"))
+        for (const json& r : At(o, "rejected", where)) {
+          const std::string rw = where + ".rejected";
+          const json& rt = At(r, "type", rw);
+          if (!rt.is_string()) throw FieldError{rw + ".type: expected a string"};
+          m.rejected.push_back({rt.get<std::string>(), Num(r, "plausibility", rw),
+                                static_cast<std::size_t>(Num(r, "inliers", rw))});
+        }
       m.completion = At(o, "completion", where).get<std::string>();
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));

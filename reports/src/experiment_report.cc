@@ -93,7 +93,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
                       "support height err mm", "grasps ok/run", "scan s", "model s", "grasp s", "eval s", "status"},
                      {}};
   ReportTable objects{{"scene", "seed", "object", "gt type", "model type", "Chamfer mm", "Hausdorff mm", "F@5mm",
-                       "radius err mm", "axis err deg", "box size err mm", "box rot err deg", "visible", "grasp"},
+                       "radius err mm", "axis err deg", "profile RMS mm", "box size err mm", "box rot err deg", "visible", "grasp"},
                       {}};
   // Per scene and object: the mean over seeds.
   struct Acc {
@@ -125,7 +125,9 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
                               m.distances ? Fixed(m.distances->hausdorff_m * 1000, 1) : "–",
                               m.distances ? Fixed(m.distances->fscore, 3) : "0",
                               m.cylinder ? Fixed(m.cylinder->radius_m * 1000, 2) : "–",
-                              m.cylinder ? Fixed(m.cylinder->axis_angle_deg, 2) : "–",
+                              m.cylinder ? Fixed(m.cylinder->axis_angle_deg, 2)
+                                         : m.profile ? Fixed(m.profile->axis_angle_deg, 2) : "–",
+                              m.profile ? Fixed(m.profile->rms_m * 1000, 2) : "–",
                               m.box ? Fixed(m.box->max_abs_size_m * 1000, 2) : "–",
                               m.box ? Fixed(m.box->rotation_deg, 2) : "–", mo ? Fixed(mo->visible_fraction, 2) : "–",
                               tried ? std::to_string(succeeded) + "/" + std::to_string(tried) : "–"});

@@ -137,5 +137,34 @@ TEST(eval_PrimitiveErrors, Sphere) {
   EXPECT_NEAR(e.center_m, 0.010, 1e-12);
 }
 
+// A bowl-like profile against itself, against a copy 2 mm wider everywhere, and a cylinder of its
+// rim radius against it (the errors of a cylinder model of a lathe).
+TEST(eval_PrimitiveErrors, ProfilesOfSurfacesOfRevolution) {
+  core::Rotational gt;
+  gt.base = {0.1, 0.0, 0.75};
+  gt.profile = {{0.0, 0.0}, {0.045, 0.0}, {0.07, 0.035}, {0.08, 0.06}};
+  EXPECT_NEAR(CompareProfiles(gt, gt).rms_m, 0.0, 1e-12);
+  EXPECT_NEAR(OuterRadiusAt(gt, 0.035), 0.07, 1e-12);
+  EXPECT_NEAR(OuterRadiusAt(gt, 0.0475), 0.075, 1e-12);
+  EXPECT_EQ(OuterRadiusAt(gt, 0.07), 0.0);  // above the rim
+  core::Rotational wider = gt;
+  for (auto& q : wider.profile)
+    if (q.x() > 0) q.x() += 0.002;
+  wider.base.x() += 0.001;
+  const ProfileError e = CompareProfiles(wider, gt);
+  EXPECT_NEAR(e.rms_m, 0.002, 1e-12);
+  EXPECT_NEAR(e.max_m, 0.002, 1e-12);
+  EXPECT_NEAR(e.axis_offset_m, 0.001, 1e-12);
+  EXPECT_NEAR(e.axis_angle_deg, 0.0, 1e-6);
+  core::Cylinder rim;
+  rim.center = gt.base + Eigen::Vector3d(0, 0, 0.03);
+  rim.radius = 0.08;
+  rim.height = 0.06;
+  const ProfileError c = CompareProfiles(AsRotational(rim), gt);
+  // |0.08 - r(h)| over the profile: 35 mm at the bottom, 0 at the rim.
+  EXPECT_GT(c.rms_m, 0.01);
+  EXPECT_NEAR(c.max_m, 0.08 - (0.045 + 0.025 * 0.0006 / 0.035), 1e-9);  // at the first height, 0.6 mm up
+}
+
 }  // namespace
 }  // namespace s2g::eval

@@ -66,6 +66,7 @@ class eval_ResultsStore : public ::testing::Test {
     o.height_error_mm = 1.5;
     o.axis_error_deg = 0.8;
     o.center_error_mm = 2.0;
+    o.profile_rms_mm = 1.25;
     o.grasp_success = true;
     return o;
   }
@@ -164,6 +165,7 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   EXPECT_FALSE(o.size_error_mm.has_value());
   EXPECT_FALSE(o.rotation_error_deg.has_value());
   EXPECT_EQ(o.center_error_mm, expected.center_error_mm);
+  EXPECT_EQ(o.profile_rms_mm, expected.profile_rms_mm);
   EXPECT_EQ(o.grasp_success, std::optional<bool>(true));
   const ObjectRow& m = objects.value()[1];
   EXPECT_EQ(m.trial_id, 2);

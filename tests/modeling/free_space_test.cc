@@ -71,12 +71,27 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
   }
 }
 
-// The lathes of tabletop/mixed, modeled as cylinders until the rotational fitter exists, cover their
-// cavities, which the sensor sees into: the verification flags them (README: bowl 0.55-0.58, mug
-// 0.86-0.90, box and can 0.98-1.00 over seeds 1-3).
-TEST(modeling_FreeSpace, CylindersOverCavitiesAreFlagged) {
+// The lathes of tabletop/mixed have cavities that the sensor sees into. A cylinder over the bowl
+// (its rim's radius, its height) lies largely in that free space; the surfaces of revolution the
+// pipeline models them with (open shells) do not, and neither do the box's and the can's models.
+TEST(modeling_FreeSpace, CavitiesAreFreeSpaceForCylindersNotForTheShells) {
   const auto scene = testing::BuiltInScene("tabletop/mixed");
   const core::PointCloud cloud = testing::KinectScan(scene, 1);
+  const FreeSpace fs(cloud);
+  ASSERT_TRUE(fs.status().ok()) << fs.status().message();
+  for (const auto& gt : scene.objects) {
+    if (gt.name != "bowl") continue;
+    const auto& bowl = std::get<core::Rotational>(gt.primitive);
+    core::Cylinder over;
+    over.axis = bowl.axis;
+    over.radius = bowl.profile.back().x();
+    over.height = bowl.profile.back().y();
+    over.center = bowl.base + 0.5 * over.height * over.axis;
+    core::Rng rng(2, 0);
+    const auto t = fs.Test(core::MakeCylinderMesh(over, 64), 0.01, 2000, rng);
+    std::cout << "cylinder over the bowl: " << t.free_fraction() << " in free space\n";
+    EXPECT_GT(t.free_fraction(), 0.34);  // 0.363 measured
+  }
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
   const ModelingResult r = ModelScan(cloud, o);
@@ -91,15 +106,7 @@ TEST(modeling_FreeSpace, CylindersOverCavitiesAreFlagged) {
     const ModeledObject* m = r.world.FindObject(best->first);
     ASSERT_NE(m, nullptr) << gt.name;
     std::cout << gt.name << ": " << m->type() << ", plausibility " << m->plausibility << "\n";
-    if (gt.name == "bowl") {
-      EXPECT_GT(m->plausibility, 0.53);
-      EXPECT_LT(m->plausibility, 0.61);
-    } else if (gt.name == "mug") {
-      EXPECT_GT(m->plausibility, 0.84);
-      EXPECT_LT(m->plausibility, 0.92);
-    } else {
-      EXPECT_GT(m->plausibility, 0.97) << gt.name;
-    }
+    EXPECT_GT(m->plausibility, 0.95) << gt.name;  // 0.961 (bowl) to 0.996 measured
   }
 }
 

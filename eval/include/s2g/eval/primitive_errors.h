@@ -42,4 +42,23 @@ struct SphereError {
 
 SphereError CompareSpheres(const core::Sphere& model, const core::Sphere& gt);
 
+/// The outer radius of a surface of revolution at a height above its base: the largest radius at
+/// which its profile (as MakeRotationalMesh revolves it) crosses that height; 0 where it does not.
+double OuterRadiusAt(const core::Rotational& shape, double height);
+/// A cylinder as a surface of revolution (base at the bottom cap, profile up its side).
+core::Rotational AsRotational(const core::Cylinder& cylinder);
+
+struct ProfileError {
+  /// RMS and largest |model - gt| of the outer radius (OuterRadiusAt, each about its own axis and from
+  /// its own base) at kProfileHeights heights evenly over the ground truth's height (metres).
+  double rms_m = 0.0;
+  double max_m = 0.0;
+  double axis_angle_deg = 0.0;  ///< angle between the axes as lines, in [0, 90]
+  /// Distance of the model's axis line from the ground truth's axis point at half its height.
+  double axis_offset_m = 0.0;
+};
+/// Profile errors of a model surface of revolution (or a cylinder, via AsRotational) against the
+/// ground truth's (the "profile RMS" of lathes). Throws core::Error for an empty profile.
+ProfileError CompareProfiles(const core::Rotational& model, const core::Rotational& gt);
+
 }  // namespace s2g::eval

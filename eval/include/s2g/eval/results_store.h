@@ -74,6 +74,7 @@ struct ObjectRow {
   std::optional<double> size_error_mm;  ///< max abs per-axis box size error
   std::optional<double> rotation_error_deg;
   std::optional<double> center_error_mm;
+  std::optional<double> profile_rms_mm;  ///< outer-profile RMS of a surface of revolution (CompareProfiles)
   std::optional<bool> grasp_success;  ///< whether the object was grasped, when tried
 };
 

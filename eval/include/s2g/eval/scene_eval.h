@@ -29,6 +29,8 @@ struct ObjectMetrics {
   std::optional<MeshDistances> distances;
   std::optional<CylinderError> cylinder;
   std::optional<BoxError> box;
+  /// For a ground-truth surface of revolution modeled as one or as a cylinder.
+  std::optional<ProfileError> profile;
   /// Point-level segmentation, when the scan's ground-truth labels are known.
   std::optional<double> segment_precision, segment_recall;
 };

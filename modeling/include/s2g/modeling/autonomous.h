@@ -42,6 +42,7 @@ struct AutonomousOptions {
   int structure_plane_min_points = 3000;
   /// Fit inlier threshold = max(this, 3 x the noise measured on the support plane).
   double min_inlier_threshold_m = 0.005;
+  int mesh_segments = 64;  ///< mesh density: segments around the axis of cylinders and surfaces of revolution
   core::Status Validate() const;
 };
 

@@ -22,8 +22,22 @@ struct SupportPlane {
   BoundedPlane plane;
 };
 
+/// A surface with no parameters: the triangulated points of an object that no primitive explains
+/// (the paper's fallback); its mesh is the model.
+struct Freeform {};
+
 /// Parameters of a modeled object; which alternative is held gives its `type`.
-using ObjectParams = std::variant<core::Box, core::Cylinder, core::Sphere, core::Rotational, BoundedPlane>;
+using ObjectParams = std::variant<core::Box, core::Cylinder, core::Sphere, core::Rotational, BoundedPlane, Freeform>;
+
+/// The world.json type of parameters: "box", "cylinder", "sphere", "rotational", "plane", "freeform".
+std::string ObjectType(const ObjectParams& params);
+
+/// A candidate model that the free-space verification rejected (world.json "rejected").
+struct RejectedModel {
+  std::string type;           ///< as ModeledObject::type()
+  double plausibility = 0.0;  ///< 1 - its share of surface in observed free space
+  std::size_t inliers = 0;
+};
 
 struct ModeledObject {
   std::uint32_t label = core::kFirstObjectLabel;
@@ -39,11 +53,13 @@ struct ModeledObject {
   /// single-view modeling paper's first difficulty). world.json "seen_faces", "one_side_only".
   int seen_faces = 0;
   bool one_side_only = false;
-  std::string completion;         ///< how the unseen side was completed ("primitive", "none")
+  /// Candidates rejected because too much of them lay in observed free space.
+  std::vector<RejectedModel> rejected;
+  std::string completion;         ///< how the unseen side was completed ("primitive", "none": open)
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;
   std::size_t segment_points = 0;  ///< points assigned to this object in segments.pcd
-  /// "box", "cylinder", "sphere", "rotational", "plane".
+  /// "box", "cylinder", "sphere", "rotational", "plane", "freeform".
   std::string type() const;
 };
 

@@ -1,0 +1,61 @@
+#pragma once
+// Candidate models of one cluster (internal to modeling). Each kind of model is one fitter in its own
+// file under candidates/, registered once in CandidateFitters(); the pipeline scores every candidate
+// the same way (points within the inlier threshold of its surface) and chooses among them.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "s2g/core/mesh.h"
+#include "s2g/core/rng.h"
+#include "s2g/modeling/fitting.h"
+#include "s2g/modeling/world_model.h"
+
+namespace s2g::modeling::internal {
+
+/// What a fitter gets: one cluster's points with normals (world frame), the support it stands on,
+/// the inlier threshold for this cluster, and the mesh density (segments around an axis).
+struct CandidateInput {
+  const OrientedPoints& points;
+  const core::Plane& support;
+  double threshold_m;
+  int mesh_segments;
+};
+
+/// A closed model of a cluster, completed on its unseen side (back, bottom) by construction.
+struct Candidate {
+  ObjectParams params;
+  core::TriangleMesh mesh;
+  std::function<double(const Eigen::Vector3d&)> distance;  ///< unsigned distance to the model's surface
+  int parameters = 0;         ///< its free parameters: a richer model must explain clearly more
+  std::size_t inliers = 0;    ///< cluster points within the threshold of the surface
+  double rms = 0.0;           ///< of the inliers' distances
+  std::vector<double> near;   ///< distances of the points within 3 thresholds (the cluster's noise)
+  double plausibility = 1.0;  ///< 1 - its share of surface in observed free space
+};
+
+/// A fitter proposes at most one candidate.
+struct CandidateFitter {
+  const char* name;
+  std::optional<Candidate> (*fit)(const CandidateInput& input, core::Rng& rng);
+};
+/// The registered fitters, in the paper's order (Sec. IV: boxes and cylinders, then surfaces of
+/// revolution).
+const std::vector<CandidateFitter>& CandidateFitters();
+
+std::optional<Candidate> FitBoxCandidate(const CandidateInput& input, core::Rng& rng);
+std::optional<Candidate> FitCylinderCandidate(const CandidateInput& input, core::Rng& rng);
+std::optional<Candidate> FitRotationalCandidate(const CandidateInput& input, core::Rng& rng);
+
+/// The height along `axis` (pointing away from the support) of a flat top cap: the median height of
+/// the points whose normal is within kCapNormalDeg of the axis, if they form a slab (PlanarFacePosition
+/// with at least kCapMinPoints within `threshold_m`) near the top (TopHeight); heights are measured
+/// from `base`.
+std::optional<double> TopCapHeight(const OrientedPoints& points, const Eigen::Vector3d& base,
+                                   const Eigen::Vector3d& axis, double threshold_m);
+/// The highest of `heights`, ignoring a few stray values (RobustExtreme).
+double TopHeight(std::vector<double> heights);
+/// Where an axis through `point` meets the support plane.
+Eigen::Vector3d OnSupport(const Eigen::Vector3d& point, const Eigen::Vector3d& axis, const core::Plane& support);
+
+}  // namespace s2g::modeling::internal

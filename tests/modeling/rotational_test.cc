@@ -1,0 +1,203 @@
+// Surfaces of revolution (issue 6, step 5; the single-view modeling paper, Sec. IV-D): the axis of
+// equation (4), the contour, and lathes modeled from one simulated Kinect view; and the verification's
+// rejection of a cylinder that would fill observed free space (step 6).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "s2g/core/mesh.h"
+#include "s2g/eval/scene_eval.h"
+#include "s2g/modeling/autonomous.h"
+#include "s2g/modeling/rotational_fit.h"
+#include "kinect_scan.h"
+
+namespace s2g::modeling {
+namespace {
+
+double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) * 180 / M_PI;
+}
+
+// Exact points and outward normals on the front half of a vase r(h) = 40 mm + 10 mm sin(20 h) about a
+// tilted axis.
+struct Vase {
+  Eigen::Vector3d base{0.3, -0.1, 0.75};
+  Eigen::Vector3d axis = Eigen::Vector3d(0.1, 0.05, 1.0).normalized();
+  static double R(double h) { return 0.04 + 0.01 * std::sin(20 * h); }
+  static double dR(double h) { return 0.2 * std::cos(20 * h); }
+  OrientedPoints Sample(int n) const {
+    const Eigen::Vector3d e1 = core::AnyOrthogonal(axis), e2 = axis.cross(e1);
+    OrientedPoints op;
+    op.p.resize(3, n);
+    op.n.resize(3, n);
+    core::Rng rng(7, 0);
+    for (int i = 0; i < n; ++i) {
+      const double h = 0.15 * rng.Uniform(), phi = M_PI * (rng.Uniform() - 0.5);
+      const Eigen::Vector3d radial = std::cos(phi) * e1 + std::sin(phi) * e2;
+      op.p.col(i) = base + h * axis + R(h) * radial;
+      op.n.col(i) = (radial - dR(h) * axis).normalized();
+    }
+    return op;
+  }
+};
+
+TEST(modeling_Rotational, EquationFourFindsTheAxisFromAStartTenDegreesOff) {
+  const Vase vase;
+  const OrientedPoints op = vase.Sample(2000);
+  const Axis start{op.p.rowwise().mean(), Eigen::Vector3d::UnitZ()};  // 6.4 deg from the true axis
+  ASSERT_GT(Degrees(start.direction, vase.axis), 6.0);
+  const Axis a = FitRevolutionAxis(op, start, 30);
+  EXPECT_LT(Degrees(a.direction, vase.axis), 1e-4);
+  const Eigen::Vector3d d = a.point - vase.base;
+  EXPECT_LT((d - d.dot(vase.axis) * vase.axis).norm(), 1e-6);  // on the true axis
+  // With the direction fixed at the truth, the position is linear in equation (4).
+  const Eigen::Vector3d q = NearestAxisPoint(op, vase.axis, start.point) - vase.base;
+  EXPECT_LT((q - q.dot(vase.axis) * vase.axis).norm(), 1e-9);
+}
+
+TEST(modeling_Rotational, FitRecoversTheContourOfExactData) {
+  const Vase vase;
+  RotationalFitOptions o;
+  o.inlier_threshold_m = 0.001;
+  o.axis_prior = Eigen::Vector3d::UnitZ();
+  core::Rng rng(3, 0);
+  const RotationalFit f = FitRotational(vase.Sample(3000), o, rng);
+  ASSERT_TRUE(f.status.ok()) << f.status.message();
+  EXPECT_LT(Degrees(f.axis, vase.axis), 0.01);
+  EXPECT_GT(f.inliers.size(), 2900u);
+  // The cubic contour against the sine profile, over the inliers' heights (0.15 m from the base).
+  double worst = 0;
+  const double h_base = (vase.base - f.base).dot(f.axis);
+  for (double h = 0.01; h < 0.14; h += 0.005) worst = std::max(worst, std::abs(f.contour.Radius(h_base + h) - Vase::R(h)));
+  EXPECT_LT(worst, 0.001);  // a cubic through one period's share of a sine: 0.6 mm measured
+  EXPECT_FALSE(f.inner_contour.has_value());
+}
+
+TEST(modeling_Rotational, DistanceIsTheCylindersForAStraightProfile) {
+  core::Cylinder c;
+  c.center = {0.1, 0.2, 0.8};
+  c.axis = Eigen::Vector3d(0.2, 0.0, 1.0).normalized();
+  c.radius = 0.04;
+  c.height = 0.12;
+  core::Rotational r;
+  r.axis = c.axis;
+  r.base = c.center - 0.5 * c.height * c.axis;
+  r.profile = {{c.radius, 0.0}, {c.radius, c.height}};
+  core::Rng rng(5, 0);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p = c.center + 0.1 * Eigen::Vector3d(rng.Uniform() - 0.5, rng.Uniform() - 0.5, rng.Uniform() - 0.5);
+    EXPECT_NEAR(DistanceToRotational(r, p), DistanceToCylinder(c, p), 1e-12);
+  }
+}
+
+// Models a built-in scene's Kinect scan and scores it.
+struct Scored {
+  scenes::Scene scene;
+  eval::SceneMetrics metrics;
+};
+Scored ModelAndScore(const std::string& scene_name, std::uint64_t seed) {
+  auto scene = testing::BuiltInScene(scene_name);
+  const core::PointCloud cloud = testing::KinectScan(scene, seed);
+  AutonomousOptions o;
+  o.up = Eigen::Vector3d::UnitZ();
+  o.seed = seed;
+  const ModelingResult r = ModelScan(cloud, o);
+  EXPECT_TRUE(r.status.ok()) << r.status.message();
+  auto metrics = eval::EvaluateWorld(scene, r.world, &cloud, &r.segments, eval::SceneEvalOptions{});
+  return {std::move(scene), std::move(metrics)};
+}
+
+// The issue's "Must show": lathes' profiles from one view within 3 mm RMS. Measured over seeds 1-3:
+// tabletop/lathes bowl 1.26-2.02 mm, vase 1.18-1.83, bottle 1.39-1.57; tabletop/mixed mug 0.76-0.95,
+// bowl 0.74-1.17; axes within 0.07 deg; every lathe's F@5mm >= 0.995; the box and the can keep
+// their types.
+class modeling_Lathes : public ::testing::TestWithParam<std::uint64_t> {};
+TEST_P(modeling_Lathes, ProfilesWithin2mmRmsAndTypesRight) {
+  for (const char* name : {"tabletop/lathes", "tabletop/mixed"}) {
+    const Scored s = ModelAndScore(name, GetParam());
+    for (const auto& o : s.metrics.objects) {
+      std::cout << name << " " << o.name << ": " << o.model_type;
+      if (o.profile) std::cout << ", profile RMS " << o.profile->rms_m * 1000 << " mm, axis " << o.profile->axis_angle_deg << " deg";
+      if (o.distances) std::cout << ", F@5mm " << o.distances->fscore;
+      std::cout << "\n";
+      EXPECT_EQ(o.model_type, o.gt_type) << name << " " << o.name;
+      ASSERT_TRUE(o.distances.has_value()) << o.name;
+      if (o.gt_type == "rotational") {
+        ASSERT_TRUE(o.profile.has_value()) << o.name;
+        EXPECT_LT(o.profile->rms_m, 0.0021) << name << " " << o.name;
+        EXPECT_LT(o.profile->axis_angle_deg, 0.2) << o.name;
+        EXPECT_GT(o.distances->fscore, 0.99) << o.name;
+      }
+    }
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Lathes, ::testing::Values(1, 2, 3));
+
+// A concave panel (a 150-degree arc of a 7 cm cylinder shell, 14 cm tall) turned towards the sensor:
+// its points lie on a cylinder, whose near half would fill the space the sensor saw through. The
+// verification rejects the cylinder (plausibility 0.51 measured) and, with no other model explaining
+// the points, the panel is triangulated (the paper's fallback).
+TEST(modeling_Verification, CylinderFillingObservedFreeSpaceIsRejected) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "s2g_concave_panel";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream obj(dir / "panel.obj");
+    constexpr double kR = 0.07, kWall = 0.004, kH = 0.14, kArc = 150 * M_PI / 180;
+    constexpr int kN = 40;
+    for (int i = 0; i <= kN; ++i) {
+      const double a = M_PI / 2 - kArc / 2 + kArc * i / kN;  // the arc behind its axis, seen from -y
+      for (double r : {kR, kR + kWall})
+        for (double z : {0.0, kH}) obj << "v " << r * std::cos(a) << " " << r * std::sin(a) << " " << z << "\n";
+    }
+    auto quad = [&](int a, int b, int c, int d) { obj << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n"; };
+    for (int i = 0; i < kN; ++i) {
+      const int a = 4 * i + 1, b = 4 * (i + 1) + 1;  // inner bottom, inner top, outer bottom, outer top
+      quad(a, b, b + 1, a + 1);
+      quad(a + 3, b + 3, b + 2, a + 2);
+      quad(a + 1, b + 1, b + 3, a + 3);
+      quad(a + 2, b + 2, b, a);
+    }
+    quad(1, 2, 4, 3);
+    const int last = 4 * kN + 1;
+    quad(last + 2, last + 3, last + 1, last);
+    std::ofstream yaml(dir / "panel.yaml");
+    yaml << "name: panel\nsupport: {size: [1.2, 0.8, 0.05], height: 0.75}\n"
+            "objects:\n  - {name: panel, shape: mesh, file: panel.obj, position: [0.0, 0.0]}\n"
+            "sensor: {model: kinect_v1, position: [0.0, -0.9, 1.35], look_at: [0.0, 0.0, 0.80]}\n";
+  }
+  const auto spec = scenes::LoadSceneSpec((dir / "panel.yaml").string());
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  const auto scene = scenes::CompileScene(spec.value());
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  const core::PointCloud cloud = testing::KinectScan(scene.value(), 1);
+  AutonomousOptions o;
+  o.up = Eigen::Vector3d::UnitZ();
+  const ModelingResult r = ModelScan(cloud, o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.world.objects.size(), 1u);
+  const ModeledObject& panel = r.world.objects[0];
+  EXPECT_EQ(panel.type(), "freeform");
+  EXPECT_EQ(panel.completion, "none");
+  bool cylinder_rejected = false;
+  for (const auto& rej : panel.rejected) {
+    std::cout << "rejected " << rej.type << ": plausibility " << rej.plausibility << ", " << rej.inliers << " inliers\n";
+    if (rej.type == "cylinder") {
+      cylinder_rejected = true;
+      EXPECT_LT(rej.plausibility, 0.55);
+      EXPECT_GT(static_cast<double>(rej.inliers), 0.9 * static_cast<double>(panel.segment_points));  // it fits the points
+    }
+  }
+  EXPECT_TRUE(cylinder_rejected);
+  // The triangulated front of the panel: every face within reach of the true surface.
+  const auto metrics = eval::EvaluateWorld(scene.value(), r.world, &cloud, &r.segments, eval::SceneEvalOptions{});
+  ASSERT_TRUE(metrics.objects[0].distances.has_value());
+  std::cout << "panel: F@5mm " << metrics.objects[0].distances->fscore << ", precision "
+            << metrics.objects[0].distances->precision << "\n";
+  EXPECT_GT(metrics.objects[0].distances->precision, 0.99);  // 1.0 measured; recall 0.73 (no back side)
+  EXPECT_LT(panel.mesh.num_faces(), 2000u);
+}
+
+}  // namespace
+}  // namespace s2g::modeling
