@@ -151,8 +151,9 @@ OrientedPoints Subset(const OrientedPoints& op, const std::vector<Eigen::Index>&
 
 Status RotationalFitOptions::Validate() const {
   if (inlier_threshold_m <= 0) return Status::Fail("RotationalFitOptions: inlier_threshold_m must be positive");
-  if (samples < 1 || sample_lines < 8 || axis_iterations < 1 || max_refits < 1)
-    return Status::Fail("RotationalFitOptions: need samples >= 1, sample_lines >= 8, axis_iterations >= 1, max_refits >= 1");
+  if (samples < 1 || sample_lines < 8 || axis_iterations < 1 || max_refits < 1 || score_points < 100)
+    return Status::Fail("RotationalFitOptions: need samples >= 1, sample_lines >= 8, axis_iterations >= 1, max_refits >= 1, "
+                        "score_points >= 100");
   if (profile_degree < 0 || profile_degree > 8 || profile_samples < 2)
     return Status::Fail("RotationalFitOptions: need profile_degree in [0, 8] and profile_samples >= 2");
   if (!(min_radius_m > 0 && max_radius_m > min_radius_m))
@@ -243,6 +244,11 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
     u0 = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
   }
   const Eigen::Vector3d centroid = op.p.rowwise().mean();
+  // The starts are scored on an even subsample; the final contour on every point.
+  std::vector<Eigen::Index> even;
+  const Eigen::Index stride = std::max<Eigen::Index>(1, op.p.cols() / o.score_points);
+  for (Eigen::Index i = 0; i < op.p.cols(); i += stride) even.push_back(i);
+  const OrientedPoints scored = Subset(op, even);
   std::optional<Walls> best;
   Axis best_axis;
   // Each start: the axis through the sample's lines, upright (its position in closed form) or free.
@@ -252,7 +258,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   };
   auto consider = [&](const Axis& axis) {
     if (prior && AngleDeg(axis.direction, *prior) > o.max_axis_tilt_deg) return;
-    Walls w = FitWalls(Project(op, axis), o);
+    Walls w = FitWalls(Project(scored, axis), o);
     if (w.outer && (!best || w.inliers() > best->inliers())) best = std::move(w), best_axis = axis;
   };
   // Several starts (the paper: the optimisation gets stuck in local optima on noisy data): all lines
@@ -274,7 +280,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   {
     std::vector<Eigen::Index> in(best->outer->inliers.begin(), best->outer->inliers.end());
     if (best->inner) in.insert(in.end(), best->inner->inliers.begin(), best->inner->inliers.end());
-    consider(solve(Subset(op, in), best_axis));
+    consider(solve(Subset(scored, in), best_axis));
   }
   Axis axis = best_axis;
   if (prior && axis.direction.dot(*prior) < 0) axis.direction = -axis.direction;

@@ -22,6 +22,7 @@ struct RotationalFitOptions {
   int samples = 12;        ///< random samples, each one start of the axis optimisation
   int sample_lines = 40;   ///< normal lines per sample
   int axis_iterations = 30;
+  int score_points = 2000;  ///< each start's contour is scored on an even subsample of this many points
   /// Polynomial degree of the contour r(h). The paper does not give one; 3 follows its MLS order.
   int profile_degree = 3;
   int max_refits = 20;     ///< contour refits on the inliers (the paper: until they stop growing)
