@@ -206,12 +206,20 @@ struct Segment {
 
 // Stage "support": the dominant plane within support_max_tilt_deg of up. A first fit at the nominal
 // threshold measures the noise on it; the final inliers lie within 3 sigma of the noise at their range.
+// Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
+// kRangeBinM of range: robust sigma (1.4826 x median |d|) of the support's points near the plane.
+constexpr double kRangeBinM = 0.25;
 struct Support {
   PlaneFit fit;
   BoundedPlane bounded;
   std::vector<int> inliers, above;  // points on the support, and clearly above it
   double noise_sigma_m = 0.0, threshold_m = 0.0;
+  std::vector<double> sigma_by_range;  // per kRangeBinM bin (the overall sigma where a bin is sparse)
   Status status;
+  double Sigma(double range) const {
+    const auto b = static_cast<std::size_t>(range / kRangeBinM);
+    return b < sigma_by_range.size() ? sigma_by_range[b] : sigma_by_range.back();
+  }
 };
 Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, const Derived& derived,
                     const AutonomousOptions& o, core::Rng& rng) {
@@ -227,10 +235,7 @@ Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint,
                             (s.fit.status.ok() ? "" : ": " + s.fit.status.message()));
     return s;
   }
-  // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
-  // range bin: robust sigma (1.4826 x median |d|) of the points near the plane.
-  constexpr double kBin = 0.25;  // metres of range per bin
-  auto bin_of = [&](Eigen::Index i) { return static_cast<std::size_t>((P.col(i) - viewpoint).norm() / kBin); };
+  auto bin_of = [&](Eigen::Index i) { return static_cast<std::size_t>((P.col(i) - viewpoint).norm() / kRangeBinM); };
   std::vector<std::vector<double>> near_by_bin;
   std::vector<double> near;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
@@ -242,16 +247,12 @@ Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint,
     near_by_bin[b].push_back(d);
   }
   s.noise_sigma_m = MadSigma(near);
-  std::vector<double> sigma_by_bin(near_by_bin.size(), s.noise_sigma_m);
+  s.sigma_by_range.assign(near_by_bin.size(), s.noise_sigma_m);
   for (std::size_t b = 0; b < near_by_bin.size(); ++b)
-    if (near_by_bin[b].size() >= 200) sigma_by_bin[b] = MadSigma(near_by_bin[b]);
-  auto sigma_at = [&](Eigen::Index i) {
-    const std::size_t b = bin_of(i);
-    return b < sigma_by_bin.size() ? sigma_by_bin[b] : sigma_by_bin.back();
-  };
+    if (near_by_bin[b].size() >= 200) s.sigma_by_range[b] = MadSigma(near_by_bin[b]);
   s.threshold_m = std::max(o.min_inlier_threshold_m, 3.0 * s.noise_sigma_m);
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = s.fit.plane.SignedDistance(P.col(i)), sigma = sigma_at(i);
+    const double d = s.fit.plane.SignedDistance(P.col(i)), sigma = s.Sigma((P.col(i) - viewpoint).norm());
     if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) s.inliers.push_back(static_cast<int>(i));
     else if (d > std::max(o.above_support_m, 3.0 * sigma)) s.above.push_back(static_cast<int>(i));
   }
@@ -442,9 +443,17 @@ bool Better(const Candidate& a, const Candidate& b) {
 // What the fits of every cluster share.
 struct FitContext {
   const core::Plane& support;
-  double threshold_m;  // the support's; a cluster may raise its own
+  const Support& noise;  // the noise measured on the support, by range
+  Eigen::Vector3d viewpoint;
   int mesh_segments;
   const FreeSpace* free_space;  // null when the scan cannot tell (unorganized)
+  // A cluster's inlier threshold: 3 sigma of the support's noise at the cluster's median range, and at
+  // least the support's threshold.
+  double ThresholdFor(const OrientedPoints& op) const {
+    std::vector<double> range(op.size());
+    for (std::size_t i = 0; i < op.size(); ++i) range[i] = (op.p.col(static_cast<Eigen::Index>(i)) - viewpoint).norm();
+    return std::max(noise.threshold_m, 3.0 * noise.Sigma(internal::Median(std::move(range))));
+  }
 };
 
 // A cluster's verified candidates, fitted at its inlier threshold.
@@ -472,7 +481,6 @@ std::vector<Candidate> FitAll(const OrientedPoints& op, const FitContext& ctx, d
     double ss = 0;
     for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
       const double d = c.distance(op.p.col(i));
-      if (d < 3 * t) c.near.push_back(d);
       if (d < t) {
         ++c.inliers;
         ss += d * d;
@@ -505,17 +513,10 @@ void Verify(Fits& fits, const FreeSpace& free_space, core::Rng& rng) {
 // Stage "fits": a cluster's candidates, verified; nullopt when none fits.
 std::optional<Fits> FitCandidates(const OrientedPoints& op, const FitContext& ctx, core::Rng& rng) {
   Fits fits;
-  fits.threshold_m = ctx.threshold_m;
+  fits.threshold_m = ctx.ThresholdFor(op);
   fits.points = op.size();
-  fits.cands = FitAll(op, ctx, ctx.threshold_m, rng);
+  fits.cands = FitAll(op, ctx, fits.threshold_m, rng);
   if (fits.cands.empty()) return std::nullopt;
-  // Noise grows with range: measure it on this cluster (robust sigma of the best fit's residuals)
-  // and fit again at 3 sigma if that is clearly above the support's threshold.
-  const double sigma_c = MadSigma(fits.Best().near);
-  if (3.0 * sigma_c > 1.2 * ctx.threshold_m) {
-    std::vector<Candidate> again = FitAll(op, ctx, 3.0 * sigma_c, rng);
-    if (!again.empty()) fits.cands = std::move(again), fits.threshold_m = 3.0 * sigma_c;
-  }
   if (ctx.free_space) Verify(fits, *ctx.free_space, rng);
   return fits;
 }
@@ -571,6 +572,7 @@ struct Fitted {
   Fits fits;
   Cluster cluster;
   int id = 0;  // new for every union, so that a pair tried once is not fitted again
+  std::optional<core::Plane> support;  // when not the table: the face of the object it stands on
 };
 bool Near(const Cluster& a, const Cluster& b, double gap) {
   return ((a.lo.array() - gap) <= b.hi.array()).all() && ((b.lo.array() - gap) <= a.hi.array()).all();
@@ -601,10 +603,101 @@ void JoinPieces(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& r
         auto fits = FitCandidates(u.points, ctx, rng);
         const double apart = static_cast<double>(fitted[i].fits.Best().inliers + fitted[j].fits.Best().inliers);
         if (!fits || static_cast<double>(fits->Best().inliers) < kJoinInlierShare * apart) continue;
-        fitted[i] = {std::move(*fits), std::move(u), next_id++};
+        fitted[i] = {std::move(*fits), std::move(u), next_id++, std::nullopt};
         fitted.erase(fitted.begin() + static_cast<std::ptrdiff_t>(j));
         joined = true;
       }
+  }
+}
+
+// Stage "split": objects stacked on others (the mOSD "stacked boxes"), which Euclidean clustering
+// merges. A horizontal face inside a cluster, below its top (a lower box's top, partly covered by
+// the box on it), is a candidate cut: the points up to it are one object on the support, the points
+// above another standing on that face. The cut is made when the two parts' best verified models
+// together have kSplitGain more inliers than the whole's (issue 6, step 4: "split where fitted
+// primitives say two objects touch"); a part may be cut again. Faces: points with normals within
+// kSplitNormalDeg of up, binned by height (kSplitBinM), local maxima with at least kSplitMinFace of
+// the cluster (and kFaceMinPoints), kSplitMarginM above the support and below the top; at most
+// kSplitMaxCuts tried per object. All assumed.
+constexpr double kSplitGain = 0.15;
+constexpr double kSplitNormalDeg = 20.0;
+constexpr double kSplitBinM = 0.005;
+constexpr double kSplitMinFace = 0.03;
+constexpr double kSplitMarginM = 0.02;
+constexpr std::size_t kSplitMaxCuts = 3;
+
+Cluster Part(const Cluster& c, const std::vector<int>& idx) {
+  Cluster out;
+  out.points.p.resize(3, static_cast<Eigen::Index>(idx.size()));
+  out.points.n.resize(3, static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    out.points.p.col(static_cast<Eigen::Index>(k)) = c.points.p.col(idx[k]);
+    out.points.n.col(static_cast<Eigen::Index>(k)) = c.points.n.col(idx[k]);
+    out.index.push_back(c.index[static_cast<std::size_t>(idx[k])]);
+  }
+  out.lo = out.points.p.rowwise().minCoeff();
+  out.hi = out.points.p.rowwise().maxCoeff();
+  return out;
+}
+
+// Heights (above the support) of horizontal faces inside a cluster, the most populated first.
+std::vector<double> FaceHeights(const Cluster& c, const core::Plane& support) {
+  std::vector<double> h, all;
+  const double cos_up = std::cos(kSplitNormalDeg * M_PI / 180);
+  for (Eigen::Index i = 0; i < c.points.p.cols(); ++i) {
+    const double z = support.SignedDistance(c.points.p.col(i));
+    all.push_back(z);
+    if (c.points.n.col(i).dot(support.normal) > cos_up) h.push_back(z);
+  }
+  const double top = RobustExtreme(all, true);
+  if (h.empty() || top < 2 * kSplitMarginM) return {};
+  const auto bins = static_cast<std::size_t>(top / kSplitBinM) + 1;
+  std::vector<std::size_t> count(bins, 0);
+  for (double z : h)
+    if (z >= 0 && z < top) ++count[static_cast<std::size_t>(z / kSplitBinM)];
+  const auto min_face = std::max(kFaceMinPoints, static_cast<std::size_t>(kSplitMinFace * static_cast<double>(all.size())));
+  std::vector<std::pair<std::size_t, double>> faces;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double z = (static_cast<double>(b) + 0.5) * kSplitBinM;
+    if (z < kSplitMarginM || z > top - kSplitMarginM || count[b] < min_face) continue;
+    if ((b > 0 && count[b - 1] > count[b]) || (b + 1 < bins && count[b + 1] >= count[b])) continue;
+    faces.emplace_back(count[b], z);
+  }
+  std::sort(faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<double> out;
+  for (std::size_t k = 0; k < faces.size() && k < kSplitMaxCuts; ++k) out.push_back(faces[k].second);
+  return out;
+}
+
+void SplitStacked(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& rng) {
+  for (std::size_t i = 0; i < fitted.size(); ++i) {
+    const Fitted& whole = fitted[i];
+    // The support this object stands on (the table, or the face it was cut at).
+    const core::Plane& base = whole.support ? *whole.support : ctx.support;
+    const double inliers = static_cast<double>(whole.fits.Best().inliers);
+    std::optional<std::pair<Fitted, Fitted>> best;
+    double best_sum = (1 + kSplitGain) * inliers;
+    for (double z : FaceHeights(whole.cluster, base)) {
+      std::vector<int> lower, upper;
+      for (Eigen::Index k = 0; k < whole.cluster.points.p.cols(); ++k)
+        (base.SignedDistance(whole.cluster.points.p.col(k)) < z + whole.fits.threshold_m ? lower : upper).push_back(static_cast<int>(k));
+      if (lower.size() < kFaceMinPoints || upper.size() < kFaceMinPoints) continue;
+      const core::Plane face{base.normal, base.d - z};
+      const FitContext lower_ctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.free_space};
+      const FitContext upper_ctx{face, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.free_space};
+      Cluster lc = Part(whole.cluster, lower), uc = Part(whole.cluster, upper);
+      auto fl = FitCandidates(lc.points, lower_ctx, rng);
+      auto fu = FitCandidates(uc.points, upper_ctx, rng);
+      if (!fl || !fu) continue;
+      const double sum = static_cast<double>(fl->Best().inliers + fu->Best().inliers);
+      if (sum <= best_sum) continue;
+      best_sum = sum;
+      best.emplace(Fitted{std::move(*fl), std::move(lc), 0, whole.support}, Fitted{std::move(*fu), std::move(uc), 0, face});
+    }
+    if (!best) continue;
+    fitted[i] = std::move(best->first);
+    fitted.push_back(std::move(best->second));
+    --i;  // the lower part may hold another cut
   }
 }
 
@@ -691,14 +784,16 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.
   const FreeSpace free_space(scan);
-  const FitContext ctx{support.fit.plane, support.threshold_m, o.mesh_segments,
+  const FitContext ctx{support.fit.plane, support, viewpoint, o.mesh_segments,
                        free_space.status().ok() ? &free_space : nullptr};
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
-    if (auto fits = FitCandidates(c.points, ctx, rng)) fitted.push_back({std::move(*fits), c, 0});
+    if (auto fits = FitCandidates(c.points, ctx, rng)) fitted.push_back({std::move(*fits), c, 0, std::nullopt});
   clock.Stage("fits");
   JoinPieces(fitted, ctx, rng);
   clock.Stage("join");
+  SplitStacked(fitted, ctx, rng);
+  clock.Stage("split");
   for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, support.fit.plane, o.seed + next_label), f.cluster.index);
   clock.Stage("choose");
   return done(Status::Ok());

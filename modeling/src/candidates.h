@@ -30,7 +30,6 @@ struct Candidate {
   int parameters = 0;         ///< its free parameters: a richer model must explain clearly more
   std::size_t inliers = 0;    ///< cluster points within the threshold of the surface
   double rms = 0.0;           ///< of the inliers' distances
-  std::vector<double> near;   ///< distances of the points within 3 thresholds (the cluster's noise)
   double plausibility = 1.0;  ///< 1 - its share of surface in observed free space
 };
 

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "s2g/core/mesh.h"
 #include "s2g/eval/primitive_errors.h"
@@ -85,6 +87,39 @@ TEST_P(modeling_BoxCanAccuracy, TypesRightRadiusWithin2mmBoxWithin7mm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_BoxCanAccuracy, ::testing::Values(1, 2, 3));
+
+// tabletop/stacked: a box standing on a box, which Euclidean clustering merges. The horizontal face of
+// the lower box inside the cluster is cut at, and both boxes are fitted, the upper standing on that
+// face (issue 6, step 4). Measured over seeds 1-3: size errors of the base box 1.7-2.9 mm, of the top
+// box 4.4-8.0 mm (turned 40 degrees on the lower one), their points' labels 92-97% right.
+class modeling_Stacked : public ::testing::TestWithParam<std::uint64_t> {};
+TEST_P(modeling_Stacked, StackedBoxesAreSplitIntoTwoBoxes) {
+  const auto [scene, r, gt_labels] = ScanAndModel("tabletop/stacked", GetParam());
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.world.objects.size(), 3u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    const auto& gt = scene.objects[g];
+    const auto& box_gt = std::get<core::Box>(gt.primitive);
+    // The model object holding most of the box's points.
+    std::map<std::uint32_t, std::size_t> votes;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < gt_labels.size(); ++i)
+      if (gt_labels[i] == gt.label) ++votes[r.segments.label[i]], ++n;
+    const auto best = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    ASSERT_NE(best, votes.end());
+    const ModeledObject* m = r.world.FindObject(best->first);
+    ASSERT_NE(m, nullptr) << gt.name;
+    ASSERT_EQ(m->type(), "box") << gt.name;
+    const auto be = eval::CompareBoxes(std::get<core::Box>(m->params), box_gt);
+    const double right = static_cast<double>(best->second) / static_cast<double>(n);
+    std::cout << "seed " << GetParam() << " " << gt.name << ": size error [" << be.size_m.transpose() * 1000
+              << "] mm, rotation " << be.rotation_deg << " deg, " << right << " of its points\n";
+    EXPECT_LT(be.max_abs_size_m, g == 0 ? 0.0035 : 0.009) << gt.name;
+    EXPECT_LT(be.rotation_deg, 1.5) << gt.name;  // 0.15-1.03 measured
+    EXPECT_GT(right, 0.9) << gt.name;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Stacked, ::testing::Values(1, 2, 3));
 
 TEST(modeling_Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
   // Points on a cylinder r = 0.04 with 3 mm radial noise: the geometric refinement stays unbiased,

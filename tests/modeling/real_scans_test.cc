@@ -149,7 +149,7 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
   // Measured on this release (issue 6's goals are 0.98 and 0.90, above both peers).
   EXPECT_GT(ours.table / scans, 0.985);
   EXPECT_GT(ours.table_min, 0.97);
-  EXPECT_GT(ours.object / ours.objects, 0.80);
+  EXPECT_GT(ours.object / ours.objects, 0.925);  // 0.932 measured
   EXPECT_GT(ours.object / ours.objects, peer.object / peer.objects);
 }
 

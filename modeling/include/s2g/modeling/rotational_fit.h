@@ -23,8 +23,9 @@ struct RotationalFitOptions {
   int sample_lines = 40;   ///< normal lines per sample
   int axis_iterations = 30;
   int score_points = 2000;  ///< each start's contour is scored on an even subsample of this many points
-  /// Polynomial degree of the contour r(h). The paper does not give one; 3 follows its MLS order.
-  int profile_degree = 3;
+  /// Polynomial degree of the contour r(h). The paper does not give one; 5 measured best of 3-5 on
+  /// tabletop/lathes and tabletop/mixed (a cubic cannot follow a vase's bulge and neck).
+  int profile_degree = 5;
   int max_refits = 20;     ///< contour refits on the inliers (the paper: until they stop growing)
   int profile_samples = 12;  ///< heights at which the fitted contour is written into the profile
   double min_radius_m = 0.005;
