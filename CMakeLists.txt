@@ -52,7 +52,7 @@ endfunction()
 set(S2G_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(S2G_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
 
-foreach(module core scenes sim modeling grasp eval reports cli)
+foreach(module core scenes sim modeling grasp eval reports bench/lib cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

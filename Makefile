@@ -32,6 +32,7 @@ bench: deps $(RELEASE_DIR)/build.ninja
 	cmake --build $(RELEASE_DIR) -j $(JOBS) --target s2g_bench s2g
 	$(RELEASE_DIR)/bench/s2g_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(RELEASE_DIR)/s2g bench scan sphere160k tabletop/mixed
+	$(RELEASE_DIR)/s2g bench fit-cylinder
 
 clean:
 	rm -rf $(BUILD_DIR) $(RELEASE_DIR)

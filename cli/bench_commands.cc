@@ -1,7 +1,9 @@
 // s2g bench scan: a sensor's full scan rate beside two bare Embree references (issue 5, "Speed").
+// s2g bench fit-cylinder: the cylinder fit beside PCL's and CGAL's (issue 6, "Speed and accuracy").
 #include <iostream>
 
 #include "commands.h"
+#include "s2g/bench/fit_cylinder.h"
 #include "s2g/sim/scan_bench.h"
 
 namespace s2g::cli {
@@ -46,6 +48,25 @@ void AddBenchCommand(CLI::App& app) {
         std::cout << sim::BenchScan(bench, raycaster, *sensor, options).Line() << std::endl;
       }
     }
+  });
+
+  auto* fit = cmd->add_subcommand(
+      "fit-cylinder",
+      "Cylinder fits on noisy half-views of a cylinder (r 40 mm, sigma 2 mm along the rays, ~1 m): ours, "
+      "PCL's SACSegmentationFromNormals and CGAL's Efficient RANSAC on the same views and normals; one "
+      "line per method with median radius error, axis error and time (normals included)");
+  static bench::FitCylinderBenchOptions f;
+  fit->add_option("--trials", f.trials, "noisy views (medians are reported)")->default_val(f.trials);
+  fit->add_option("--points", f.points, "points per view")->default_val(f.points);
+  fit->add_option("--sigma", f.sigma_m, "noise along the rays, metres")->default_val(f.sigma_m);
+  fit->add_option("--seed", f.seed, "seed of the views")->default_val(f.seed);
+  fit->callback([] {
+    Check(f.Validate());
+    const auto rows = bench::BenchFitCylinder(f);
+    for (const auto& r : rows) std::cout << r.Line() << std::endl;
+    for (const auto& r : rows)
+      if (r.method != "s2g")
+        std::cout << "ratio " << r.method << "/" << r.config << " time / s2g time = " << r.ms / rows.front().ms << std::endl;
   });
 }
 

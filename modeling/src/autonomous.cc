@@ -1,9 +1,7 @@
 #include "s2g/modeling/autonomous.h"
 
-#include <pcl/features/normal_3d.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -18,6 +16,7 @@
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
+#include "s2g/modeling/normals.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -320,7 +319,7 @@ std::vector<int> OverSupport(const Eigen::Matrix3Xd& P, const std::vector<int>& 
   return inside;
 }
 
-// Stage "clusters": PCL normals (oriented to the viewpoint) and Euclidean clusters of the points
+// Stage "clusters": normals (k nearest, oriented to the viewpoint) and Euclidean clusters of the points
 // `rest`; each cluster's points with a normal.
 struct Cluster {
   OrientedPoints points;
@@ -330,19 +329,7 @@ struct Cluster {
 std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector<int>& rest,
                                     const Eigen::Vector3d& viewpoint, const AutonomousOptions& o) {
   const Eigen::Matrix3Xd Q = Columns(P, rest);
-  Cloud::Ptr qcloud = ToPcl(Q);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(qcloud);
-  pcl::PointCloud<pcl::Normal> normals;
-  {
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-    ne.setInputCloud(qcloud);
-    ne.setSearchMethod(tree);
-    ne.setKSearch(o.normal_neighbours);
-    const Eigen::Vector3f vp = viewpoint.cast<float>();
-    ne.setViewPoint(vp.x(), vp.y(), vp.z());
-    ne.compute(normals);
-  }
+  const Eigen::Matrix3Xd normals = EstimateNormals(P, rest, o.normal_neighbours, viewpoint);
   std::vector<int> all(rest.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
   const auto clusters = EuclideanClusters(Q, all, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points),
@@ -352,14 +339,13 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
     Cluster c;
     std::vector<int> with_normal;
     for (int i : cl)
-      if (std::isfinite(normals[static_cast<std::size_t>(i)].normal_x)) with_normal.push_back(i);
+      if (std::isfinite(normals(0, i))) with_normal.push_back(i);
     c.points.p.resize(3, static_cast<Eigen::Index>(with_normal.size()));
     c.points.n.resize(3, static_cast<Eigen::Index>(with_normal.size()));
     for (std::size_t k = 0; k < with_normal.size(); ++k) {
       const int i = with_normal[k];
-      const auto& nn = normals[static_cast<std::size_t>(i)];
       c.points.p.col(static_cast<Eigen::Index>(k)) = Q.col(i);
-      c.points.n.col(static_cast<Eigen::Index>(k)) = Eigen::Vector3d(nn.normal_x, nn.normal_y, nn.normal_z).normalized();
+      c.points.n.col(static_cast<Eigen::Index>(k)) = normals.col(i);
       c.index.push_back(rest[static_cast<std::size_t>(i)]);
     }
     if (c.points.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;

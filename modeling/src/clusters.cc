@@ -4,26 +4,15 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "point_grid.h"
+
 namespace s2g::modeling {
 
 std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double tolerance,
                                                 std::size_t min_size, std::size_t max_size) {
-  struct Hash {
-    std::size_t operator()(const Eigen::Vector3i& k) const {
-      return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349663u ^
-             static_cast<std::size_t>(k.z()) * 83492791u;
-    }
-  };
-  const double cell = tolerance / std::sqrt(3.0);
-  std::unordered_map<Eigen::Vector3i, int, Hash> cell_of;  // cell -> its index
-  std::vector<Eigen::Vector3i> keys;
-  std::vector<std::vector<int>> members;  // positions in idx, per cell
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3i key = (P.col(idx[k]) / cell).array().floor().cast<int>();
-    const auto [it, fresh] = cell_of.emplace(key, static_cast<int>(keys.size()));
-    if (fresh) keys.push_back(key), members.emplace_back();
-    members[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(k));
-  }
+  const internal::PointGrid grid(P, idx, tolerance / std::sqrt(3.0));
+  const auto& keys = grid.keys;
+  const auto& members = grid.members;
   std::vector<int> parent(keys.size());
   for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
   auto root = [&](int c) {
@@ -36,13 +25,13 @@ std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const
     for (int dx = -2; dx <= 2; ++dx)  // cells two apart can still hold points closer than the tolerance
       for (int dy = -2; dy <= 2; ++dy)
         for (int dz = -2; dz <= 2; ++dz) {
-          const auto it = cell_of.find(keys[a] + Eigen::Vector3i(dx, dy, dz));
-          if (it == cell_of.end() || it->second <= static_cast<int>(a)) continue;  // each pair once
-          const int ra = root(static_cast<int>(a)), rb = root(it->second);
+          const int b = grid.Find(keys[a] + Eigen::Vector3i(dx, dy, dz));
+          if (b <= static_cast<int>(a)) continue;  // each pair once (or no such cell)
+          const int ra = root(static_cast<int>(a)), rb = root(b);
           if (ra == rb) continue;
           bool close = false;
           for (int i : members[a]) {
-            for (int j : members[static_cast<std::size_t>(it->second)])
+            for (int j : members[static_cast<std::size_t>(b)])
               if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
                 close = true;
                 break;

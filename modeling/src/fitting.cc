@@ -50,6 +50,8 @@ Status PlaneFitOptions::Validate() const {
 Status CylinderFitOptions::Validate() const {
   if (inlier_threshold_m <= 0) return Status::Fail("CylinderFitOptions: inlier_threshold_m must be positive");
   if (max_iterations <= 0) return Status::Fail("CylinderFitOptions: max_iterations must be positive");
+  if (!(confidence > 0 && confidence < 1) || min_iterations < 1)
+    return Status::Fail("CylinderFitOptions: need confidence in (0, 1) and min_iterations >= 1");
   if (!(min_radius_m > 0 && max_radius_m > min_radius_m)) return Status::Fail("CylinderFitOptions: need 0 < min_radius < max_radius");
   return Status::Ok();
 }
@@ -153,6 +155,7 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
     return k;
   };
   int best = -1;
+  double needed = o.max_iterations;
   core::Cylinder best_c;
   for (int it = 0; it < o.max_iterations; ++it) {
     const auto i = static_cast<Eigen::Index>(rng.UniformInt(n)), j = static_cast<Eigen::Index>(rng.UniformInt(n));
@@ -189,7 +192,10 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
     if (k > best) {
       best = k;
       best_c = c;
+      const double w = static_cast<double>(best) / static_cast<double>(n);
+      needed = w >= 1.0 ? 0.0 : std::log(1.0 - o.confidence) / std::log(1.0 - w * w);
     }
+    if (it + 1 >= o.min_iterations && it + 1 >= needed) break;
   }
   if (best < 10) {
     fit.status = Status::Fail("cylinder fit: no cylinder with at least 10 inliers");

@@ -169,7 +169,10 @@ double Contour::Radius(double h) const {
     for (Eigen::Index k = c.size() - 1; k >= 0; --k) r = r * t + c[k];
     return r;
   };
-  if (h < h_lo) return poly(h_lo) + Slope(h_lo) * (h - h_lo);
+  if (h < h_lo) {  // along the chord over the lowest quarter: an end tangent of the polynomial is noisy
+    const double dh = 0.25 * (h_hi - h_lo);
+    return poly(h_lo) + (dh > 0 ? (poly(h_lo + dh) - poly(h_lo)) / dh : 0.0) * (h - h_lo);
+  }
   return poly(std::min(h, h_hi));
 }
 double Contour::Slope(double h) const {

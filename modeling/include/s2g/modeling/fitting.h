@@ -39,6 +39,11 @@ struct CylinderFitOptions {
   double inlier_threshold_m = 0.005;  ///< max distance from the surface for an inlier
   double normal_threshold_deg = 25.0;  ///< max angle between a point normal and the surface normal
   int max_iterations = 500;
+  /// Adaptive stop (the standard RANSAC bound): after at least min_iterations, stop once a sample of
+  /// two inliers has been drawn with this confidence, at the best candidate's inlier ratio w:
+  /// iterations >= log(1 - confidence) / log(1 - w^2).
+  double confidence = 0.999;
+  int min_iterations = 50;
   double min_radius_m = 0.005;
   double max_radius_m = 0.5;
   /// Axis direction prior (e.g. the support normal, for upright objects). The sample consensus then

@@ -43,7 +43,8 @@ struct RotationalFitOptions {
 
 /// The contour r(h) = sum_k c_k t^k, t = (h - h_mid) / h_half, over the heights [h_lo, h_hi] (along the
 /// axis from `base`) where the inliers lie. Below them (towards the support, where the segmentation
-/// cut the points off) it goes on along its tangent; above them it is held at its end value.
+/// cut the points off) it goes on along its chord over the lowest quarter of them; above them it is
+/// held at its end value.
 struct Contour {
   Eigen::VectorXd c;
   double h_mid = 0.0, h_half = 1.0, h_lo = 0.0, h_hi = 0.0;
