@@ -16,8 +16,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
+#include "s2g/bench/segmentation_peers.h"
 #include "s2g/core/io.h"
 #include "s2g/core/memory.h"
 #include "s2g/modeling/autonomous.h"
@@ -159,19 +161,39 @@ BENCHMARK(BM_Cylinder_PeerPclSacFromNormals)->Unit(benchmark::kMillisecond);
 // scans"). Skipped when ../shared/data is absent.
 constexpr const char* kMosdScans[] = {"learn0",  "learn5",  "learn10", "learn17", "learn22", "learn25",
                                       "learn30", "learn33", "learn36", "learn40", "learn44"};
-void BM_Model_Mosd(benchmark::State& state) {
+// The benchmark's mOSD scan (its argument indexes kMosdScans), labelled with its name; nullopt (and the
+// benchmark skipped) when it cannot be read.
+std::optional<core::PointCloud> MosdScan(benchmark::State& state) {
   const std::string name = kMosdScans[state.range(0)];
-  const auto cloud = core::ReadPcd(std::string(S2G_SHARED_DIR) + "/data/real/mosd-learn/" + name + ".pcd");
+  auto cloud = core::ReadPcd(std::string(S2G_SHARED_DIR) + "/data/real/mosd-learn/" + name + ".pcd");
   if (!cloud.ok()) {
     state.SkipWithError(cloud.status().message().c_str());
-    return;
+    return std::nullopt;
   }
-  std::size_t objects = 0;
-  for (auto _ : state) objects = modeling::ModelScan(cloud.value(), modeling::AutonomousOptions{}).world.objects.size();
   state.SetLabel(name);
+  return std::move(cloud).value();
+}
+void BM_Model_Mosd(benchmark::State& state) {
+  const auto cloud = MosdScan(state);
+  if (!cloud) return;
+  std::size_t objects = 0;
+  for (auto _ : state) objects = modeling::ModelScan(*cloud, modeling::AutonomousOptions{}).world.objects.size();
   state.counters["objects"] = static_cast<double>(objects);
 }
 BENCHMARK(BM_Model_Mosd)->DenseRange(0, static_cast<int>(std::size(kMosdScans)) - 1)->Unit(benchmark::kMillisecond);
+
+// The two PCL peers of issue 6 on the same scans (their IoU against the labels is in
+// s2g_modeling_real_scans_test): Euclidean clusters, and supervoxels with LCCP, each after a RANSAC plane.
+template <std::vector<std::uint32_t> (*Peer)(const core::PointCloud&)>
+void BM_Segment_Mosd_Peer(benchmark::State& state) {
+  const auto cloud = MosdScan(state);
+  if (!cloud) return;
+  for (auto _ : state) benchmark::DoNotOptimize(Peer(*cloud));
+}
+BENCHMARK(BM_Segment_Mosd_Peer<bench::PclEuclideanSegments>)->Name("BM_Segment_Mosd_PclEuclidean")
+    ->DenseRange(0, static_cast<int>(std::size(kMosdScans)) - 1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Segment_Mosd_Peer<bench::PclLccpSegments>)->Name("BM_Segment_Mosd_PclLccp")
+    ->DenseRange(0, static_cast<int>(std::size(kMosdScans)) - 1)->Unit(benchmark::kMillisecond);
 
 // Records each benchmark's real time per iteration while printing the usual table.
 class RatioReporter : public benchmark::ConsoleReporter {

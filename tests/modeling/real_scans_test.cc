@@ -1,15 +1,9 @@
 // The autonomous modeller on real scans (issue 6, "Real data"): every scan of ../shared/data/real,
 // in its camera frame and without --up, is modeled without failing, and the labelled mOSD scans'
-// segments are scored by IoU against their labels, beside PCL's tutorial peer. Also the up detection on simulated scans, in the
+// segments are scored by IoU against their labels, beside two PCL peers (Euclidean clusters, and
+// supervoxels with LCCP). Also the up detection on simulated scans, in the
 // world frame and in the camera frame.
 #include <gtest/gtest.h>
-#include <pcl/ModelCoefficients.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include <cmath>
 #include <filesystem>
@@ -17,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "s2g/bench/segmentation_peers.h"
 #include "s2g/core/io.h"
 #include "s2g/eval/segmentation_iou.h"
 #include "s2g/modeling/autonomous.h"
@@ -43,50 +38,6 @@ std::vector<std::uint32_t> MosdTruth(const std::vector<std::uint32_t>& label) {
   return out;
 }
 
-// The peer's labels: 1 the plane's inliers, 2.. the clusters, 0 the rest.
-std::vector<std::uint32_t> PclPeer(const core::PointCloud& scan) {
-  std::vector<std::uint32_t> label(scan.size(), 0);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<std::size_t> where;
-  for (std::size_t i = 0; i < scan.size(); ++i)
-    if (scan.valid(i)) {
-      const Eigen::Vector3f p = scan.xyz.col(static_cast<Eigen::Index>(i));
-      cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-      where.push_back(i);
-    }
-  pcl::SACSegmentation<pcl::PointXYZ> sac;
-  sac.setModelType(pcl::SACMODEL_PLANE);
-  sac.setMethodType(pcl::SAC_RANSAC);
-  sac.setDistanceThreshold(0.01);
-  sac.setMaxIterations(1000);
-  sac.setInputCloud(cloud);
-  pcl::PointIndices plane;
-  pcl::ModelCoefficients coefficients;
-  sac.segment(plane, coefficients);
-  std::vector<bool> on_plane(cloud->size(), false);
-  for (int i : plane.indices) on_plane[static_cast<std::size_t>(i)] = true, label[where[static_cast<std::size_t>(i)]] = 1;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr rest(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<std::size_t> rest_where;
-  for (std::size_t k = 0; k < cloud->size(); ++k)
-    if (!on_plane[k]) rest->push_back((*cloud)[k]), rest_where.push_back(where[k]);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(rest);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(0.02);
-  ec.setMinClusterSize(200);
-  ec.setMaxClusterSize(1000000);
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(rest);
-  std::vector<pcl::PointIndices> clusters;
-  ec.extract(clusters);
-  std::uint32_t next = 2;
-  for (const auto& c : clusters) {
-    for (int i : c.indices) label[rest_where[static_cast<std::size_t>(i)]] = next;
-    ++next;
-  }
-  return label;
-}
-
 TEST(modeling_RealScans, EveryRealScanIsModeledWithoutUp) {
   if (!fs::is_directory(kReal)) GTEST_SKIP() << "no real scans at " << kReal << " (../shared/data absent)";
   int scans = 0;
@@ -109,15 +60,15 @@ TEST(modeling_RealScans, EveryRealScanIsModeledWithoutUp) {
   EXPECT_EQ(scans, 12);  // 11 mOSD learn scans and the PCL stereo mug
 }
 
-// Our segments, and beside them the PCL peer of issue 6 on the same scans: a RANSAC support plane
-// (1 cm) and Euclidean clusters of the rest (2 cm, at least 200 points), the tutorial way.
-TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
+// Our segments, and beside them issue 6's two PCL peers on the same scans, each after a RANSAC
+// support plane (1 cm): Euclidean clusters, and supervoxels merged by LCCP.
+TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeers) {
   const fs::path dir = kReal / "mosd-learn";
   if (!fs::is_directory(dir)) GTEST_SKIP() << "no real scans at " << dir << " (../shared/data absent)";
   struct Row {
     double table = 0, table_min = 1, object = 0;
     int objects = 0;
-  } ours, peer;
+  } ours, peer, lccp;
   int scans = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".pcd") continue;
@@ -127,8 +78,10 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
     const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
     ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
     const auto truth = MosdTruth(cloud.value().label);
-    const auto peer_labels = PclPeer(cloud.value());
-    for (auto [row, labels] : {std::pair{&ours, &r.segments.label}, std::pair{&peer, &peer_labels}}) {
+    const auto peer_labels = bench::PclEuclideanSegments(cloud.value());
+    const auto lccp_labels = bench::PclLccpSegments(cloud.value());
+    for (auto [row, labels] :
+         {std::pair{&ours, &r.segments.label}, std::pair{&peer, &peer_labels}, std::pair{&lccp, &lccp_labels}}) {
       const eval::SegmentationIoU s = eval::ScoreSegmentation(truth, *labels);
       row->table += s.support_iou;
       row->table_min = std::min(row->table_min, s.support_iou);
@@ -143,7 +96,7 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
     ++scans;
   }
   ASSERT_EQ(scans, 11);
-  for (auto [name, row] : {std::pair{"s2g", &ours}, std::pair{"pcl_euclidean", &peer}})
+  for (auto [name, row] : {std::pair{"s2g", &ours}, std::pair{"pcl_euclidean", &peer}, std::pair{"pcl_lccp", &lccp}})
     std::cout << "method=" << name << " table_iou=" << row->table / scans << " (min " << row->table_min
               << ") object_iou=" << row->object / row->objects << " over " << row->objects << " objects\n";
   // Measured on this release (issue 6's goals are 0.98 and 0.90, above both peers).
@@ -151,6 +104,7 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeer) {
   EXPECT_GT(ours.table_min, 0.97);
   EXPECT_GT(ours.object / ours.objects, 0.925);  // 0.932 measured
   EXPECT_GT(ours.object / ours.objects, peer.object / peer.objects);
+  EXPECT_GT(ours.object / ours.objects, lccp.object / lccp.objects);
 }
 
 // Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a
