@@ -53,7 +53,7 @@ void AddBenchCommand(CLI::App& app) {
   auto* fit = cmd->add_subcommand(
       "fit-cylinder",
       "Cylinder fits on noisy half-views of a cylinder (r 40 mm, sigma 2 mm along the rays, ~1 m): ours, "
-      "PCL's SACSegmentationFromNormals and CGAL's Efficient RANSAC on the same views and normals; one "
+      "PCL's SACSegmentationFromNormals and CGAL's Efficient RANSAC on the same views (normals from the 30 nearest: PCL's for the peers, ours for ours); one "
       "line per method with median radius error, axis error and time (normals included)");
   static bench::FitCylinderBenchOptions f;
   fit->add_option("--trials", f.trials, "noisy views (medians are reported)")->default_val(f.trials);

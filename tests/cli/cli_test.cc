@@ -320,6 +320,26 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
   EXPECT_FALSE(fs::exists(dir_ / "out3"));
 }
 
+// s2g bench fit-cylinder prints one line per method in the format (the numbers are the
+// benchmark's, not checked here), and refuses impossible options.
+TEST_F(cli_EndToEnd, FitCylinderBenchPrintsOneRowPerMethod) {
+  const Ran r = S2g("bench fit-cylinder --trials 1 --points 1000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* method : {"method=s2g ", "method=pcl ", "method=cgal "})
+    EXPECT_NE(r.out.find(method), std::string::npos) << r.out;
+  int rows = 0;
+  for (std::size_t at = r.out.find("method="); at != std::string::npos; at = r.out.find("method=", at + 1)) {
+    const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+    for (const char* field : {" radius_err_mm=", " axis_err_deg=", " ms=", " failures=0"})
+      EXPECT_NE(line.find(field), std::string::npos) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 5);
+  const Ran bad = S2g("bench fit-cylinder --trials 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("trials"), std::string::npos) << bad.err;
+}
+
 TEST_F(cli_EndToEnd, SharedContractCheckerPasses) {
   const fs::path checker = fs::path(S2G_SHARED_DIR) / "tools" / "check-contracts";
   if (!fs::exists(checker)) GTEST_SKIP() << "../shared/tools/check-contracts not found beside the checkout (" << checker << ")";

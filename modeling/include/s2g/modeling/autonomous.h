@@ -1,8 +1,11 @@
 #pragma once
-/// The autonomous single-view modeling pipeline (the single-view modeling paper, Sec. III-IV, in its
-/// first, minimal form): normals, support plane, large structural planes, Euclidean clusters above
-/// the support, and per cluster the better of a cylinder and an oriented box standing on the support,
-/// completed to closed primitives.
+/// The autonomous single-view modeling pipeline (the single-view modeling paper, Sec. III-IV), as
+/// named stages: up (given or detected), support plane and its noise by range, large structural
+/// planes, normals and Euclidean clusters above the support, per cluster the registered candidates
+/// (box and cylinder standing on the support, surface of revolution) verified against the free space
+/// the sensor saw, pieces joined where one model explains them, stacks split at inner faces, and the
+/// choice (or the triangulated points when nothing explains them). Not yet: MLS, RSD, outlier removal,
+/// triangulated remainders beside primitives.
 #include <optional>
 #include <string>
 #include <utility>
