@@ -1,8 +1,5 @@
 #include "s2g/modeling/autonomous.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -13,6 +10,7 @@
 
 #include "candidates.h"
 #include "freeform.h"
+#include "point_grid.h"
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
@@ -41,18 +39,7 @@ Status AutonomousOptions::Validate() const {
 namespace {
 using internal::MadSigma;
 using internal::RobustExtreme;
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using internal::Candidate;
-
-Cloud::Ptr ToPcl(const Eigen::Matrix3Xd& p) {
-  Cloud::Ptr c(new Cloud);
-  c->resize(static_cast<std::size_t>(p.cols()));
-  for (Eigen::Index i = 0; i < p.cols(); ++i) {
-    const Eigen::Vector3f q = p.col(i).cast<float>();
-    (*c)[static_cast<std::size_t>(i)] = pcl::PointXYZ(q.x(), q.y(), q.z());
-  }
-  return c;
-}
 
 Eigen::Matrix3Xd Columns(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(idx.size()));
@@ -114,18 +101,21 @@ bool InsidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector
 }
 
 // Fraction of the model surface within `radius` of an observed point.
-double VisibleFraction(const core::TriangleMesh& mesh, const Cloud::Ptr& observed, double radius, std::uint64_t seed) {
-  if (mesh.empty() || observed->empty()) return 0.0;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(observed);
+double VisibleFraction(const core::TriangleMesh& mesh, const Eigen::Matrix3Xd& observed, double radius, std::uint64_t seed) {
+  if (mesh.empty() || observed.cols() == 0) return 0.0;
+  std::vector<int> all(static_cast<std::size_t>(observed.cols()));
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const internal::PointGrid grid(observed, all, radius);
   core::Rng rng(seed, 0x5EE);
   const Eigen::Matrix3Xd s = core::SampleSurface(mesh, 2000, rng);
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
   int seen = 0;
   for (Eigen::Index i = 0; i < s.cols(); ++i) {
-    const Eigen::Vector3f q = s.col(i).cast<float>();
-    if (tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, idx, d2) > 0 && d2[0] < radius * radius) ++seen;
+    bool near = false;
+    grid.ForCube(grid.Key(s.col(i)), 1, [&](int c) {
+      for (int m : grid.members[static_cast<std::size_t>(c)])
+        near = near || (observed.col(m) - s.col(i)).squaredNorm() < radius * radius;
+    });
+    seen += near;
   }
   return static_cast<double>(seen) / static_cast<double>(s.cols());
 }
@@ -421,6 +411,9 @@ constexpr double kFreeformMaxEdge = 5.0;
 // plausibility's sampling noise), a mug's 13% above.
 constexpr double kRicherModelGain = 0.05;
 double Score(const Candidate& c) { return static_cast<double>(c.inliers) * c.plausibility; }
+bool Explains(const Candidate& c, std::size_t cluster_points) {
+  return static_cast<double>(c.inliers) >= kMinExplainedShare * static_cast<double>(cluster_points);
+}
 bool Better(const Candidate& a, const Candidate& b) {
   const double need = a.parameters > b.parameters ? (1 + kRicherModelGain) * Score(b) : Score(b);
   return Score(a) > need || (Score(a) == need && a.parameters <= b.parameters && a.rms < b.rms);
@@ -447,7 +440,6 @@ struct Fits {
   std::vector<Candidate> cands;
   std::vector<RejectedModel> rejected;  // by the verification
   double threshold_m = 0.0;
-  std::size_t points = 0;  // in the cluster
   const Candidate& Best() const {
     const Candidate* best = &cands.front();
     for (const Candidate& c : cands)
@@ -481,14 +473,13 @@ std::vector<Candidate> FitAll(const OrientedPoints& op, const FitContext& ctx, d
 // mostly in free space rejected in favour of a plausible one; otherwise (a bowl's cavity is free
 // space for both primitives) the choice stays with the scores and the object is flagged by its
 // plausibility.
-void Verify(Fits& fits, const FreeSpace& free_space, core::Rng& rng) {
+void Verify(Fits& fits, std::size_t cluster_points, const FreeSpace& free_space, core::Rng& rng) {
   auto& cands = fits.cands;
   for (auto& c : cands)
     c.plausibility = 1.0 - free_space.Test(c.mesh, kFreeMargin * fits.threshold_m, kFreeSamples, rng).free_fraction();
   auto implausible = [](const Candidate& c) { return c.plausibility < 1.0 - kMaxFreeFraction; };
-  const double explained = kMinExplainedShare * static_cast<double>(fits.points);
   if (std::none_of(cands.begin(), cands.end(), [&](const Candidate& c) {
-        return c.plausibility >= 1.0 - kPlausibleFreeFraction && static_cast<double>(c.inliers) >= explained;
+        return c.plausibility >= 1.0 - kPlausibleFreeFraction && Explains(c, cluster_points);
       }))
     return;
   for (const auto& c : cands)
@@ -500,10 +491,9 @@ void Verify(Fits& fits, const FreeSpace& free_space, core::Rng& rng) {
 std::optional<Fits> FitCandidates(const OrientedPoints& op, const FitContext& ctx, core::Rng& rng) {
   Fits fits;
   fits.threshold_m = ctx.ThresholdFor(op);
-  fits.points = op.size();
   fits.cands = FitAll(op, ctx, fits.threshold_m, rng);
   if (fits.cands.empty()) return std::nullopt;
-  if (ctx.free_space) Verify(fits, *ctx.free_space, rng);
+  if (ctx.free_space) Verify(fits, op.size(), *ctx.free_space, rng);
   return fits;
 }
 
@@ -516,9 +506,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   const Candidate& best = fits.Best();
   ModeledObject obj;
   obj.rejected = fits.rejected;
-  const bool explains = static_cast<double>(best.inliers) >= kMinExplainedShare * static_cast<double>(op.size()) &&
-                        best.plausibility >= 1.0 - kMaxFreeFraction;
-  if (!explains) {
+  if (!Explains(best, op.size()) || best.plausibility < 1.0 - kMaxFreeFraction) {
     std::vector<int> scan_index;
     for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
     core::TriangleMesh surface = internal::TriangulateOnGrid(scan, scan_index, kFreeformStride, kFreeformMaxEdge * fits.threshold_m);
@@ -528,7 +516,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
       obj.mesh = std::move(surface);
       obj.completion = "none";
       obj.fit_inliers = op.size();
-      obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * fits.threshold_m, seed);
+      obj.visible_fraction = VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
       return obj;
     }
   }
@@ -543,7 +531,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   obj.completion = "primitive";
   obj.fit_inliers = best.inliers;
   obj.fit_rms_m = best.rms;
-  obj.visible_fraction = VisibleFraction(obj.mesh, ToPcl(op.p), 2.0 * fits.threshold_m, seed);
+  obj.visible_fraction = VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
   return obj;
 }
 

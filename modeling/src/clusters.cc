@@ -22,24 +22,18 @@ std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const
   };
   const double tol2 = tolerance * tolerance;
   for (std::size_t a = 0; a < keys.size(); ++a)
-    for (int dx = -2; dx <= 2; ++dx)  // cells two apart can still hold points closer than the tolerance
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dz = -2; dz <= 2; ++dz) {
-          const int b = grid.Find(keys[a] + Eigen::Vector3i(dx, dy, dz));
-          if (b <= static_cast<int>(a)) continue;  // each pair once (or no such cell)
-          const int ra = root(static_cast<int>(a)), rb = root(b);
-          if (ra == rb) continue;
-          bool close = false;
-          for (int i : members[a]) {
-            for (int j : members[static_cast<std::size_t>(b)])
-              if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
-                close = true;
-                break;
-              }
-            if (close) break;
+    // Cells two apart can still hold points closer than the tolerance (cells are tolerance / sqrt 3).
+    grid.ForCube(keys[a], 2, [&](int b) {
+      if (b <= static_cast<int>(a)) return;  // each pair once
+      const int ra = root(static_cast<int>(a)), rb = root(b);
+      if (ra == rb) return;
+      for (int i : members[a])
+        for (int j : members[static_cast<std::size_t>(b)])
+          if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
+            parent[static_cast<std::size_t>(rb)] = ra;
+            return;
           }
-          if (close) parent[static_cast<std::size_t>(rb)] = ra;
-        }
+    });
   std::unordered_map<int, std::vector<int>> by_root;
   for (std::size_t c = 0; c < keys.size(); ++c) {
     auto& out = by_root[root(static_cast<int>(c))];

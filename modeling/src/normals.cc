@@ -55,14 +55,10 @@ Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<in
       if (R > kMaxCubeRadius) {  // an isolated point: all of them
         for (std::size_t m = 0; m < n; ++m) cand.emplace_back((P.col(idx[m]) - pq).squaredNorm(), static_cast<int>(m));
       } else {
-        for (int dx = -R; dx <= R; ++dx)
-          for (int dy = -R; dy <= R; ++dy)
-            for (int dz = -R; dz <= R; ++dz) {
-              const int c = grid.Find(key + Eigen::Vector3i(dx, dy, dz));
-              if (c < 0) continue;
-              for (int m : grid.members[static_cast<std::size_t>(c)])
-                cand.emplace_back((P.col(idx[static_cast<std::size_t>(m)]) - pq).squaredNorm(), m);
-            }
+        grid.ForCube(key, R, [&](int c) {
+          for (int m : grid.members[static_cast<std::size_t>(c)])
+            cand.emplace_back((P.col(idx[static_cast<std::size_t>(m)]) - pq).squaredNorm(), m);
+        });
       }
       if (cand.size() < kk) continue;
       std::nth_element(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(kk - 1), cand.end());
@@ -72,12 +68,10 @@ Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<in
   };
   for (std::size_t c = 0; c < grid.keys.size(); ++c) {
     block.clear();
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int b = grid.Find(grid.keys[c] + Eigen::Vector3i(dx, dy, dz));
-          if (b >= 0) block.insert(block.end(), grid.members[static_cast<std::size_t>(b)].begin(), grid.members[static_cast<std::size_t>(b)].end());
-        }
+    grid.ForCube(grid.keys[c], 1, [&](int b) {
+      const auto& m = grid.members[static_cast<std::size_t>(b)];
+      block.insert(block.end(), m.begin(), m.end());
+    });
     for (int qm : grid.members[c]) {
       const auto q = static_cast<std::size_t>(qm);
       const Eigen::Vector3d pq = P.col(idx[q]);

@@ -35,6 +35,15 @@ struct PointGrid {
     const auto it = cell_of.find(key);
     return it == cell_of.end() ? -1 : it->second;
   }
+  /// Calls f(cell index) for every occupied cell within R cells of key (a cube of 2R + 1 cells a
+  /// side): together they hold every point within R * cell of any point in key's cell.
+  template <class F>
+  void ForCube(const Eigen::Vector3i& key, int R, F&& f) const {
+    for (int dx = -R; dx <= R; ++dx)
+      for (int dy = -R; dy <= R; ++dy)
+        for (int dz = -R; dz <= R; ++dz)
+          if (const int c = Find(key + Eigen::Vector3i(dx, dy, dz)); c >= 0) f(c);
+  }
 };
 
 }  // namespace s2g::modeling::internal

@@ -67,7 +67,10 @@ TEST(modeling_Normals, SameAsPclNormalEstimation) {
     }
     const double share = static_cast<double>(close) / static_cast<double>(o.idx.size());
     std::cout << "k = " << k << ": " << share << " of the normals within 0.01 deg of PCL's, worst " << worst << " deg\n";
-    EXPECT_GT(share, 0.999);  // the rest: ties among the k-th neighbours, and PCL's float arithmetic
+    // Measured 0.99980 (k = 10) and 0.99993 (k = 30); the rest: PCL's float arithmetic on
+    // near-degenerate neighbourhoods, and ties among the k-th neighbours.
+    EXPECT_GT(share, k == 10 ? 0.9997 : 0.9999);
+    EXPECT_LT(worst, 0.1);
   }
 }
 

@@ -70,6 +70,9 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeers) {
     int objects = 0;
   } ours, peer, lccp;
   int scans = 0;
+  // The model types against the scene category (README beside the scans): learn 0-16 boxes, 17-24
+  // stacked boxes, 25-32 occluded objects (boxes and cylinders), 33-44 cylindric objects.
+  int right_type = 0, typed = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".pcd") continue;
     auto cloud = core::ReadPcd(e.path());
@@ -78,6 +81,16 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeers) {
     const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
     ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
     const auto truth = MosdTruth(cloud.value().label);
+    const int number = std::stoi(e.path().stem().string().substr(std::string("learn").size()));
+    if (number <= 24 || number >= 33) {
+      std::ostringstream types;
+      for (const auto& o : r.world.objects) {
+        const bool right = number <= 24 ? o.type() == "box" : o.type() == "cylinder" || o.type() == "rotational";
+        right_type += right, ++typed;
+        types << " " << o.type();
+      }
+      std::cout << e.path().filename().string() << ": models" << types.str() << "\n";
+    }
     const auto peer_labels = bench::PclEuclideanSegments(cloud.value());
     const auto lccp_labels = bench::PclLccpSegments(cloud.value());
     for (auto [row, labels] :
@@ -105,6 +118,11 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeers) {
   EXPECT_GT(ours.object / ours.objects, 0.925);  // 0.932 measured
   EXPECT_GT(ours.object / ours.objects, peer.object / peer.objects);
   EXPECT_GT(ours.object / ours.objects, lccp.object / lccp.objects);
+  // Boxes for the box scenes, cylinders or surfaces of revolution for the cylindric ones: all 25 of the
+  // objects modeled on them, measured.
+  std::cout << "types right for the category: " << right_type << " of " << typed << "\n";
+  EXPECT_EQ(right_type, typed);
+  EXPECT_GE(typed, 20);
 }
 
 // Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a

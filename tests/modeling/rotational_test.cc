@@ -196,7 +196,8 @@ TEST(modeling_Verification, CylinderFillingObservedFreeSpaceIsRejected) {
   ASSERT_TRUE(metrics.objects[0].distances.has_value());
   std::cout << "panel: F@5mm " << metrics.objects[0].distances->fscore << ", precision "
             << metrics.objects[0].distances->precision << "\n";
-  EXPECT_GT(metrics.objects[0].distances->precision, 0.99);  // 1.0 measured; recall 0.73 (no back side)
+  EXPECT_GT(metrics.objects[0].distances->precision, 0.99);  // 1.0 measured
+  EXPECT_NEAR(metrics.objects[0].distances->recall, 0.73, 0.03);  // 0.731: no back side
   EXPECT_LT(panel.mesh.num_faces(), 2000u);
 }
 

@@ -36,7 +36,7 @@ std::string FitCylinderRow::Line() const {
   std::ostringstream s;
   s.precision(3);
   s << std::fixed << "method=" << method << " config=" << config << " radius_err_mm=" << radius_err_mm
-    << " axis_err_deg=" << axis_err_deg << " ms=" << ms << " failures=" << failures;
+    << " axis_err_deg=" << axis_err_deg << " ms=" << ms << " normals_ms=" << normals_ms << " failures=" << failures;
   return s.str();
 }
 
@@ -81,7 +81,9 @@ pcl::PointCloud<pcl::Normal>::Ptr Normals(const Cloud::Ptr& xyz, int k) {
 struct Fit {
   double radius;
   Eigen::Vector3d axis;
+  double normals_ms;  // of the method's time, its normal estimation
 };
+double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 // A method: from the points (and the k of the normals it estimates) to a cylinder, or nothing.
 using Method = std::function<std::optional<Fit>(const Cloud::Ptr&, int)>;
 
@@ -92,17 +94,21 @@ std::optional<Fit> Ours(const Cloud::Ptr& xyz, int k) {
   for (std::size_t i = 0; i < xyz->size(); ++i) op.p.col(static_cast<Eigen::Index>(i)) = (*xyz)[i].getVector3fMap().cast<double>();
   std::vector<int> all(xyz->size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const auto t0 = Clock::now();
   op.n = modeling::EstimateNormals(op.p, all, k, Eigen::Vector3d::Zero());
+  const double normals_ms = MsSince(t0);
   modeling::CylinderFitOptions o;  // free axis, as the peers; 5 mm
   core::Rng rng(1);
   const auto f = modeling::FitCylinder(op, o, rng);
   if (!f.status.ok()) return std::nullopt;
-  return Fit{f.cylinder.radius, f.cylinder.axis};
+  return Fit{f.cylinder.radius, f.cylinder.axis, normals_ms};
 }
 
 Method Pcl(int iterations) {
   return [iterations](const Cloud::Ptr& xyz, int k) -> std::optional<Fit> {
+    const auto t0 = Clock::now();
     const auto normals = Normals(xyz, k);
+    const double normals_ms = MsSince(t0);
     pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
     seg.setOptimizeCoefficients(true);
     seg.setModelType(pcl::SACMODEL_CYLINDER);
@@ -117,13 +123,15 @@ Method Pcl(int iterations) {
     pcl::ModelCoefficients c;
     seg.segment(inliers, c);
     if (c.values.size() != 7) return std::nullopt;
-    return Fit{c.values[6], Eigen::Vector3d(c.values[3], c.values[4], c.values[5]).normalized()};
+    return Fit{c.values[6], Eigen::Vector3d(c.values[3], c.values[4], c.values[5]).normalized(), normals_ms};
   };
 }
 
 Method Cgal(double epsilon) {
   return [epsilon](const Cloud::Ptr& xyz, int k) -> std::optional<Fit> {
+    const auto t0 = Clock::now();
     const auto normals = Normals(xyz, k);
+    const double normals_ms = MsSince(t0);
     using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
     using Pwn = std::pair<Kernel::Point_3, Kernel::Vector_3>;
     using Pwns = std::vector<Pwn>;
@@ -155,7 +163,7 @@ Method Cgal(double epsilon) {
         if (!best || c->indices_of_assigned_points().size() > best->indices_of_assigned_points().size()) best = c;
     if (!best) return std::nullopt;
     const auto d = best->axis().to_vector();
-    return Fit{best->radius(), Eigen::Vector3d(d.x(), d.y(), d.z()).normalized()};
+    return Fit{best->radius(), Eigen::Vector3d(d.x(), d.y(), d.z()).normalized(), normals_ms};
   };
 }
 
@@ -171,25 +179,28 @@ std::vector<FitCylinderRow> BenchFitCylinder(const FitCylinderBenchOptions& o) {
   struct Entry {
     FitCylinderRow row;
     Method fit;
-    std::vector<double> radius, axis, ms;
+    std::vector<double> radius, axis, ms, normals_ms;
   };
   std::vector<Entry> entries;
-  entries.push_back({{"s2g", "pairs_500_refined_5mm"}, Ours, {}, {}, {}});
-  entries.push_back({{"pcl", "iterations_10000_weight_0.1_5mm"}, Pcl(10000), {}, {}, {}});
-  entries.push_back({{"pcl", "iterations_200_weight_0.1_5mm"}, Pcl(200), {}, {}, {}});
-  entries.push_back({{"cgal", "efficient_ransac_eps_5mm"}, Cgal(0.005), {}, {}, {}});
-  entries.push_back({{"cgal", "efficient_ransac_eps_2mm"}, Cgal(0.002), {}, {}, {}});
+  entries.push_back({{"s2g", "pairs_500_refined_5mm"}, Ours, {}, {}, {}, {}});
+  entries.push_back({{"pcl", "iterations_10000_weight_0.1_5mm"}, Pcl(10000), {}, {}, {}, {}});
+  entries.push_back({{"pcl", "iterations_200_weight_0.1_5mm"}, Pcl(200), {}, {}, {}, {}});
+  entries.push_back({{"cgal", "efficient_ransac_eps_5mm"}, Cgal(0.005), {}, {}, {}, {}});
+  entries.push_back({{"cgal", "efficient_ransac_eps_2mm"}, Cgal(0.002), {}, {}, {}, {}});
+  // CGAL's sample consensus draws from its global generator, seeded from the clock by default.
+  CGAL::get_default_random() = CGAL::Random(static_cast<unsigned>(o.seed));
   for (int t = 0; t < o.trials; ++t) {
     core::Rng rng(o.seed, static_cast<std::uint64_t>(t));
     const View v = MakeView(o, rng);
     for (Entry& e : entries) {
       const auto t0 = Clock::now();
       const auto fit = e.fit(v.xyz, o.normal_neighbours);
-      e.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      e.ms.push_back(MsSince(t0));
       if (!fit) {
         ++e.row.failures;
         continue;
       }
+      e.normals_ms.push_back(fit->normals_ms);
       e.radius.push_back(std::abs(fit->radius - o.radius_m) * 1000);
       e.axis.push_back(std::acos(std::clamp(std::abs(fit->axis.dot(v.axis)), 0.0, 1.0)) * 180 / M_PI);
     }
@@ -199,6 +210,7 @@ std::vector<FitCylinderRow> BenchFitCylinder(const FitCylinderBenchOptions& o) {
     e.row.radius_err_mm = Median(e.radius);
     e.row.axis_err_deg = Median(e.axis);
     e.row.ms = Median(e.ms);
+    e.row.normals_ms = Median(e.normals_ms);
     rows.push_back(e.row);
   }
   return rows;

@@ -30,6 +30,7 @@ struct FitCylinderRow {
   double radius_err_mm = 0.0;  ///< median |radius - true radius|
   double axis_err_deg = 0.0;   ///< median angle between the axes
   double ms = 0.0;             ///< median time per view, normals included
+  double normals_ms = 0.0;     ///< median time of the normals alone (over the views with a fit)
   int failures = 0;            ///< views on which the method found no cylinder
   std::string Line() const;
 };
