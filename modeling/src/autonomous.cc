@@ -15,6 +15,7 @@
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
 #include "s2g/modeling/normals.h"
+#include "s2g/modeling/preprocess.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -28,7 +29,10 @@ Status AutonomousOptions::Validate() const {
     return Status::Fail("AutonomousOptions: up detection needs up_sample_points >= 100, up_plane_threshold_m > 0, "
                         "up_max_planes >= 1, up_min_plane_fraction in (0, 1), up_max_from_image_up_deg in (0, 180]");
   if (mesh_segments < 3) return Status::Fail("AutonomousOptions: mesh_segments must be at least 3");
+  if (Status s = clean.Validate(); !s) return Status::Fail("AutonomousOptions: " + s.message());
   if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
+  if (!(jump_edge_max_angle_deg >= 0 && jump_edge_max_angle_deg < 90))
+    return Status::Fail("AutonomousOptions: jump_edge_max_angle_deg must be in [0, 90)");
   if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
     return Status::Fail("AutonomousOptions: thresholds must be positive");
   if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
@@ -178,10 +182,12 @@ struct ValidPoints {
   Eigen::Matrix3Xd P;
   std::vector<int> index;
 };
-ValidPoints Valid(const core::PointCloud& scan) {
+// Stage "valid points": the points with a return, without the veiling points of an organized scan.
+ValidPoints Valid(const core::PointCloud& scan, double jump_edge_max_angle_deg) {
   ValidPoints v;
+  const std::vector<bool> veil = jump_edge_max_angle_deg > 0 ? JumpEdgePoints(scan, jump_edge_max_angle_deg) : std::vector<bool>{};
   for (std::size_t i = 0; i < scan.size(); ++i)
-    if (scan.valid(i)) v.index.push_back(static_cast<int>(i));
+    if (scan.valid(i) && (veil.empty() || !veil[i])) v.index.push_back(static_cast<int>(i));
   v.P.resize(3, static_cast<Eigen::Index>(v.index.size()));
   for (std::size_t k = 0; k < v.index.size(); ++k) v.P.col(static_cast<Eigen::Index>(k)) = scan.xyz.col(v.index[k]).cast<double>();
   return v;
@@ -309,17 +315,22 @@ std::vector<int> OverSupport(const Eigen::Matrix3Xd& P, const std::vector<int>& 
   return inside;
 }
 
-// Stage "clusters": normals (k nearest, oriented to the viewpoint) and Euclidean clusters of the points
-// `rest`; each cluster's points with a normal.
+// Stage "clusters": Euclidean clusters of the points `rest`, each cleaned (outliers removed, smoothed
+// by MLS, with its normals; preprocess.h) as the paper processes its object hypotheses.
 struct Cluster {
   OrientedPoints points;
   std::vector<int> index;  // into the valid points
   Eigen::Vector3d lo, hi;  // bounding box of the points
+  // The statistical outliers (into the valid points), each beside its nearest kept point: not fitted,
+  // but labelled with that point's object.
+  std::vector<std::pair<int, int>> outliers;
 };
-std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector<int>& rest,
-                                    const Eigen::Vector3d& viewpoint, const AutonomousOptions& o) {
+std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoints& valid, const std::vector<int>& rest,
+                                    const AutonomousOptions& o) {
+  const Eigen::Matrix3Xd& P = valid.P;
+  const Eigen::Vector3d viewpoint = scan.X_WS.translation();
   const Eigen::Matrix3Xd Q = Columns(P, rest);
-  const Eigen::Matrix3Xd normals = EstimateNormals(P, rest, o.normal_neighbours, viewpoint);
+  const Eigen::Matrix3Xd normals = o.clean.mls ? Eigen::Matrix3Xd() : EstimateNormals(P, rest, o.normal_neighbours, viewpoint);
   std::vector<int> all(rest.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
   const auto clusters = EuclideanClusters(Q, all, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points),
@@ -327,18 +338,25 @@ std::vector<Cluster> ClusterObjects(const Eigen::Matrix3Xd& P, const std::vector
   std::vector<Cluster> out;
   for (const auto& cl : clusters) {
     Cluster c;
+    ImagePixels image{scan.width, scan.height, {}};
+    for (int k : cl) image.pixel.push_back(valid.index[static_cast<std::size_t>(rest[static_cast<std::size_t>(k)])]);
+    Cleaned clean = CleanPoints(Q, cl, viewpoint, o.clean, scan.organized() ? &image : nullptr);
+    if (!o.clean.mls)
+      for (std::size_t k = 0; k < clean.kept.size(); ++k)
+        clean.points.n.col(static_cast<Eigen::Index>(k)) = normals.col(cl[static_cast<std::size_t>(clean.kept[k])]);
+    // Only points with a normal (PCA's need 3 points; MLS's always have one).
     std::vector<int> with_normal;
-    for (int i : cl)
-      if (std::isfinite(normals(0, i))) with_normal.push_back(i);
-    c.points.p.resize(3, static_cast<Eigen::Index>(with_normal.size()));
-    c.points.n.resize(3, static_cast<Eigen::Index>(with_normal.size()));
-    for (std::size_t k = 0; k < with_normal.size(); ++k) {
-      const int i = with_normal[k];
-      c.points.p.col(static_cast<Eigen::Index>(k)) = Q.col(i);
-      c.points.n.col(static_cast<Eigen::Index>(k)) = normals.col(i);
-      c.index.push_back(rest[static_cast<std::size_t>(i)]);
-    }
-    if (c.points.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
+    for (std::size_t k = 0; k < clean.kept.size(); ++k)
+      if (std::isfinite(clean.points.n(0, static_cast<Eigen::Index>(k)))) with_normal.push_back(static_cast<int>(k));
+    if (with_normal.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
+    c.points.p = Columns(clean.points.p, with_normal);
+    c.points.n = Columns(clean.points.n, with_normal);
+    std::vector<int> kept;
+    for (int k : with_normal) kept.push_back(clean.kept[static_cast<std::size_t>(k)]);
+    auto valid_of = [&](int k) { return rest[static_cast<std::size_t>(cl[static_cast<std::size_t>(k)])]; };
+    for (int k : kept) c.index.push_back(valid_of(k));
+    for (std::size_t r = 0; r < clean.removed.size(); ++r)
+      if (clean.removed_near[r] >= 0) c.outliers.emplace_back(valid_of(clean.removed[r]), valid_of(clean.removed_near[r]));
     c.lo = c.points.p.rowwise().minCoeff();
     c.hi = c.points.p.rowwise().maxCoeff();
     out.push_back(std::move(c));
@@ -705,7 +723,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   result.segments = scan;
   result.segments.normals.resize(3, 0);
   result.segments.label.assign(scan.size(), core::kLabelNone);
-  const ValidPoints valid = Valid(scan);
+  const ValidPoints valid = Valid(scan, o.jump_edge_max_angle_deg);
   const Eigen::Matrix3Xd& P = valid.P;
   auto assign = [&](const std::vector<int>& idx_in_P, std::uint32_t label) {
     for (int i : idx_in_P) result.segments.label[static_cast<std::size_t>(valid.index[static_cast<std::size_t>(i)])] = label;
@@ -752,7 +770,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
 
   rest = OverSupport(P, rest, support.bounded);
   if (rest.empty()) return done(Status::Ok());
-  const std::vector<Cluster> clusters = ClusterObjects(P, rest, viewpoint, o);
+  const std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
   clock.Stage("normals and clusters");
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
@@ -769,6 +787,11 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   SplitStacked(fitted, ctx, rng);
   clock.Stage("split");
   for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, support.fit.plane, o.seed + next_label), f.cluster.index);
+  auto& label = result.segments.label;
+  for (const Cluster& c : clusters)
+    for (const auto& [outlier, near] : c.outliers)
+      label[static_cast<std::size_t>(valid.index[static_cast<std::size_t>(outlier)])] =
+          label[static_cast<std::size_t>(valid.index[static_cast<std::size_t>(near)])];
   clock.Stage("choose");
   return done(Status::Ok());
 }

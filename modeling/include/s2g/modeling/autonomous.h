@@ -13,13 +13,24 @@
 
 #include "s2g/core/rng.h"
 #include "s2g/modeling/fitting.h"
+#include "s2g/modeling/preprocess.h"
 #include "s2g/modeling/world_model.h"
 
 namespace s2g::modeling {
 
 struct AutonomousOptions {
   std::uint64_t seed = 0;
-  int normal_neighbours = 30;        ///< k nearest neighbours for PCL normal estimation
+  /// Veiling points: dropped where the neighbours lie within this angle of the ray (JumpEdgePoints;
+  /// 10 deg: surfaces seen at more than 80 deg from their normal, assumed); 0 keeps them, the default
+  /// until the sensors with veiling points (Hokuyo, ToF) are in the modeling tests.
+  double jump_edge_max_angle_deg = 0.0;
+  /// Per cluster: statistical outliers and MLS smoothing with its normals. Both off in the pipeline
+  /// for now (CleanOptions::mls says why; the outlier removal cut the box-size errors of
+  /// tabletop/box_can and stacked from 2.5 to 1.6 mm mean but moved other results, to be tuned
+  /// with the MLS). Without MLS, normals from the `normal_neighbours` nearest points above the
+  /// support (PCL's NormalEstimation; normals.h).
+  CleanOptions clean = {.outlier_std_mul = std::numeric_limits<double>::infinity(), .mls = false};
+  int normal_neighbours = 30;
   double support_threshold_m = 0.01; ///< support plane RANSAC inlier distance
   /// The up direction (against gravity) in the cloud's frame, when known: world +z for s2g scans;
   /// e.g. -y for a level camera (x right, y down, z forward). Unset: detected from the data, as the
