@@ -132,9 +132,10 @@ class PairWalk {
   }
 
  private:
-  /// Collects the points q in [q0, q1) within radius_m of p, other than coincident ones (d = 0 fits
-  /// any radius), and their squared distances; returns how many. Without a branch per point: about a
-  /// third of the candidates are in, unpredictably.
+  /// Collects the points q in [q0, q1) within radius_m of p and their squared distances; returns how
+  /// many. Without a branch per point: about a third of the candidates are in, unpredictably. (A
+  /// single comparison: with a second one, GCC spilled the flag to the stack at -O2 or -O3, which
+  /// halved the speed.)
   std::size_t Near(std::size_t p, std::size_t q0, std::size_t q1) {
     const double *x = s_.x.data(), *y = s_.y.data(), *z = s_.z.data();
     const double px = x[p], py = y[p], pz = z[p], r2 = r2_;
@@ -145,7 +146,7 @@ class PairWalk {
       const double dx = x[q] - px, dy = y[q] - py, dz = z[q] - pz;
       const double d2 = dx * dx + dy * dy + dz * dz;
       near[n] = q, near_d2[n] = d2;
-      n += (d2 <= r2) & (d2 > 0);
+      n += d2 <= r2;
     }
     return n;
   }
@@ -159,7 +160,9 @@ class PairWalk {
     Interval* at_p = intervals + p * bins;
     for (std::size_t t = 0; t < n; ++t) {
       const std::size_t q = near[t];
-      const double d2 = near_d2[t], c = std::abs(npx * nx[q] + npy * ny[q] + npz * nz[q]);
+      const double d2 = near_d2[t];
+      if (d2 == 0) continue;  // coincident: d = 0 fits any radius
+      const double c = std::abs(npx * nx[q] + npy * ny[q] + npz * nz[q]);
       const std::size_t k = bin_of[static_cast<std::size_t>(d2 * scale)];
       at_p[k].Add(c, d2);
       intervals[q * bins + k].Add(c, d2);
