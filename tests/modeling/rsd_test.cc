@@ -426,5 +426,20 @@ TEST(modeling_rsd, NaNWhereNoNormalOrNoNeighbour) {
   EXPECT_TRUE(std::isnan(one.r_min[0]));
 }
 
+TEST(modeling_rsd, SkipsCoincidentPoints) {
+  // A copy of point 0 at the same place with a normal 30 degrees off: d = 0 fits any radius, so
+  // point 0's radii stay as they were (the pair would otherwise lower its r_min, to 36.7 mm).
+  const Samples s = Sphere(0.05, 0.003);
+  const Rsd before = EstimateRsd(s.P, s.all(), s.N, kOptions);
+  Eigen::Matrix3Xd P(3, s.P.cols() + 1), N(3, s.P.cols() + 1);
+  P << s.P, s.P.col(0);
+  N << s.N, Eigen::AngleAxisd(M_PI / 6, s.N.col(0).unitOrthogonal()) * s.N.col(0);
+  std::vector<int> idx(static_cast<std::size_t>(P.cols()));
+  std::iota(idx.begin(), idx.end(), 0);
+  const Rsd after = EstimateRsd(P, idx, N, kOptions);
+  EXPECT_EQ(after.r_min[0], before.r_min[0]);
+  EXPECT_EQ(after.r_max[0], before.r_max[0]);
+}
+
 }  // namespace
 }  // namespace s2g::modeling

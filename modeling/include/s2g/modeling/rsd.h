@@ -20,8 +20,10 @@ namespace s2g::modeling {
 struct RsdOptions {
   /// Neighbourhood radius. The paper gives none; 3 cm spans about ten point spacings of a Kinect-like
   /// scan at 1 m (2-3 mm), enough to fill every distance interval, and stays below the radius of
-  /// household objects (cans 3.3 cm). Radii below radius_m / sqrt(2) are overestimated: their normals
-  /// turn by more than 90 degrees within the neighbourhood, and undirected angles fold back.
+  /// household objects (cans 3.3 cm). Radii below about radius_m / sqrt(2) are not measured
+  /// faithfully: their normals turn by more than 90 degrees within the neighbourhood, undirected
+  /// angles fold back, and the Taylor remainder grows (exact spheres at 3 cm, measured: 2 cm gives
+  /// 1.86 / 1.90 cm, 1 cm gives 1.09 / 1.75 cm).
   double radius_m = 0.03;
   /// Distance intervals of [0, radius_m] (PCL's nr_subdiv default).
   int distance_bins = 5;
