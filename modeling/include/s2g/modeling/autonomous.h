@@ -1,11 +1,12 @@
 #pragma once
 /// The autonomous single-view modeling pipeline (the single-view modeling paper, Sec. III-IV), as
 /// named stages: up (given or detected), support plane and its noise by range, large structural
-/// planes, normals and Euclidean clusters above the support, per cluster the registered candidates
-/// (box and cylinder standing on the support, surface of revolution) verified against the free space
-/// the sensor saw, pieces joined where one model explains them, stacks split at inner faces, and the
-/// choice (or the triangulated points when nothing explains them). Not yet: MLS, RSD, outlier removal,
-/// triangulated remainders beside primitives.
+/// planes, normals and Euclidean clusters above the support, each cluster's statistical outliers
+/// removed (preprocess.h; its MLS and the veiling-point filter are options, off by default), per
+/// cluster the registered candidates (box and cylinder standing on the support, surface of
+/// revolution) verified against the free space the sensor saw, pieces joined where one model explains
+/// them, stacks split at inner faces, and the choice (or the triangulated points when nothing
+/// explains them). Not yet: the RSD (rsd.h) in the fits, triangulated remainders beside primitives.
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,12 +25,11 @@ struct AutonomousOptions {
   /// 10 deg: surfaces seen at more than 80 deg from their normal, assumed); 0 keeps them, the default
   /// until the sensors with veiling points (Hokuyo, ToF) are in the modeling tests.
   double jump_edge_max_angle_deg = 0.0;
-  /// Per cluster: statistical outliers and MLS smoothing with its normals. Both off in the pipeline
-  /// for now (CleanOptions::mls says why; the outlier removal cut the box-size errors of
-  /// tabletop/box_can and stacked from 2.5 to 1.6 mm mean but moved other results, to be tuned
-  /// with the MLS). Without MLS, normals from the `normal_neighbours` nearest points above the
-  /// support (PCL's NormalEstimation; normals.h).
-  CleanOptions clean = {.outlier_std_mul = std::numeric_limits<double>::infinity(), .mls = false};
+  /// Per cluster: statistical outliers removed (the box of tabletop/box_can: size errors 3.2-6.4 ->
+  /// 0.9-1.9 mm, seeds 1-3), and MLS smoothing with its normals, which is off in the pipeline for now
+  /// (CleanOptions::mls says why). Without MLS, normals from the `normal_neighbours` nearest points
+  /// above the support (PCL's NormalEstimation; normals.h).
+  CleanOptions clean = {.mls = false};
   int normal_neighbours = 30;
   double support_threshold_m = 0.01; ///< support plane RANSAC inlier distance
   /// The up direction (against gravity) in the cloud's frame, when known: world +z for s2g scans;
