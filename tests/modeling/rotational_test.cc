@@ -110,10 +110,10 @@ Scored ModelAndScore(const std::string& scene_name, std::uint64_t seed) {
 }
 
 // The "Must show": lathes' profiles from one view within 3 mm RMS. Measured over seeds 1-3:
-// tabletop/lathes bowl 0.40-1.38 mm, vase 0.86-1.62, bottle 0.81-2.39; tabletop/mixed mug 0.92-2.13,
-// bowl 0.89-2.54; axes within 0.07 deg; F@5mm >= 0.986 but for seed 2's bottle (0.838: its axis placed
-// 3.5 mm off by the normal lines, its radius 2.5 mm large) and mug (0.942); the box and the can keep
-// their types.
+// tabletop/lathes bowl 0.78-1.29 mm, vase 1.62-2.40, bottle 1.04-2.11; tabletop/mixed mug 0.72-1.16,
+// bowl 1.64-2.38 (with the statistical outlier removal; 0.40-2.54 overall before); axes within
+// 0.07 deg; F@5mm >= 0.99 but for seed 1's vase (0.879) and seed 2's bottle (0.918); the box and the
+// can keep their types.
 class modeling_Lathes : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(modeling_Lathes, ProfilesWithin2point7mmRmsAndTypesRight) {
   for (const char* name : {"tabletop/lathes", "tabletop/mixed"}) {
@@ -129,7 +129,7 @@ TEST_P(modeling_Lathes, ProfilesWithin2point7mmRmsAndTypesRight) {
         ASSERT_TRUE(o.profile.has_value()) << o.name;
         EXPECT_LT(o.profile->rms_m, 0.0027) << name << " " << o.name;
         EXPECT_LT(o.profile->axis_angle_deg, 0.2) << o.name;
-        EXPECT_GT(o.distances->fscore, 0.83) << o.name;
+        EXPECT_GT(o.distances->fscore, 0.86) << o.name;
       }
     }
   }
