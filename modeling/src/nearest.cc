@@ -10,9 +10,15 @@ namespace s2g::modeling::internal {
 namespace {
 // Beyond cubes of this radius (in cells) a point's neighbours are searched among all points.
 constexpr int kMaxCubeRadius = 4;
+// Cell size over the k-th neighbour's distance on an evenly sampled surface: the margin that lets
+// most points find their k nearest in the 27 cells around them (measured fastest of 1.2-1.7 on the
+// fit-cylinder bench's half-views and the mOSD clusters).
+constexpr double kCellFactor = 1.7;
+// Two threads from this many points on (below, starting one costs more than it saves; assumed).
+constexpr std::size_t kMinPointsForThreads = 2000;
 }  // namespace
 
-KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k) {
+KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k, bool sorted) {
   KNearest out;
   const auto n = idx.size();
   if (n < 2 || k < 1) return out;
@@ -28,11 +34,13 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
   std::sort(ext.data(), ext.data() + 3);
   const double spacing = std::sqrt(ext[1] * ext[2] / static_cast<double>(n));
-  const PointGrid grid(P, idx, std::max(1e-6, 1.7 * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
+  const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
+  // The cells are shared out between kThreads threads; each point's neighbours depend on it alone.
+  auto run = [&](std::size_t first_cell, std::size_t last_cell) {
   std::vector<std::pair<double, int>> near, cand;
   std::vector<int> block;  // the members of the 27 cells around one cell
   auto keep = [&](std::size_t q, std::vector<std::pair<double, int>>& nb) {
-    std::sort(nb.begin(), nb.begin() + static_cast<std::ptrdiff_t>(kk));
+    if (sorted) std::sort(nb.begin(), nb.begin() + static_cast<std::ptrdiff_t>(kk));
     for (std::size_t j = 0; j < kk; ++j) {
       out.squared_distance[q * kk + j] = nb[j].first;
       out.index[q * kk + j] = nb[j].second;
@@ -59,7 +67,7 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
       if (R > kMaxCubeRadius || cand[kk - 1].first <= reach * reach) return;
     }
   };
-  for (std::size_t c = 0; c < grid.keys.size(); ++c) {
+  for (std::size_t c = first_cell; c < last_cell; ++c) {
     block.clear();
     grid.ForCube(grid.keys[c], 1, [&](int b) {
       const auto& m = grid.members[static_cast<std::size_t>(b)];
@@ -81,6 +89,8 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
       keep(q, cand);
     }
   }
+  };
+  SplitInTwo(grid.keys.size(), n < kMinPointsForThreads ? grid.keys.size() + 1 : 0, run);
   return out;
 }
 

@@ -6,15 +6,19 @@
 #include "nearest.h"
 
 namespace s2g::modeling {
+namespace {
+constexpr std::size_t kMinPointsForThreads = 2000;  // as the neighbour search's (nearest.cc)
+}  // namespace
 
 Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k,
                                  const Eigen::Vector3d& viewpoint) {
   const auto n = idx.size();
   Eigen::Matrix3Xd normals = Eigen::Matrix3Xd::Constant(3, static_cast<Eigen::Index>(n), std::numeric_limits<double>::quiet_NaN());
   if (n < 3 || k < 3) return normals;
-  const internal::KNearest nearest = internal::FindKNearest(P, idx, k);
+  const internal::KNearest nearest = internal::FindKNearest(P, idx, k, /*sorted=*/false);
   const std::size_t kk = nearest.k;
-  for (std::size_t q = 0; q < n; ++q) {
+  internal::SplitInTwo(n, kMinPointsForThreads, [&](std::size_t begin, std::size_t end) {
+  for (std::size_t q = begin; q < end; ++q) {
     const int* nb = nearest.Of(q);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (std::size_t j = 0; j < kk; ++j) mean += P.col(idx[static_cast<std::size_t>(nb[j])]);
@@ -30,6 +34,7 @@ Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<in
     if (nrm.dot(viewpoint - P.col(idx[q])) < 0) nrm = -nrm;
     normals.col(static_cast<Eigen::Index>(q)) = nrm;
   }
+  });
   return normals;
 }
 
