@@ -11,12 +11,13 @@
 
 namespace s2g::modeling {
 
-std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_deg) {
+std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_deg, double min_jump_share) {
   if (!scan.organized()) return {};
   const int w = scan.width, h = scan.height;
   std::vector<bool> veil(scan.size(), false);
   const double cos_max = std::cos(max_angle_deg * M_PI / 180);
   const Eigen::Vector3d eye = scan.X_WS.translation();
+  double min_jump = 0;  // at the current pixel's range
   // Lines through a pixel: each neighbour's (row, column) offset, its opposite is the negation.
   constexpr std::array<std::array<int, 2>, 4> kLines{{{0, 1}, {1, 0}, {1, 1}, {1, -1}}};
   // -1: no return, 1: along the ray, 0: beside the point on a surface, or off the image (a line
@@ -27,7 +28,7 @@ std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_
     if (!scan.valid(i)) return -1;
     const Eigen::Vector3d s = scan.xyz.col(static_cast<Eigen::Index>(i)).cast<double>() - p;
     const double len = s.norm();
-    return len > 0 && std::abs(s.dot(ray)) > cos_max * len ? 1 : 0;
+    return len > min_jump && std::abs(s.dot(ray)) > cos_max * len ? 1 : 0;
   };
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
@@ -35,6 +36,7 @@ std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_
       if (!scan.valid(i)) continue;
       const Eigen::Vector3d p = scan.xyz.col(static_cast<Eigen::Index>(i)).cast<double>();
       const Eigen::Vector3d ray = (p - eye).normalized();
+      min_jump = min_jump_share * (p - eye).norm();
       for (const auto& [dr, dc] : kLines) {
         const int a = along(p, ray, r + dr, c + dc), b = along(p, ray, r - dr, c - dc);
         if (a != 0 && b != 0 && (a == 1 || b == 1)) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -8,6 +9,7 @@
 #include "s2g/eval/primitive_errors.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
+#include "s2g/modeling/preprocess.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
 #include "kinect_scan.h"
@@ -224,6 +226,42 @@ TEST(modeling_Pipeline, BoxSeenFromOneSideOnlyIsFlagged) {
       EXPECT_EQ(o.seen_faces, 3);  // two sides and the top
     }
   }
+}
+
+// Veiling points on the project's own Hokuyo model (utm30lx_tilt, sigma 1 cm: a spot split by a jump
+// edge returns a point between the surfaces). JumpEdgePoints at 10 deg removes 88 of the 91 returns
+// more than 2.5 sigma from every ground-truth surface of tabletop/box_can (seed 1), 2.0% of those
+// nearer, and 0.36% of those within 5 mm (50 of 13 893).
+TEST(modeling_JumpEdges, HokuyoVeilingPointsAreRemoved) {
+  const auto scene = testing::BuiltInScene("tabletop/box_can");
+  const sim::SceneRaycaster rc(scene);
+  sim::ScanOptions options;
+  options.seed = 1;
+  const core::PointCloud scan =
+      sim::ScanScene(scene, rc, *sim::MakeSensor("utm30lx_tilt").value(), sim::SensorPose(scene.sensor), options).cloud;
+  ASSERT_TRUE(scan.organized());
+  core::TriangleMesh truth = scene.SupportMesh();
+  for (const auto& o : scene.objects) truth.Append(o.mesh);
+  const core::AabbTree tree(truth);
+  const std::vector<bool> veil = JumpEdgePoints(scan, 10.0);
+  // Returns by their distance to the truth: over 25 mm, under it, under 5 mm; and how many removed.
+  std::array<std::size_t, 3> all{}, removed{};
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i)) continue;
+    const double d = tree.ClosestPoint(scan.xyz.col(static_cast<Eigen::Index>(i)).cast<double>()).distance;
+    for (std::size_t k : d > 0.025 ? std::vector<std::size_t>{0} : d < 0.005 ? std::vector<std::size_t>{1, 2} : std::vector<std::size_t>{1}) {
+      ++all[k];
+      removed[k] += veil[i];
+    }
+  }
+  std::array<double, 3> share{};
+  for (std::size_t k = 0; k < 3; ++k) share[k] = static_cast<double>(removed[k]) / static_cast<double>(all[k]);
+  std::cout << "removed: " << removed[0] << " of " << all[0] << " returns over 25 mm off the surfaces, " << removed[1]
+            << " of " << all[1] << " under, " << removed[2] << " of " << all[2] << " under 5 mm\n";
+  ASSERT_GT(all[0], 50u);
+  EXPECT_GT(share[0], 0.93);
+  EXPECT_LT(share[1], 0.025);
+  EXPECT_LT(share[2], 0.005);
 }
 
 TEST(modeling_Pipeline, SameSeedSameWorld) {

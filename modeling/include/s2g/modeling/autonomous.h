@@ -22,8 +22,10 @@ namespace s2g::modeling {
 struct AutonomousOptions {
   std::uint64_t seed = 0;
   /// Veiling points: dropped where the neighbours lie within this angle of the ray (JumpEdgePoints;
-  /// 10 deg: surfaces seen at more than 80 deg from their normal, assumed); 0 keeps them, the default
-  /// until the sensors with veiling points (Hokuyo, ToF) are in the modeling tests.
+  /// 10 deg: surfaces seen at more than 80 deg from their normal, assumed); 0 keeps them, the default:
+  /// the Kinect has no veiling points, and on its scans the filter took rim points the lathes' fits
+  /// needed (tabletop/lathes, seeds 1 and 3, fell past 2.7 mm RMS). On the Hokuyo model it removes 88
+  /// of 91 returns over 2.5 sigma off the surfaces (modeling_JumpEdges).
   double jump_edge_max_angle_deg = 0.0;
   /// Per cluster: statistical outliers removed (the box of tabletop/box_can: size errors 3.2-6.4 ->
   /// 0.9-1.9 mm, seeds 1-3), and MLS smoothing with its normals, which is off in the pipeline for now

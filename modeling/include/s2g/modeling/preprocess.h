@@ -14,10 +14,14 @@ namespace s2g::modeling {
 /// Veiling points (mixed pixels) of an organized scan: returns between a near and a far surface at a
 /// jump edge. A pixel is one when, along some line through it in the image (its left and right, upper
 /// and lower, or diagonal neighbours), each neighbour either has no return or lies along the pixel's
-/// ray, within `max_angle_deg` (and at least one does): such a point is on no surface that the
-/// sensor could see at less than 90 - max_angle_deg from its normal. A silhouette point keeps its
-/// neighbours on the near surface beside it. Empty (none) for unorganized scans.
-std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_deg);
+/// ray, within `max_angle_deg`, and farther than `min_jump_share` of the pixel's range (and at least
+/// one does): such a point is on no surface that the sensor could see at less than 90 - max_angle_deg
+/// from its normal. A silhouette point keeps its neighbours on the near surface beside it. The jump's
+/// minimum keeps range noise from passing for a jump: 3% of the range is 3 sigma of the noisiest
+/// sensor here, the UTM-30LX (1 cm) at 1 m (assumed). Empty (none) for unorganized scans.
+constexpr double kMinJumpShare = 0.03;
+std::vector<bool> JumpEdgePoints(const core::PointCloud& scan, double max_angle_deg,
+                                 double min_jump_share = kMinJumpShare);
 
 struct CleanOptions {
   /// Statistical outlier removal (as PCL's StatisticalOutlierRemoval): a point goes when its mean
