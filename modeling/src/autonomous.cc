@@ -324,6 +324,7 @@ struct Cluster {
   // The statistical outliers (into the valid points), each beside its nearest kept point: not fitted,
   // but labelled with that point's object.
   std::vector<std::pair<int, int>> outliers;
+  double outlier_distance_m = 0.0;  // the outliers' limit
 };
 std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoints& valid, const std::vector<int>& rest,
                                     const AutonomousOptions& o) {
@@ -357,6 +358,7 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
     for (int k : kept) c.index.push_back(valid_of(k));
     for (std::size_t r = 0; r < clean.removed.size(); ++r)
       if (clean.removed_near[r] >= 0) c.outliers.emplace_back(valid_of(clean.removed[r]), valid_of(clean.removed_near[r]));
+    c.outlier_distance_m = std::isfinite(clean.outlier_distance_m) ? clean.outlier_distance_m : 0.0;
     c.lo = c.points.p.rowwise().minCoeff();
     c.hi = c.points.p.rowwise().maxCoeff();
     out.push_back(std::move(c));
@@ -524,6 +526,8 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   const Candidate& best = fits.Best();
   ModeledObject obj;
   obj.rejected = fits.rejected;
+  obj.fit_threshold_m = fits.threshold_m;
+  obj.outlier_distance_m = cluster.outlier_distance_m;
   if (!Explains(best, op.size()) || best.plausibility < 1.0 - kMaxFreeFraction) {
     std::vector<int> scan_index;
     for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
@@ -579,6 +583,7 @@ Cluster Union(const Cluster& a, const Cluster& b) {
   u.index.insert(u.index.end(), b.index.begin(), b.index.end());
   u.lo = a.lo.cwiseMin(b.lo);
   u.hi = a.hi.cwiseMax(b.hi);
+  u.outlier_distance_m = std::max(a.outlier_distance_m, b.outlier_distance_m);
   return u;
 }
 void JoinPieces(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& rng) {
@@ -629,6 +634,7 @@ Cluster Part(const Cluster& c, const std::vector<int>& idx) {
   }
   out.lo = out.points.p.rowwise().minCoeff();
   out.hi = out.points.p.rowwise().maxCoeff();
+  out.outlier_distance_m = c.outlier_distance_m;
   return out;
 }
 
@@ -752,6 +758,8 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   Support support = FindSupport(P, viewpoint, derived, o, rng);
   if (!support.status.ok()) return done(Status::Fail("modeling: " + support.status.message()));
   derived.noise_sigma_m = support.noise_sigma_m;
+  derived.noise_sigma_by_range_m = support.sigma_by_range;
+  derived.range_bin_m = kRangeBinM;
   derived.inlier_threshold_m = support.threshold_m;
   result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, support.bounded});
   assign(support.inliers, core::kLabelSupport);

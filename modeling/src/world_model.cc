@@ -179,6 +179,8 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                   {"up_source", model.derived.up_source},
                   {"up_from_image_up_deg", model.derived.up_from_image_up_deg},
                   {"noise_sigma_m", model.derived.noise_sigma_m},
+                  {"noise_sigma_by_range_m", model.derived.noise_sigma_by_range_m},
+                  {"range_bin_m", model.derived.range_bin_m},
                   {"inlier_threshold_m", model.derived.inlier_threshold_m}};
   j["support_planes"] = json::array();
   for (const auto& s : model.support_planes)
@@ -204,7 +206,10 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"rejected", rejected},
                             {"completion", o.completion},
                             {"segment_points", o.segment_points},
-                            {"fit", {{"inliers", o.fit_inliers}, {"rms", o.fit_rms_m}}}});
+                            {"fit", {{"inliers", o.fit_inliers},
+                                     {"rms", o.fit_rms_m},
+                                     {"threshold_m", o.fit_threshold_m},
+                                     {"outlier_distance_m", o.outlier_distance_m}}}});
   }
   if (Status s = core::WriteTextFile(tmp / "world.json", j.dump(2) + "\n"); !s) return fail(s);
   if (Status s = core::WriteMesh(tmp / "model.ply", model.SceneMesh()); !s) return fail(s);
@@ -237,6 +242,15 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       w.derived.up_from_image_up_deg = Num(d, "up_from_image_up_deg", "derived");
       w.derived.noise_sigma_m = Num(d, "noise_sigma_m", "derived");
       w.derived.inlier_threshold_m = Num(d, "inlier_threshold_m", "derived");
+      if (d.contains("noise_sigma_by_range_m")) {  // absent in files of earlier releases
+        const json& bins = d["noise_sigma_by_range_m"];
+        if (!bins.is_array()) throw FieldError{"derived.noise_sigma_by_range_m: expected an array"};
+        for (std::size_t b = 0; b < bins.size(); ++b) {
+          if (!bins[b].is_number()) throw FieldError{"derived.noise_sigma_by_range_m[" + std::to_string(b) + "]: expected a number"};
+          w.derived.noise_sigma_by_range_m.push_back(bins[b].get<double>());
+        }
+        w.derived.range_bin_m = Num(d, "range_bin_m", "derived");
+      }
     }
     const json& sp = At(j, "support_planes", "world");
     for (std::size_t i = 0; i < sp.size(); ++i) {
@@ -273,6 +287,10 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));
       m.fit_rms_m = Num(fit, "rms", where + ".fit");
+      if (fit.contains("threshold_m")) {  // absent in files of earlier releases
+        m.fit_threshold_m = Num(fit, "threshold_m", where + ".fit");
+        m.outlier_distance_m = Num(fit, "outlier_distance_m", where + ".fit");
+      }
       const json& mesh = At(o, "mesh", where);
       if (!mesh.is_string()) throw FieldError{where + ".mesh: expected a file name"};
       auto mm = core::ReadMesh(file.parent_path() / mesh.get<std::string>());

@@ -10,9 +10,11 @@
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
 #include "s2g/modeling/preprocess.h"
+#include "s2g/modeling/world_model.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
 #include "kinect_scan.h"
+#include "temp_dir.h"
 
 namespace s2g::modeling {
 namespace {
@@ -262,6 +264,37 @@ TEST(modeling_JumpEdges, HokuyoVeilingPointsAreRemoved) {
   EXPECT_GT(share[0], 0.93);
   EXPECT_LT(share[1], 0.025);
   EXPECT_LT(share[2], 0.005);
+}
+
+// Every threshold the pipeline derives from the data is in world.json and reads back: the support's
+// noise per 25 cm of range, and per object its inlier threshold (3 sigma at its range, at least the
+// support's) and its outlier limit.
+TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
+  const auto r = ScanAndModel("tabletop/box_can", 1).result;
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  const testing::TempDir dir("derived");
+  ASSERT_TRUE(WriteWorldModel(dir / "model", r.world, r.segments).ok());
+  const auto back = ReadWorldModel(dir / "model");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  const Derived& d = back.value().derived;
+  EXPECT_DOUBLE_EQ(d.range_bin_m, 0.25);
+  ASSERT_EQ(d.noise_sigma_by_range_m, r.world.derived.noise_sigma_by_range_m);
+  ASSERT_GE(d.noise_sigma_by_range_m.size(), 4u);  // the table spans 0.75-1.25 m or more
+  std::cout << "noise by range:";
+  for (double sg : d.noise_sigma_by_range_m) std::cout << " " << sg * 1000;
+  std::cout << " mm\n";
+  ASSERT_EQ(back.value().objects.size(), r.world.objects.size());
+  for (std::size_t i = 0; i < r.world.objects.size(); ++i) {
+    const ModeledObject& o = back.value().objects[i];
+    std::cout << o.type() << ": threshold " << o.fit_threshold_m * 1000 << " mm, outliers beyond "
+              << o.outlier_distance_m * 1000 << " mm\n";
+    EXPECT_DOUBLE_EQ(o.fit_threshold_m, r.world.objects[i].fit_threshold_m);
+    EXPECT_DOUBLE_EQ(o.outlier_distance_m, r.world.objects[i].outlier_distance_m);
+    EXPECT_GE(o.fit_threshold_m, d.inlier_threshold_m);
+    EXPECT_LT(o.fit_threshold_m, 3 * d.inlier_threshold_m);
+    EXPECT_GT(o.outlier_distance_m, 0.001);  // the Kinect's points lie 1.5-2 mm apart at 1 m
+    EXPECT_LT(o.outlier_distance_m, 0.02);
+  }
 }
 
 TEST(modeling_Pipeline, SameSeedSameWorld) {

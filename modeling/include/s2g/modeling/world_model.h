@@ -58,6 +58,11 @@ struct ModeledObject {
   std::string completion;         ///< how the unseen side was completed ("primitive", "none": open)
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;
+  /// Derived from the data for this object (world.json "fit"): its inlier threshold (3 sigma of the
+  /// support's noise at its range) and the mean neighbour distance above which its points were
+  /// statistical outliers (0 when none were looked for).
+  double fit_threshold_m = 0.0;
+  double outlier_distance_m = 0.0;
   std::size_t segment_points = 0;  ///< points assigned to this object in segments.pcd
   /// "box", "cylinder", "sphere", "rotational", "plane", "freeform".
   std::string type() const;
@@ -70,6 +75,10 @@ struct Derived {
   std::string up_source = "given";
   double up_from_image_up_deg = 0.0;  ///< angle between `up` and the sensor image's up direction
   double noise_sigma_m = 0.0;         ///< robust residual of the support plane
+  /// The same per `range_bin_m` of range from the sensor (bin k: [k, k + 1) x range_bin_m; sparse
+  /// bins hold noise_sigma_m).
+  std::vector<double> noise_sigma_by_range_m;
+  double range_bin_m = 0.0;
   double inlier_threshold_m = 0.0;    ///< the fits' inlier threshold
 };
 
