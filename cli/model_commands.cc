@@ -16,7 +16,8 @@ void AddModelCommand(CLI::App& app) {
     std::string scan, out;
     std::uint64_t seed = 0;
     std::vector<double> up;
-    bool timings = false;
+    bool timings = false, mls = false;
+    double jump_edge_deg = 0.0;
   };
   static Args a;
   cmd->add_option("SCAN", a.scan, "input PCD (x y z [label]; s2g scans are in the world frame)")->required();
@@ -25,10 +26,21 @@ void AddModelCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a.out, "output model folder (replaced if it exists)")->required();
   cmd->add_option("--seed", a.seed, "seed of the sample-consensus fits")->default_val(0);
   cmd->add_flag("--timings", a.timings, "print the time of each stage of the pipeline");
+  cmd->add_flag("--mls", a.mls,
+                "smooth each cluster by moving least squares (3rd-order polynomial, normals from its quadratic) "
+                "before the fits; off by default");
+  cmd->add_option("--jump-edge-deg", a.jump_edge_deg,
+                  "drop veiling points at jump edges of organized scans: returns whose image neighbours lie within "
+                  "this angle of the ray (10 suits scanning lasers and ToF cameras); 0 keeps them")
+      ->default_val(0.0);
   cmd->callback([] {
     const auto cloud = Take(core::ReadPcd(a.scan));
     modeling::AutonomousOptions o;
     o.seed = a.seed;
+    o.clean.mls = a.mls;
+    if (!(a.jump_edge_deg >= 0 && a.jump_edge_deg < 90))
+      Check(core::Status::Fail("--jump-edge-deg must be in [0, 90), got " + std::to_string(a.jump_edge_deg)));
+    o.jump_edge_max_angle_deg = a.jump_edge_deg;
     if (!a.up.empty()) o.up = Eigen::Vector3d(a.up[0], a.up[1], a.up[2]);
     Check(o.Validate());
     const auto r = modeling::ModelScan(cloud, o);

@@ -266,6 +266,21 @@ TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   EXPECT_NE(m.find("\"model_type\": \"box\""), std::string::npos);
 }
 
+// The pre-processing options: with MLS and the veiling-point filter the box and the can are still a
+// box and a cylinder; an angle out of range is refused by name, with no model left.
+TEST_F(cli_EndToEnd, ModelWithMlsAndJumpEdgeFilter) {
+  ASSERT_EQ(S2g("scan tabletop/box_can --seed 2 -o scan.pcd").status, 0);
+  const Ran mr = S2g("model scan.pcd -o model --mls --jump-edge-deg 10");
+  ASSERT_EQ(mr.status, 0) << mr.err;
+  const std::string w = Slurp(dir_ / "model" / "world.json");
+  EXPECT_NE(w.find("\"type\": \"box\""), std::string::npos);
+  EXPECT_NE(w.find("\"type\": \"cylinder\""), std::string::npos);
+  const Ran bad = S2g("model scan.pcd -o bad --jump-edge-deg 95");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--jump-edge-deg"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 // An empty cloud, one of NaNs only and one of a single point: exit 2, the file and what is missing
 // named, no model folder left.
 TEST_F(cli_EndToEnd, ModelOfDegenerateCloudsSaysWhatIsMissing) {
