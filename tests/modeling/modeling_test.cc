@@ -9,7 +9,9 @@
 #include "s2g/eval/primitive_errors.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
+#include "s2g/modeling/normals.h"
 #include "s2g/modeling/preprocess.h"
+#include "s2g/modeling/rsd.h"
 #include "s2g/modeling/world_model.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
@@ -294,6 +296,51 @@ TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
     EXPECT_LT(o.fit_threshold_m, 3 * d.inlier_threshold_m);
     EXPECT_GT(o.outlier_distance_m, 0.001);  // the Kinect's points lie 1.5-2 mm apart at 1 m
     EXPECT_LT(o.outlier_distance_m, 0.02);
+  }
+}
+
+// What the RSD reads on a simulated Kinect scan (tabletop/box_can, seed 1) with PCA normals and with
+// the MLS's. The paper's boxes start from "enough points with a capped minimal radius"; on the
+// Kinect's noise neither gives that: the minimal radius comes from the largest angle per distance
+// interval, which the noise sets. Measured: the box's faces 30 mm median (PCA) and 39 mm (MLS), capped
+// at 0.5% and 0.9% of the points; the can (r 33 mm) 24 and 29 mm. So the RSD is not used in the fits
+// yet (issue 6 note).
+TEST(modeling_Rsd, OnKinectPointsWithPcaAndMlsNormals) {
+  const auto scene = testing::BuiltInScene("tabletop/box_can");
+  const core::PointCloud scan = testing::KinectScan(scene, 1);
+  Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(scan.size()));
+  for (Eigen::Index i = 0; i < P.cols(); ++i) P.col(i) = scan.xyz.col(i).cast<double>();
+  const Eigen::Vector3d eye = scan.X_WS.translation();
+  for (const auto& obj : scene.objects) {
+    std::vector<int> idx;
+    ImagePixels image{scan.width, scan.height, {}};
+    for (std::size_t i = 0; i < scan.size(); ++i)
+      if (scan.valid(i) && scan.label[i] == obj.label) idx.push_back(static_cast<int>(i)), image.pixel.push_back(static_cast<int>(i));
+    ASSERT_GT(idx.size(), 1000u);
+    CleanOptions co;
+    co.outlier_std_mul = std::numeric_limits<double>::infinity();
+    const Cleaned mls = CleanPoints(P, idx, eye, co, &image);
+    std::vector<int> all(idx.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    for (const bool smoothed : {false, true}) {
+      const Eigen::Matrix3Xd pts = smoothed ? mls.points.p : Eigen::Matrix3Xd(P(Eigen::all, idx));
+      const Eigen::Matrix3Xd n = smoothed ? mls.points.n : EstimateNormals(P, idx, 30, eye);
+      const Rsd rsd = EstimateRsd(pts, all, n, RsdOptions{});
+      std::vector<double> r;
+      std::size_t capped = 0;
+      for (Eigen::Index i = 0; i < rsd.r_min.size(); ++i)
+        if (std::isfinite(rsd.r_min[i])) r.push_back(rsd.r_min[i]), capped += rsd.r_min[i] >= 0.2;
+      std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+      const double median = r[r.size() / 2], share = static_cast<double>(capped) / static_cast<double>(r.size());
+      std::cout << obj.name << (smoothed ? " MLS" : " PCA") << " normals: median r_min " << median * 1000
+                << " mm, capped " << share << "\n";
+      if (obj.name == "can") {
+        EXPECT_NEAR(median, smoothed ? 0.029 : 0.0235, 0.003);
+      } else {
+        EXPECT_NEAR(median, smoothed ? 0.0385 : 0.030, 0.004);
+        EXPECT_LT(share, smoothed ? 0.015 : 0.008);
+      }
+    }
   }
 }
 
