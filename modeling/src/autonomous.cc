@@ -625,13 +625,9 @@ constexpr std::size_t kSplitMaxCuts = 3;
 
 Cluster Part(const Cluster& c, const std::vector<int>& idx) {
   Cluster out;
-  out.points.p.resize(3, static_cast<Eigen::Index>(idx.size()));
-  out.points.n.resize(3, static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    out.points.p.col(static_cast<Eigen::Index>(k)) = c.points.p.col(idx[k]);
-    out.points.n.col(static_cast<Eigen::Index>(k)) = c.points.n.col(idx[k]);
-    out.index.push_back(c.index[static_cast<std::size_t>(idx[k])]);
-  }
+  out.points.p = Columns(c.points.p, idx);
+  out.points.n = Columns(c.points.n, idx);
+  for (int k : idx) out.index.push_back(c.index[static_cast<std::size_t>(k)]);
   out.lo = out.points.p.rowwise().minCoeff();
   out.hi = out.points.p.rowwise().maxCoeff();
   out.outlier_distance_m = c.outlier_distance_m;
