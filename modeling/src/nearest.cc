@@ -14,8 +14,6 @@ constexpr int kMaxCubeRadius = 4;
 // most points find their k nearest in the 27 cells around them (measured fastest of 1.2-1.7 on the
 // fit-cylinder bench's half-views and the mOSD clusters).
 constexpr double kCellFactor = 1.7;
-// Two threads from this many points on (below, starting one costs more than it saves; assumed).
-constexpr std::size_t kMinPointsForThreads = 2000;
 }  // namespace
 
 KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k, bool sorted) {
@@ -35,7 +33,7 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   std::sort(ext.data(), ext.data() + 3);
   const double spacing = std::sqrt(ext[1] * ext[2] / static_cast<double>(n));
   const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
-  // The cells are shared out between kThreads threads; each point's neighbours depend on it alone.
+  // The cells are shared out between two threads; each point's neighbours depend on it alone.
   auto run = [&](std::size_t first_cell, std::size_t last_cell) {
   std::vector<std::pair<double, int>> near, cand;
   std::vector<int> block;  // the members of the 27 cells around one cell
@@ -90,7 +88,7 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
     }
   }
   };
-  SplitInTwo(grid.keys.size(), n < kMinPointsForThreads ? grid.keys.size() + 1 : 0, run);
+  SplitInTwo(grid.keys.size(), n >= kMinPointsForThreads, run);
   return out;
 }
 

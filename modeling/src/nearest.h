@@ -15,11 +15,15 @@ struct KNearest {
   const double* SquaredOf(std::size_t q) const { return squared_distance.data() + q * k; }
 };
 
-/// Calls f(begin, end) on two halves of [0, n) in two threads (the 2 cores of the issues' budgets)
-/// when n is at least min_parallel, else on all of it in this one; f must write disjoint results.
+/// Work on this many points or more is split over two threads (the 2 cores of the issues' budgets);
+/// below, starting a thread costs more than it saves (assumed).
+constexpr std::size_t kMinPointsForThreads = 2000;
+
+/// Calls f(begin, end) on the two halves of [0, n) in two threads when `parallel`, else on all of it
+/// in this one; f must write disjoint results.
 template <class F>
-void SplitInTwo(std::size_t n, std::size_t min_parallel, F&& f) {
-  if (n < min_parallel) return f(std::size_t{0}, n);
+void SplitInTwo(std::size_t n, bool parallel, F&& f) {
+  if (!parallel) return f(std::size_t{0}, n);
   std::thread other([&] { f(n / 2, n); });
   f(std::size_t{0}, n / 2);
   other.join();

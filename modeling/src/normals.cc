@@ -6,9 +6,6 @@
 #include "nearest.h"
 
 namespace s2g::modeling {
-namespace {
-constexpr std::size_t kMinPointsForThreads = 2000;  // as the neighbour search's (nearest.cc)
-}  // namespace
 
 Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k,
                                  const Eigen::Vector3d& viewpoint) {
@@ -17,7 +14,7 @@ Eigen::Matrix3Xd EstimateNormals(const Eigen::Matrix3Xd& P, const std::vector<in
   if (n < 3 || k < 3) return normals;
   const internal::KNearest nearest = internal::FindKNearest(P, idx, k, /*sorted=*/false);
   const std::size_t kk = nearest.k;
-  internal::SplitInTwo(n, kMinPointsForThreads, [&](std::size_t begin, std::size_t end) {
+  internal::SplitInTwo(n, n >= internal::kMinPointsForThreads, [&](std::size_t begin, std::size_t end) {
   for (std::size_t q = begin; q < end; ++q) {
     const int* nb = nearest.Of(q);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();

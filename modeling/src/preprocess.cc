@@ -92,13 +92,14 @@ Eigen::Matrix<double, 10, 1> Monomials(double s, double t) {
 // MLS at one point (Sec. IV-A): the weighted tangent plane of its neighbours, the height function f
 // over it fitted by weighted least squares, the point projected to f(0, 0) and the normal of
 // equation (1), n = (U + c1 N) x (V + c2 N) = N - c1 U - c2 V, from the fit of order normal_order.
+// `w` is scratch for the weights (kept by the caller, so that no point allocates).
 void SmoothPoint(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& nb, const std::vector<double>& d2,
-                 int order, int normal_order, const Eigen::Vector3d& viewpoint, Eigen::Ref<Eigen::Vector3d> out_p,
-                 Eigen::Ref<Eigen::Vector3d> out_n) {
+                 int order, int normal_order, const Eigen::Vector3d& viewpoint, std::vector<double>& w,
+                 Eigen::Ref<Eigen::Vector3d> out_p, Eigen::Ref<Eigen::Vector3d> out_n) {
   double h2 = 0;
   for (double d : d2) h2 = std::max(h2, d);
   if (!(h2 > 0)) h2 = 1;
-  std::vector<double> w(nb.size());
+  w.resize(nb.size());
   double wsum = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::size_t j = 0; j < nb.size(); ++j) {
@@ -162,11 +163,16 @@ Cleaned CleanPoints(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, cons
   if (core::Status s = o.Validate(); !s) throw core::Error(s.message());
   if (image && image->pixel.size() != idx.size()) throw core::Error("CleanPoints: one pixel per point is needed");
   Cleaned out;
+  // The kept points as measured, without normals.
+  auto as_measured = [&] {
+    out.points.p.resize(3, static_cast<Eigen::Index>(out.kept.size()));
+    for (std::size_t i = 0; i < out.kept.size(); ++i)
+      out.points.p.col(static_cast<Eigen::Index>(i)) = P.col(idx[static_cast<std::size_t>(out.kept[i])]);
+    out.points.n = Eigen::Matrix3Xd::Constant(3, out.points.p.cols(), std::numeric_limits<double>::quiet_NaN());
+  };
   if (idx.size() < 3) {
     for (std::size_t i = 0; i < idx.size(); ++i) out.kept.push_back(static_cast<int>(i));
-    out.points.p.resize(3, static_cast<Eigen::Index>(idx.size()));
-    for (std::size_t i = 0; i < idx.size(); ++i) out.points.p.col(static_cast<Eigen::Index>(i)) = P.col(idx[i]);
-    out.points.n = Eigen::Matrix3Xd::Constant(3, out.points.p.cols(), std::numeric_limits<double>::quiet_NaN());
+    as_measured();
     return out;
   }
   // The outliers' neighbours besides the point itself; on an unorganized cloud the MLS's too.
@@ -182,11 +188,8 @@ Cleaned CleanPoints(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, cons
     for (std::size_t j = 0; j < nearest.k && out.removed_near.back() < 0; ++j)
       if (is_kept[static_cast<std::size_t>(nearest.Of(q)[j])]) out.removed_near.back() = nearest.Of(q)[j];
   }
-  if (!o.mls) {  // the points as measured; their normals are the caller's
-    out.points.p.resize(3, static_cast<Eigen::Index>(out.kept.size()));
-    for (std::size_t i = 0; i < out.kept.size(); ++i)
-      out.points.p.col(static_cast<Eigen::Index>(i)) = P.col(idx[static_cast<std::size_t>(out.kept[i])]);
-    out.points.n = Eigen::Matrix3Xd::Constant(3, out.points.p.cols(), std::numeric_limits<double>::quiet_NaN());
+  if (!o.mls) {  // their normals are the caller's
+    as_measured();
     return out;
   }
   std::vector<int> at_pixel;  // the kept point at each pixel, or -1
@@ -199,7 +202,7 @@ Cleaned CleanPoints(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, cons
   out.points.n.resize(3, n);
   const std::size_t k = std::min(nearest.k, static_cast<std::size_t>(o.mls_neighbours));
   std::vector<Eigen::Vector3d> nb;
-  std::vector<double> d2;
+  std::vector<double> d2, w;
   auto add = [&](std::size_t q, std::size_t m) {
     nb.push_back(P.col(idx[m]));
     d2.push_back((P.col(idx[m]) - P.col(idx[q])).squaredNorm());
@@ -219,7 +222,8 @@ Cleaned CleanPoints(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, cons
       for (std::size_t j = 0; j < k; ++j)
         if (const auto m = static_cast<std::size_t>(nearest.Of(q)[j]); is_kept[m]) add(q, m);
     }
-    SmoothPoint(P.col(idx[q]), nb, d2, o.mls_order, o.mls_normal_order, viewpoint, out.points.p.col(i), out.points.n.col(i));
+    SmoothPoint(P.col(idx[q]), nb, d2, o.mls_order, o.mls_normal_order, viewpoint, w, out.points.p.col(i),
+                out.points.n.col(i));
   }
   return out;
 }

@@ -292,10 +292,12 @@ TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
               << o.outlier_distance_m * 1000 << " mm\n";
     EXPECT_DOUBLE_EQ(o.fit_threshold_m, r.world.objects[i].fit_threshold_m);
     EXPECT_DOUBLE_EQ(o.outlier_distance_m, r.world.objects[i].outlier_distance_m);
+    // Measured: both at the support's 5 mm (their ranges' 3 sigma is below it), outliers beyond 8.8 mm
+    // (can) and 9.4 mm (box) of mean neighbour distance (the Kinect's points lie 1.5-2 mm apart at 1 m).
     EXPECT_GE(o.fit_threshold_m, d.inlier_threshold_m);
-    EXPECT_LT(o.fit_threshold_m, 3 * d.inlier_threshold_m);
-    EXPECT_GT(o.outlier_distance_m, 0.001);  // the Kinect's points lie 1.5-2 mm apart at 1 m
-    EXPECT_LT(o.outlier_distance_m, 0.02);
+    EXPECT_LT(o.fit_threshold_m, 1.2 * d.inlier_threshold_m);
+    EXPECT_GT(o.outlier_distance_m, 0.007);
+    EXPECT_LT(o.outlier_distance_m, 0.012);
   }
 }
 

@@ -23,7 +23,7 @@ struct AutonomousOptions {
   std::uint64_t seed = 0;
   /// Veiling points: dropped where the neighbours lie within this angle of the ray (JumpEdgePoints;
   /// 10 deg: surfaces seen at more than 80 deg from their normal, assumed); 0 keeps them, the default:
-  /// the Kinect has no veiling points, and on its scans the filter took rim points the lathes' fits
+  /// the simulated Kinect has no veiling points, and on its scans the filter took rim points the lathes' fits
   /// needed (tabletop/lathes, seeds 1 and 3, fell past 2.7 mm RMS). On the Hokuyo model it removes 88
   /// of 91 returns over 2.5 sigma off the surfaces (modeling_JumpEdges).
   double jump_edge_max_angle_deg = 0.0;

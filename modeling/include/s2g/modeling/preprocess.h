@@ -44,14 +44,14 @@ struct CleanOptions {
   int mls_window_px = 8;
   int mls_window_stride = 2;
   int mls_neighbours = 100;
-  /// Polynomial order: 3 (the paper's), 2, 1 (the tangent plane: PCA normals, points projected) or
-  /// 0 (no smoothing: PCA normals, points as measured).
+  /// Order of the polynomial the points are projected onto: 3 (the paper's), 2, 1 (the tangent plane)
+  /// or 0 (none: the points as measured).
   int mls_order = 3;
   /// The order of the fit whose slopes give the normals (equation (1)): 2. A cubic's slope estimates
   /// are about 3 times noisier (on a sphere with 1 mm noise, 100 neighbours: 3.3 deg median normal
   /// error against 1.1 for a quadratic and 1.1 for PCA; 400 neighbours: 0.81, 0.34, 0.50;
   /// modeling_Mls.NormalsOfTheQuadraticBeatTheCubicsUnderNoise); 3 gives the paper's; 0 or 1 the
-  /// tangent plane's (PCA of the weighted neighbourhood).
+  /// tangent plane's (the weighted neighbourhood's PCA).
   int mls_normal_order = 2;
   core::Status Validate() const;
 };
