@@ -18,6 +18,8 @@ void AddModelCommand(CLI::App& app) {
     std::vector<double> up;
     bool timings = false, mls = false;
     double jump_edge_deg = 0.0;
+    int mesh_segments = modeling::AutonomousOptions().mesh_segments;
+    int freeform_stride = modeling::AutonomousOptions().freeform_stride;
   };
   static Args a;
   cmd->add_option("SCAN", a.scan, "input PCD (x y z [label]; s2g scans are in the world frame)")->required();
@@ -33,9 +35,19 @@ void AddModelCommand(CLI::App& app) {
                   "drop veiling points at jump edges of organized scans: returns whose image neighbours lie within "
                   "this angle of the ray (10 suits scanning lasers and ToF cameras); 0 keeps them")
       ->default_val(0.0);
+  cmd->add_option("--mesh-segments", a.mesh_segments,
+                  "mesh density: segments around the axis of cylinders and surfaces of revolution (at least 3)")
+      ->default_val(a.mesh_segments)
+      ->check(CLI::Range(3, 4096));
+  cmd->add_option("--freeform-stride", a.freeform_stride,
+                  "mesh density of triangulated surfaces (unexplained objects, handles, spouts): every n-th pixel (at least 1)")
+      ->default_val(a.freeform_stride)
+      ->check(CLI::Range(1, 64));
   cmd->callback([] {
     const auto cloud = Take(core::ReadPcd(a.scan));
     modeling::AutonomousOptions o;
+    o.mesh_segments = a.mesh_segments;
+    o.freeform_stride = a.freeform_stride;
     o.seed = a.seed;
     o.clean.mls = a.mls;
     if (!(a.jump_edge_deg >= 0 && a.jump_edge_deg < 90))
@@ -51,9 +63,15 @@ void AddModelCommand(CLI::App& app) {
               << r.world.derived.up_from_image_up_deg << " deg from the image's up), support plane normal ["
               << sp.normal.transpose() << "], d = " << sp.d << " m, "
               << r.world.objects.size() << " objects (noise " << r.world.derived.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
-    for (const auto& obj : r.world.objects)
+    for (const auto& obj : r.world.objects) {
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
-                << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << "\n";
+                << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << ", " << obj.mesh.num_faces() << " faces";
+      std::size_t open = 0;
+      for (const auto& part : obj.remainder) open += !part.mirrored;
+      if (!obj.remainder.empty())
+        std::cout << ", " << obj.remainder.size() << " remainder part(s) " << (open ? "left open" : "mirrored");
+      std::cout << "\n";
+    }
     if (a.timings)
       for (const auto& [stage, seconds] : r.timings) std::cout << "  time " << stage << ": " << seconds * 1000 << " ms\n";
     std::cout << "-> " << a.out << "\n";

@@ -121,6 +121,63 @@ TriangleMesh MakeRotationalMesh(const Rotational& shape, double thickness, int s
   return RevolveLoop(loop, shape.base, shape.axis, segments);
 }
 
+TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radius, int segments) {
+  const std::size_t n = path.size();
+  if (n < 2) throw Error("MakeTubeMesh: the path needs at least 2 points, got " + std::to_string(n));
+  if (radius.size() != 1 && radius.size() != n)
+    throw Error("MakeTubeMesh: " + std::to_string(radius.size()) + " radii for " + std::to_string(n) + " path points");
+  if (segments < 3) throw Error("MakeTubeMesh: segments " + std::to_string(segments) + " < 3");
+  std::vector<Eigen::Vector3d> dir(n - 1);  // unit direction of each segment
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector3d d = path[i + 1] - path[i];
+    if (!(d.norm() > 1e-9)) throw Error("MakeTubeMesh: path points " + std::to_string(i) + " and " + std::to_string(i + 1) + " coincide");
+    dir[i] = d.normalized();
+  }
+  TriangleMesh mesh;
+  const auto ring = static_cast<Eigen::Index>(segments);
+  mesh.vertices.resize(3, static_cast<Eigen::Index>(n) * ring + 2);
+  // The frame (u, v) is carried along the path by the rotation from one segment's direction to the
+  // next (a rotation-minimizing frame); each ring lies in the bisecting plane, widened by 1/cos of
+  // half the turn so that the tube keeps its radius through the bend.
+  Eigen::Vector3d u = AnyOrthogonal(dir[0]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = radius.size() == 1 ? radius[0] : radius[i];
+    if (!(r > 0)) throw Error("MakeTubeMesh: radius " + std::to_string(i) + " must be positive");
+    const Eigen::Vector3d& before = dir[i == 0 ? 0 : i - 1];
+    const Eigen::Vector3d& after = dir[i + 1 < n ? i : n - 2];
+    if (i > 0 && i + 1 < n) u = Eigen::Quaterniond::FromTwoVectors(dir[i - 1], dir[i]) * u;
+    const Eigen::Vector3d t = (before + after).normalized();
+    const Eigen::Vector3d uu = (u - u.dot(t) * t).normalized(), vv = t.cross(uu);
+    const double widen = 1.0 / std::max(0.3, before.dot(t));  // the miter, as for thin walls
+    for (int j = 0; j < segments; ++j) {
+      const double th = 2.0 * M_PI * j / segments;
+      // Stretched along the bend (uu's component in the turning plane) only: the bisecting plane.
+      Eigen::Vector3d radial = std::cos(th) * uu + std::sin(th) * vv;
+      const Eigen::Vector3d bend = (after - before).normalized();
+      if ((after - before).norm() > 1e-9) radial += (widen - 1.0) * radial.dot(bend) * bend;
+      mesh.vertices.col(static_cast<Eigen::Index>(i) * ring + j) = path[i] + r * radial;
+    }
+  }
+  const auto start = static_cast<int>(n) * segments, end = start + 1;
+  mesh.vertices.col(start) = path.front();
+  mesh.vertices.col(end) = path.back();
+  std::vector<Eigen::Vector3i> tris;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const int j1 = (j + 1) % segments, a = static_cast<int>(i) * segments, b = a + segments;
+      tris.emplace_back(a + j, b + j1, b + j);  // outward: the rings run counter-clockwise about the path
+      tris.emplace_back(a + j, a + j1, b + j1);
+    }
+  for (int j = 0; j < segments; ++j) {
+    const int j1 = (j + 1) % segments, last = static_cast<int>(n - 1) * segments;
+    tris.emplace_back(start, j1, j);
+    tris.emplace_back(end, last + j, last + j1);
+  }
+  mesh.faces.resize(3, static_cast<Eigen::Index>(tris.size()));
+  for (std::size_t i = 0; i < tris.size(); ++i) mesh.faces.col(static_cast<Eigen::Index>(i)) = tris[i];
+  return mesh;
+}
+
 Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng) {
   if (mesh.empty()) throw Error("SampleSurface: mesh has no faces");
   std::vector<double> cdf(mesh.num_faces());

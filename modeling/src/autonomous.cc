@@ -10,6 +10,7 @@
 
 #include "candidates.h"
 #include "freeform.h"
+#include "remainder.h"
 #include "point_grid.h"
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
@@ -29,6 +30,7 @@ Status AutonomousOptions::Validate() const {
     return Status::Fail("AutonomousOptions: up detection needs up_sample_points >= 100, up_plane_threshold_m > 0, "
                         "up_max_planes >= 1, up_min_plane_fraction in (0, 1), up_max_from_image_up_deg in (0, 180]");
   if (mesh_segments < 3) return Status::Fail("AutonomousOptions: mesh_segments must be at least 3");
+  if (freeform_stride < 1) return Status::Fail("AutonomousOptions: freeform_stride must be at least 1");
   if (Status s = clean.Validate(); !s) return Status::Fail("AutonomousOptions: " + s.message());
   if (normal_neighbours < 3) return Status::Fail("AutonomousOptions: normal_neighbours must be at least 3");
   if (!(jump_edge_max_angle_deg >= 0 && jump_edge_max_angle_deg < 90))
@@ -417,10 +419,9 @@ constexpr double kFreeMargin = 2.0;
 constexpr std::size_t kFreeSamples = 1500;
 // A candidate explains its cluster when at least this share of the points are its inliers (assumed).
 // When none explains it plausibly, the paper falls back to triangulating the points (Sec. IV, iii):
-// every kFreeformStride-th pixel of the organized scan, edges up to kFreeformMaxEdge inlier
-// thresholds (assumed; stride 4 gives a 5000-point cluster about 600 faces).
+// every AutonomousOptions::freeform_stride-th pixel of the organized scan, edges up to
+// kFreeformMaxEdge inlier thresholds (assumed).
 constexpr double kMinExplainedShare = 0.5;
-constexpr int kFreeformStride = 4;
 constexpr double kFreeformMaxEdge = 5.0;
 
 // The choice (the paper: by inliers, residual and verification): the score of a candidate is its
@@ -445,6 +446,7 @@ struct FitContext {
   const Support& noise;  // the noise measured on the support, by range
   Eigen::Vector3d viewpoint;
   int mesh_segments;
+  int freeform_stride;
   const FreeSpace* free_space;  // null when the scan cannot tell (unorganized)
   // A cluster's inlier threshold: 3 sigma of the support's noise at the cluster's median range, and at
   // least the support's threshold.
@@ -470,22 +472,26 @@ struct Fits {
 
 // Every registered fitter's candidate (closed, completed on the unseen side), scored by the cluster
 // points on its surface.
+// A candidate's inliers (cluster points within t of its surface) and their rms distance.
+void CountInliers(Candidate& c, const OrientedPoints& op, double t) {
+  double ss = 0;
+  c.inliers = 0;
+  for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
+    const double d = c.distance(op.p.col(i));
+    if (d < t) {
+      ++c.inliers;
+      ss += d * d;
+    }
+  }
+  c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
+}
+
 std::vector<Candidate> FitAll(const OrientedPoints& op, const FitContext& ctx, double t, core::Rng& rng) {
   std::vector<Candidate> cands;
   const internal::CandidateInput input{op, ctx.support, t, ctx.mesh_segments};
   for (const auto& fitter : internal::CandidateFitters())
     if (auto c = fitter.fit(input, rng)) cands.push_back(std::move(*c));
-  for (auto& c : cands) {
-    double ss = 0;
-    for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
-      const double d = c.distance(op.p.col(i));
-      if (d < t) {
-        ++c.inliers;
-        ss += d * d;
-      }
-    }
-    c.rms = c.inliers ? std::sqrt(ss / static_cast<double>(c.inliers)) : 0.0;
-  }
+  for (auto& c : cands) CountInliers(c, op, t);
   return cands;
 }
 
@@ -517,21 +523,47 @@ std::optional<Fits> FitCandidates(const OrientedPoints& op, const FitContext& ct
   return fits;
 }
 
-// Stage "choose": the object from its best verified candidate, with the faces a box was seen on and
-// the fraction of the model that the scan observed; or, when that candidate does not explain the
-// cluster plausibly and the scan is organized, the triangulated points (`freeform`, open).
+// The paper's loop fits the data that the primitive leaves (Sec. IV): what the best candidate does not
+// explain (a handle, a spout) also pulls its fit, so its fitter runs once more without those points,
+// and the refit is kept when it scores (inliers on the whole cluster x plausibility) at least as high.
+std::optional<Candidate> RefitWithout(const Candidate& best, const OrientedPoints& op, const std::vector<int>& drop,
+                                      const FitContext& ctx, double t, core::Rng& rng) {
+  std::vector<bool> dropped(op.size(), false);
+  for (int k : drop) dropped[static_cast<std::size_t>(k)] = true;
+  std::vector<int> keep;
+  for (std::size_t k = 0; k < op.size(); ++k)
+    if (!dropped[k]) keep.push_back(static_cast<int>(k));
+  const OrientedPoints rest{Columns(op.p, keep), Columns(op.n, keep)};
+  const std::string type = ObjectType(best.params);
+  for (const auto& fitter : internal::CandidateFitters()) {
+    if (fitter.name != type) continue;
+    auto c = fitter.fit({rest, ctx.support, t, ctx.mesh_segments}, rng);
+    if (!c) return std::nullopt;
+    CountInliers(*c, op, t);
+    if (ctx.free_space)
+      c->plausibility = 1.0 - ctx.free_space->Test(c->mesh, kFreeMargin * t, kFreeSamples, rng).free_fraction();
+    if (Score(*c) >= Score(best)) return c;
+  }
+  return std::nullopt;
+}
+
+// Stage "choose": the object from its best verified candidate, with the faces a box was seen on, what
+// the candidate does not explain triangulated beside it (and mirrored, remainder.h), and the
+// fraction of the model that the scan observed; or, when that candidate does not explain the cluster
+// plausibly and the scan is organized, the triangulated points (`freeform`, open).
 ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::PointCloud& scan, const ValidPoints& valid,
-                     const core::Plane& support, std::uint64_t seed) {
+                     const FitContext& ctx, std::uint64_t seed) {
   const OrientedPoints& op = cluster.points;
   const Candidate& best = fits.Best();
   ModeledObject obj;
   obj.rejected = fits.rejected;
   obj.fit_threshold_m = fits.threshold_m;
   obj.outlier_distance_m = cluster.outlier_distance_m;
+  std::vector<int> scan_index;
+  for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
+  const double max_edge = kFreeformMaxEdge * fits.threshold_m;
   if (!Explains(best, op.size()) || best.plausibility < 1.0 - kMaxFreeFraction) {
-    std::vector<int> scan_index;
-    for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
-    core::TriangleMesh surface = internal::TriangulateOnGrid(scan, scan_index, kFreeformStride, kFreeformMaxEdge * fits.threshold_m);
+    core::TriangleMesh surface = internal::TriangulateOnGrid(scan, scan_index, ctx.freeform_stride, max_edge);
     if (!surface.empty()) {
       for (const auto& c : fits.cands) obj.rejected.push_back({ObjectType(c.params), c.plausibility, c.inliers});
       obj.params = Freeform{};
@@ -542,17 +574,29 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
       return obj;
     }
   }
-  obj.plausibility = best.plausibility;
-  if (const auto* box = std::get_if<core::Box>(&best.params)) {
+  core::Rng rng(seed, 2);
+  auto remainder = [&](const Candidate& model) {
+    return internal::ModelRemainder(
+        {model, op, scan_index, scan, ctx.support, fits.threshold_m, ctx.free_space, ctx.freeform_stride, max_edge}, rng);
+  };
+  internal::Remainder rest = remainder(best);
+  std::optional<Candidate> refit;
+  if (!rest.points.empty() && (refit = RefitWithout(best, op, rest.points, ctx, fits.threshold_m, rng))) rest = remainder(*refit);
+  const Candidate& model = refit ? *refit : best;
+  obj.plausibility = model.plausibility;
+  if (const auto* box = std::get_if<core::Box>(&model.params)) {
     const int seen = SeenFaces(*box, op, fits.threshold_m);
     for (int k = 0; k < 6; ++k) obj.seen_faces += seen >> k & 1;
-    obj.one_side_only = OneSideOnly(*box, seen, support.normal);
+    obj.one_side_only = OneSideOnly(*box, seen, ctx.support.normal);
   }
-  obj.params = best.params;
-  obj.mesh = best.mesh;
+  obj.params = model.params;
+  obj.mesh = model.mesh;
   obj.completion = "primitive";
-  obj.fit_inliers = best.inliers;
-  obj.fit_rms_m = best.rms;
+  obj.fit_inliers = model.inliers;
+  obj.fit_rms_m = model.rms;
+  obj.remainder = std::move(rest.parts);
+  obj.mirror = rest.mirror;
+  obj.mesh.Append(rest.mesh);
   obj.visible_fraction = VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
   return obj;
 }
@@ -677,8 +721,8 @@ void SplitStacked(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng&
         (base.SignedDistance(whole.cluster.points.p.col(k)) < z + whole.fits.threshold_m ? lower : upper).push_back(static_cast<int>(k));
       if (lower.size() < kFaceMinPoints || upper.size() < kFaceMinPoints) continue;
       const core::Plane face{base.normal, base.d - z};
-      const FitContext lower_ctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.free_space};
-      const FitContext upper_ctx{face, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.free_space};
+      const FitContext lower_ctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
+      const FitContext upper_ctx{face, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
       Cluster lc = Part(whole.cluster, lower), uc = Part(whole.cluster, upper);
       auto fl = FitCandidates(lc.points, lower_ctx, rng);
       auto fu = FitCandidates(uc.points, upper_ctx, rng);
@@ -780,7 +824,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.
   const FreeSpace free_space(scan);
-  const FitContext ctx{support.fit.plane, support, viewpoint, o.mesh_segments,
+  const FitContext ctx{support.fit.plane, support, viewpoint, o.mesh_segments, o.freeform_stride,
                        free_space.status().ok() ? &free_space : nullptr};
   std::vector<Fitted> fitted;
   for (const Cluster& c : clusters)
@@ -790,7 +834,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   clock.Stage("join");
   SplitStacked(fitted, ctx, rng);
   clock.Stage("split");
-  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, support.fit.plane, o.seed + next_label), f.cluster.index);
+  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, f.support ? FitContext{*f.support, support, viewpoint, o.mesh_segments, o.freeform_stride, ctx.free_space} : ctx, o.seed + next_label), f.cluster.index);
   auto& label = result.segments.label;
   for (const Cluster& c : clusters)
     for (const auto& [outlier, near] : c.outliers)

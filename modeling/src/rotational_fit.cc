@@ -314,9 +314,10 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   fit.rms_m = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, fit.inliers.size() + fit.inner.size())));
   const double r_lo = fit.contour.Radius(fit.contour.h_lo), r_hi = fit.contour.Radius(fit.contour.h_hi),
                r_mid = fit.contour.Radius(fit.contour.h_mid);
-  const double r_min = std::min({r_lo, r_hi, r_mid}), r_max = std::max({r_lo, r_hi, r_mid});
-  if (r_min < o.min_radius_m || r_max > o.max_radius_m)
-    fit.status = Status::Fail("rotational fit: contour radius out of [" + std::to_string(o.min_radius_m) + ", " +
+  const double r_max = std::max({r_lo, r_hi, r_mid});
+  // A closed top may narrow to the axis (a dome, a lid's knob): only the widest radius must reach the minimum.
+  if (r_max < o.min_radius_m || r_max > o.max_radius_m)
+    fit.status = Status::Fail("rotational fit: the contour's widest radius is out of [" + std::to_string(o.min_radius_m) + ", " +
                               std::to_string(o.max_radius_m) + "] m");
   return fit;
 }

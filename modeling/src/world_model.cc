@@ -195,6 +195,12 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
     json rejected = json::array();
     for (const auto& r : o.rejected)
       rejected.push_back({{"type", r.type}, {"plausibility", r.plausibility}, {"inliers", r.inliers}});
+    json remainder = json::array();
+    for (const auto& r : o.remainder) remainder.push_back({{"points", r.points}, {"faces", r.faces}, {"open", !r.mirrored}});
+    json mirror = nullptr;
+    if (o.mirror)
+      mirror = {{"normal", Vec(o.mirror->plane.normal)}, {"d", o.mirror->plane.d}, {"symmetry_m", o.mirror->symmetry_m},
+                {"plausibility", o.mirror->plausibility}, {"accepted", o.mirror->accepted}};
     j["objects"].push_back({{"label", o.label},
                             {"type", o.type()},
                             {"params", Params(o.params)},
@@ -205,6 +211,8 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"one_side_only", o.one_side_only},
                             {"rejected", rejected},
                             {"completion", o.completion},
+                            {"remainder", remainder},
+                            {"mirror", mirror},
                             {"segment_points", o.segment_points},
                             {"fit", {{"inliers", o.fit_inliers},
                                      {"rms", o.fit_rms_m},
@@ -284,6 +292,18 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
                                 static_cast<std::size_t>(Num(r, "inliers", rw))});
         }
       m.completion = At(o, "completion", where).get<std::string>();
+      if (o.contains("remainder"))  // since issue 6
+        for (const json& r : At(o, "remainder", where)) {
+          const std::string rw = where + ".remainder";
+          m.remainder.push_back({static_cast<std::size_t>(Num(r, "points", rw)), static_cast<std::size_t>(Num(r, "faces", rw)),
+                                 !At(r, "open", rw).get<bool>()});
+        }
+      if (o.contains("mirror") && !o["mirror"].is_null()) {
+        const json& mj = o["mirror"];
+        const std::string mw = where + ".mirror";
+        m.mirror = Mirror{{V3(mj, "normal", mw).normalized(), Num(mj, "d", mw)}, Num(mj, "symmetry_m", mw),
+                          Num(mj, "plausibility", mw), At(mj, "accepted", mw).get<bool>()};
+      }
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));
       m.fit_rms_m = Num(fit, "rms", where + ".fit");

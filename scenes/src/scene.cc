@@ -130,6 +130,31 @@ class Parser {
     return X;
   }
 
+  TubeSpec Tube(const YAML::Node& node, const std::string& where) const {
+    if (!node.IsMap()) Fail(node, where, "expected a mapping {path, radius}");
+    CheckKeys(node, where, {"path", "radius"});
+    TubeSpec t;
+    const YAML::Node p = Required(node, "path", where);
+    if (!p.IsSequence() || p.size() < 2) Fail(p, where + ".path", "expected a list of at least 2 [x, z] or [x, y, z] points");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::string at = where + ".path[" + std::to_string(i) + "]";
+      const bool planar = p[i].IsSequence() && p[i].size() == 2;
+      const Eigen::VectorXd v = Vector(p[i], at, planar ? 2 : 3);
+      t.path.push_back(planar ? Eigen::Vector3d(v[0], 0.0, v[1]) : Eigen::Vector3d(v));
+      if (i > 0 && (t.path[i] - t.path[i - 1]).norm() < 1e-6)
+        Fail(p[i], at, "coincides with the point before it");
+    }
+    const YAML::Node r = Required(node, "radius", where);
+    if (r.IsSequence()) {
+      if (r.size() != t.path.size())
+        Fail(r, where + ".radius", "expected one radius, or one per path point (" + std::to_string(t.path.size()) + ")");
+      for (std::size_t i = 0; i < r.size(); ++i) t.radius.push_back(Positive(r[i], where + ".radius[" + std::to_string(i) + "]"));
+    } else {
+      t.radius.push_back(Positive(r, where + ".radius"));
+    }
+    return t;
+  }
+
   ObjectSpec Object(const YAML::Node& node, int index) const {
     const std::string where0 = "objects[" + std::to_string(index) + "]";
     if (!node.IsMap()) Fail(node, where0, "expected a mapping");
@@ -158,7 +183,7 @@ class Parser {
       o.radius = Positive(Required(node, "radius", where), where + ".radius");
     } else if (shape == "lathe") {
       o.shape = Shape::kLathe;
-      keys.insert({"profile", "thickness"});
+      keys.insert({"profile", "thickness", "tubes"});
       CheckKeys(node, where, keys);
       const YAML::Node p = Required(node, "profile", where);
       if (!p.IsSequence() || p.size() < 2) Fail(p, where + ".profile", "expected a list of at least 2 [radius, height] pairs");
@@ -168,6 +193,10 @@ class Parser {
         o.profile.push_back(rh);
       }
       if (node["thickness"]) o.thickness = Positive(node["thickness"], where + ".thickness");
+      if (const YAML::Node t = node["tubes"]) {
+        if (!t.IsSequence()) Fail(t, where + ".tubes", "expected a list of {path, radius}");
+        for (std::size_t i = 0; i < t.size(); ++i) o.tubes.push_back(Tube(t[i], where + ".tubes[" + std::to_string(i) + "]"));
+      }
     } else if (shape == "mesh") {
       o.shape = Shape::kMesh;
       keys.insert("file");
@@ -358,6 +387,9 @@ const SceneObject* Scene::FindObject(std::uint32_t label) const {
 }
 
 namespace {
+// Segments around a lathe's tubes (its body has 96).
+constexpr int kTubeSegments = 24;
+
 // The object's mesh and primitive in its own frame.
 Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec& o) {
   switch (o.shape) {
@@ -386,7 +418,9 @@ Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec
     case Shape::kLathe: {
       core::Rotational r;
       r.profile = o.profile;
-      return std::make_pair(core::MakeRotationalMesh(r, o.thickness, 96), Primitive(r));
+      core::TriangleMesh mesh = core::MakeRotationalMesh(r, o.thickness, 96);
+      for (const TubeSpec& t : o.tubes) mesh.Append(core::MakeTubeMesh(t.path, t.radius, kTubeSegments));
+      return std::make_pair(std::move(mesh), Primitive(r));
     }
     case Shape::kMesh: {
       auto m = core::ReadMesh(o.file);
@@ -465,6 +499,13 @@ Result<Scene> CompileScene(const SceneSpec& spec) {
     so.mass_kg = o.mass_kg ? *o.mass_kg : std::abs(mesh.Volume()) * kDefaultDensityKgM3;
     so.material = o.material;
     so.face_part = FaceParts(mesh, o.shape);
+    // A lathe's tubes follow its body in the mesh (2 x kTubeSegments faces per path point): parts 1, 2, ...
+    auto end = so.face_part.end();
+    for (std::size_t k = o.tubes.size(); k-- > 0;) {
+      const auto faces = static_cast<std::ptrdiff_t>(2 * kTubeSegments * o.tubes[k].path.size());
+      std::fill(end - faces, end, static_cast<std::uint32_t>(k + 1));
+      end -= faces;
+    }
     scene.objects.push_back(std::move(so));
   }
   return scene;

@@ -199,6 +199,37 @@ TEST(core_Primitives, ThinWalledLatheIsAClosedShellOfTheRightVolume) {
   EXPECT_LT(m.Volume(), 0.25 * MakeRotationalMesh(r, 0.0, n).Volume());
 }
 
+TEST(core_Primitives, TubeIsClosedAndKeepsItsRadiusThroughBends) {
+  // Straight: the prism over the inscribed polygon, exactly.
+  const int n = 16;
+  const TriangleMesh straight = MakeTubeMesh({{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}}, {0.01}, n);
+  EXPECT_TRUE(straight.IsWatertight());
+  EXPECT_NEAR(straight.Volume(), PolygonFactor(n) * 0.01 * 0.01 * 0.2, 1e-15);
+  // A half torus (a handle): Pappus' volume pi r^2 x the centreline's length, with the polygon's
+  // factor; chords of 7.5 deg shorten the centreline by 0.07% and the bisecting rings keep the radius.
+  std::vector<Eigen::Vector3d> arc;
+  const double R = 0.04, r = 0.008;
+  for (int k = 0; k <= 24; ++k) arc.emplace_back(R * std::cos(M_PI * k / 24), 0.0, R * std::sin(M_PI * k / 24));
+  const TriangleMesh handle = MakeTubeMesh(arc, {r}, n);
+  EXPECT_TRUE(handle.IsWatertight());
+  const double pappus = PolygonFactor(n) * r * r * M_PI * R;
+  EXPECT_NEAR(handle.Volume(), pappus, 0.003 * pappus);
+  // Every ring vertex is r from the centreline (the bend's circle), within 0.5%.
+  for (Eigen::Index i = 0; i + 2 < handle.vertices.cols(); ++i) {
+    const Eigen::Vector3d p = handle.vertices.col(i);
+    const double from_circle = std::hypot(std::hypot(p.x(), p.z()) - R, p.y());
+    EXPECT_NEAR(from_circle, r, 0.005 * r) << "vertex " << i;
+  }
+  // Tapered (a spout): a frustum, pi/3 h (a^2 + ab + b^2) with the polygon's factor.
+  const TriangleMesh spout = MakeTubeMesh({{0, 0, 0}, {0, 0, 0.08}}, {0.012, 0.006}, n);
+  EXPECT_TRUE(spout.IsWatertight());
+  EXPECT_NEAR(spout.Volume(), PolygonFactor(n) / 3 * 0.08 * (0.012 * 0.012 + 0.012 * 0.006 + 0.006 * 0.006), 1e-15);
+  EXPECT_THROW(MakeTubeMesh({{0, 0, 0}}, {0.01}), Error);
+  EXPECT_THROW(MakeTubeMesh({{0, 0, 0}, {0, 0, 0}}, {0.01}), Error);
+  EXPECT_THROW(MakeTubeMesh({{0, 0, 0}, {0, 0, 1}}, {0.01, 0.0}), Error);
+  EXPECT_THROW(MakeTubeMesh({{0, 0, 0}, {0, 0, 1}}, {0.01, 0.01, 0.01}), Error);
+}
+
 TEST(core_Primitives, MisuseThrows) {
   Rotational r;
   r.profile = {{0.1, 0.0}};

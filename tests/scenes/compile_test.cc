@@ -169,6 +169,50 @@ TEST_F(scenes_Compile, LatheMeshesAreWatertightShells) {
   EXPECT_LT(bowl.mesh.Volume(), 0.3 * core::MakeRotationalMesh(solid, 0.0, 96).Volume());
 }
 
+TEST(scenes_CompileTubes, LatheTubesAreClosedPartsBesideTheBody) {
+  const Scene scene = Compile(
+      "name: t\nsupport: {size: [1, 1, 0.05], height: 0.7}\nobjects:\n"
+      "  - {name: mug, shape: lathe, profile: [[0.0, 0.0], [0.04, 0.0], [0.04, 0.1]], position: [0.1, 0.2], yaw_deg: 90,\n"
+      "     tubes: [{path: [[-0.035, 0.08], [-0.07, 0.08], [-0.07, 0.02], [-0.035, 0.02]], radius: 0.006},\n"
+      "             {path: [[0.03, 0.0, 0.05], [0.06, 0.01, 0.06]], radius: [0.01, 0.005]}]}\n");
+  const SceneObject& mug = scene.objects[0];
+  // Body: 96 segments, a fan at the bottom and the top and two triangles a segment up the side; then
+  // 2 x 24 faces per tube path point.
+  const std::size_t body = 96 + 2 * 96 + 96, handle = 2 * 24 * 4, spout = 2 * 24 * 2;
+  ASSERT_EQ(mug.face_part.size(), body + handle + spout);
+  EXPECT_EQ(mug.face_part[body - 1], 0u);
+  EXPECT_EQ(mug.face_part[body], 1u);
+  EXPECT_EQ(mug.face_part[body + handle - 1], 1u);
+  EXPECT_EQ(mug.face_part[body + handle], 2u);
+  // The primitive is the body alone; the handle, yawed by 90 deg, reaches out to -y.
+  const auto* body_shape = std::get_if<core::Rotational>(&mug.primitive);
+  ASSERT_NE(body_shape, nullptr);
+  EXPECT_EQ(body_shape->profile.size(), 3u);
+  EXPECT_NEAR(mug.mesh.Bounds().min().y(), 0.2 - 0.076, 1e-9);
+  // Each tube is closed: the mesh's own volume is the body's plus the tubes' (less their buried ends).
+  core::Rotational solid = *body_shape;
+  const double body_volume = core::MakeRotationalMesh(solid, 0.0, 96).Volume();
+  EXPECT_GT(mug.mesh.Volume(), body_volume);
+  EXPECT_LT(mug.mesh.Volume(), body_volume + M_PI * 0.006 * 0.006 * 0.14 + M_PI * 0.01 * 0.01 * 0.04);
+}
+
+TEST(scenes_CompileTubes, BadTubesNameTheField) {
+  const std::string head = "name: t\nsupport: {size: [1, 1, 0.05], height: 0.7}\nobjects:\n";
+  const std::string lathe = "  - {name: m, shape: lathe, profile: [[0.0, 0.0], [0.04, 0.1]], position: [0, 0], tubes: ";
+  for (const auto& [tubes, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"[{path: [[0.0, 0.0]], radius: 0.01}]", {"tubes[0].path", "at least 2"}},
+           {"[{path: [[0.0, 0.0], [0.0, 0.0]], radius: 0.01}]", {"tubes[0].path[1]", "coincides"}},
+           {"[{path: [[0.0, 0.0], [0.1, 0.0]], radius: [0.01]}]", {"tubes[0].radius", "one per path point"}},
+           {"[{path: [[0.0, 0.0], [0.1, 0.0]], radius: -0.01}]", {"tubes[0].radius", "positive"}},
+           {"[{path: [[0.0, 0.0], [0.1, 0.0]]}]", {"tubes[0]", "missing required key 'radius'"}},
+           {"[{path: [[0.0, 0.0], [0.1, 0.0]], radius: 0.01, colour: red}]", {"tubes[0]", "colour"}}}) {
+    const auto spec = ParseSceneSpec(head + lathe + tubes + "}\n", "t.yaml", ".");
+    ASSERT_FALSE(spec.ok()) << tubes;
+    for (const auto& w : words) EXPECT_NE(spec.status().message().find(w), std::string::npos) << spec.status().message();
+    EXPECT_NE(spec.status().message().find("t.yaml:4"), std::string::npos) << spec.status().message();
+  }
+}
+
 TEST_F(scenes_Compile, DefaultMassIsVolumeTimesDensity) {
   // The box: 0.2 x 0.1 x 0.15 m = 0.003 m^3 at 500 kg/m^3.
   EXPECT_NEAR(scene_.objects[1].mass_kg, 1.5, 1e-12);

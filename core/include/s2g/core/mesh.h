@@ -22,6 +22,11 @@ TriangleMesh MakeSphereMesh(const Sphere& sphere, int segments = 48, int rings =
 /// `thickness` > 0 the profile is a thin wall (a bowl or mug) and the mesh is the closed shell between
 /// the profile and its inward offset; otherwise the profile is closed to the axis at both ends.
 TriangleMesh MakeRotationalMesh(const Rotational& shape, double thickness = 0.0, int segments = 64);
+/// Closed tube swept along a polyline (a handle, a spout): a circle of radius `radius[i]` about each
+/// path point, in the plane halfway between the adjacent segments' normal planes (rotation-minimizing
+/// frames, so the tube does not twist), flat caps at both ends. `radius` has one value per path point,
+/// or one for all. Throws core::Error for fewer than 2 points, coincident neighbours or radii <= 0.
+TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radius, int segments = 16);
 
 /// `n` points uniformly distributed over the surface (area-weighted), seeded.
 Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng);

@@ -6,7 +6,9 @@
 /// cluster the registered candidates (box and cylinder standing on the support, surface of
 /// revolution) verified against the free space the sensor saw, pieces joined where one model explains
 /// them, stacks split at inner faces, and the choice (or the triangulated points when nothing
-/// explains them). Not yet: the RSD (rsd.h) in the fits, triangulated remainders beside primitives.
+/// explains them), with what the chosen primitive does not explain (a handle, a spout) triangulated
+/// beside it and mirrored about the object's plane of symmetry when the mirror passes the free-space
+/// check (remainder.h). Not yet: the RSD (rsd.h) in the fits.
 #include <optional>
 #include <string>
 #include <utility>
@@ -59,6 +61,10 @@ struct AutonomousOptions {
   /// Fit inlier threshold = max(this, 3 x the noise measured on the support plane).
   double min_inlier_threshold_m = 0.005;
   int mesh_segments = 64;  ///< mesh density: segments around the axis of cylinders and surfaces of revolution
+  /// Mesh density of triangulated surfaces (objects no primitive explains, and the remainders beside
+  /// primitives, such as handles): every n-th pixel of the organized scan; 4 gives a 5000-point
+  /// cluster about 600 faces (assumed).
+  int freeform_stride = 4;
   core::Status Validate() const;
 };
 

@@ -2,6 +2,7 @@
 /// The world model (DESIGN.md "World model"): support planes and modeled objects, world frame,
 /// metres, and its on-disk form: world.json, model.ply, objects/<label>.ply, segments.pcd.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -39,6 +40,23 @@ struct RejectedModel {
   std::size_t inliers = 0;
 };
 
+/// A part of an object that its primitive does not explain (a handle, a spout): its points,
+/// triangulated on the image grid beside the primitive (the paper's step iii), in the object's mesh.
+struct RemainderPart {
+  std::size_t points = 0;
+  std::size_t faces = 0;  ///< of its triangulated surface (a mirror image adds as many)
+  bool mirrored = false;  ///< completed by the object's mirror; otherwise open (world.json "open")
+};
+
+/// The object's best plane of symmetry perpendicular to the support, about which its remainder is
+/// mirrored to complete the unseen side when the mirror passes the free-space check (world.json "mirror").
+struct Mirror {
+  core::Plane plane;
+  double symmetry_m = 0.0;    ///< median distance of the mirrored points to the observed ones
+  double plausibility = 0.0;  ///< 1 - the mirror image's share of surface in observed free space
+  bool accepted = false;      ///< the mirror image is in the mesh
+};
+
 struct ModeledObject {
   std::uint32_t label = core::kFirstObjectLabel;
   ObjectParams params;
@@ -56,6 +74,10 @@ struct ModeledObject {
   /// Candidates rejected because too much of them lay in observed free space.
   std::vector<RejectedModel> rejected;
   std::string completion;         ///< how the unseen side was completed ("primitive", "none": open)
+  /// What the primitive does not explain, triangulated (its faces are in `mesh`), and the mirror
+  /// that completes it, if any.
+  std::vector<RemainderPart> remainder;
+  std::optional<Mirror> mirror;
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;
   /// Derived from the data for this object (world.json "fit"): its inlier threshold (3 sigma of the

@@ -25,6 +25,14 @@ struct Material {
   bool textureless = false;   ///< no visible texture (passive stereo cannot match it)
 };
 
+/// A tube attached to a lathe (a mug's or a teapot's handle, a spout): a circle swept along `path`
+/// (object frame; in a scene file [x, z] points lie in the object's x-z plane, y = 0, or [x, y, z]),
+/// with one radius for all points or one per point (core::MakeTubeMesh).
+struct TubeSpec {
+  std::vector<Eigen::Vector3d> path;
+  std::vector<double> radius;
+};
+
 /// One object of a scene file, as written (object frame: z up, origin at the centre of its base for
 /// cylinders, cones and lathes, at the centre for boxes and spheres, as in the mesh file for meshes).
 struct ObjectSpec {
@@ -35,6 +43,7 @@ struct ObjectSpec {
   double height = 0.0;                             ///< cylinder, cone
   std::vector<Eigen::Vector2d> profile;            ///< lathe: [radius, height] pairs
   double thickness = 0.0;                          ///< lathe: wall thickness (0 = solid)
+  std::vector<TubeSpec> tubes;                     ///< lathe: handles and spouts (`tubes:`)
   std::filesystem::path file;                      ///< mesh: absolute path (resolved against the scene file)
   /// Standing on the support at (x, y) with the given yaw, or placed freely.
   bool on_support = true;
@@ -111,7 +120,8 @@ struct SceneObject {
   double mass_kg = 0.0;
   Material material;
   /// Part index of each mesh face (PointCloud::part: box faces 0-5 as -x, +x, -y, +y, -z, +z of the
-  /// box frame; cylinder side 0, bottom 1, top 2; cone side 0, base 1; lathe, sphere, mesh 0).
+  /// box frame; cylinder side 0, bottom 1, top 2; cone side 0, base 1; lathe 0 and its tubes 1, 2, ...;
+  /// sphere, mesh 0). A lathe's `primitive` is its body alone, without the tubes.
   std::vector<std::uint32_t> face_part;
 };
 
