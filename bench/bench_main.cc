@@ -24,6 +24,8 @@
 #include "s2g/core/memory.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
+#include "s2g/modeling/free_space.h"
+#include "s2g/modeling/occupancy.h"
 #include "s2g/sim/scan_bench.h"
 #include "s2g/sim/sensor.h"
 
@@ -155,6 +157,42 @@ void BM_Cylinder_PeerPclSacFromNormals(benchmark::State& state) {
   state.counters["radius_err_mm"] = (r - c.radius) * 1000;
 }
 BENCHMARK(BM_Cylinder_PeerPclSacFromNormals)->Unit(benchmark::kMillisecond);
+
+// ----------------------------------------------------------------------------- free-space labels
+// The occupancy grid of an unorganized scan (the valid points of the noisy 640x480 Kinect scan of
+// box_can) over a 0.6 x 0.6 x 0.4 m region round the objects at the default 5 mm, beside the image
+// test's set-up on the organized scan (FreeSpace recovering the pinhole and the 3 x 3 nearest depths).
+const core::PointCloud& BoxCanScan() {
+  static const core::PointCloud cloud = [] {
+    const sim::SceneRaycaster rc(BoxCan());
+    sim::ScanOptions o;
+    o.seed = 11;
+    return sim::ScanScene(BoxCan(), rc, Kinect(), SensorPose(), o).cloud;
+  }();
+  return cloud;
+}
+void BM_FreeSpace_OccupancyGrid(benchmark::State& state) {
+  std::vector<int> valid;
+  for (std::size_t i = 0; i < BoxCanScan().size(); ++i)
+    if (BoxCanScan().valid(i)) valid.push_back(static_cast<int>(i));
+  const core::PointCloud cloud = BoxCanScan().Select(valid);
+  modeling::OccupancyOptions o;
+  const double top = -BoxCan().support_plane->d;  // the table top, z = top
+  o.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-0.3, -0.3, top - 0.03), Eigen::Vector3d(0.3, 0.3, top + 0.37));
+  std::size_t free = 0;
+  for (auto _ : state) free = modeling::OccupancyGrid::Build(cloud, o).value().Count(modeling::OccupancyGrid::Label::kFree);
+  const auto grid = modeling::OccupancyGrid::Build(cloud, o).value();
+  state.counters["rays"] = static_cast<double>(grid.rays());
+  state.counters["voxels"] = static_cast<double>(grid.dims().prod());
+  state.counters["free"] = static_cast<double>(free);
+}
+BENCHMARK(BM_FreeSpace_OccupancyGrid)->Unit(benchmark::kMillisecond);
+void BM_FreeSpace_Image(benchmark::State& state) {
+  bool ok = false;
+  for (auto _ : state) ok = modeling::FreeSpace(BoxCanScan()).status().ok();
+  state.counters["ok"] = ok;
+}
+BENCHMARK(BM_FreeSpace_Image)->Unit(benchmark::kMillisecond);
 
 // ------------------------------------------------------------------------------ modeling real scans
 // The autonomous modeller, up detected, on each labelled mOSD scan (README "The modeller on real
