@@ -186,7 +186,8 @@ void BM_FreeSpace_OccupancyGrid(benchmark::State& state) {
   state.counters["voxels"] = static_cast<double>(grid.dims().prod());
   state.counters["free"] = static_cast<double>(free);
 }
-BENCHMARK(BM_FreeSpace_OccupancyGrid)->Unit(benchmark::kMillisecond);
+// CPU time is the process's: both threads' rays.
+BENCHMARK(BM_FreeSpace_OccupancyGrid)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
 void BM_FreeSpace_Image(benchmark::State& state) {
   bool ok = false;
   for (auto _ : state) ok = modeling::FreeSpace(BoxCanScan()).status().ok();

@@ -20,19 +20,22 @@ Eigen::Vector3d DimsOf(const Eigen::AlignedBox3d& roi, double voxel_m) {
   return (roi.sizes() / voxel_m).array().ceil().max(1.0);
 }
 
-// Marks (1) every voxel that the segment go -> gq (grid units: voxel edges, the grid's min corner
-// at 0) crosses inside [0, dims), except the voxel holding gq when gq is inside the grid (it holds
-// the return). The segment is clipped to the grid first (slab test), so a ray that never enters it
-// costs nothing more. Amanatides & Woo's traversal, taking exactly as many steps as there are voxel
-// boundaries between the first and the last voxel; the step's axis is chosen without branches (the
-// axes alternate irregularly, so branches would be mispredicted). Rounding can only swap two steps
-// where the segment passes within rounding of a voxel edge, which the bounds check keeps in the grid.
-void TraceRay(const Eigen::Vector3d& go, const Eigen::Vector3d& gq, const Eigen::Vector3i& dims, std::uint8_t* mark) {
+// Calls visit(index) on every voxel that the segment go -> gq (grid units: voxel edges, the grid's
+// min corner at 0) crosses inside [0, dims), in order from go, including the voxel holding gq only
+// when `last` (or when gq is outside the grid, where the segment's last voxel is where it leaves);
+// stops, returning false, when visit does. The segment is clipped to the grid first (slab test), so
+// a ray that never enters it costs nothing more.
+// Amanatides & Woo's traversal, taking exactly as many steps as there are voxel boundaries between
+// the first and the last voxel; the step's axis is chosen without branches (the axes alternate
+// irregularly, so branches would be mispredicted). Rounding can only swap two steps where the
+// segment passes within rounding of a voxel edge, which the bounds check keeps in the grid.
+template <class Visit>
+bool Traverse(const Eigen::Vector3d& go, const Eigen::Vector3d& gq, const Eigen::Vector3i& dims, bool last, Visit&& visit) {
   const Eigen::Vector3d d = gq - go;
   double t0 = 0.0, t1 = 1.0;
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0.0) {
-      if (go[a] < 0.0 || go[a] > dims[a]) return;
+      if (go[a] < 0.0 || go[a] > dims[a]) return true;
       continue;
     }
     double ta = -go[a] / d[a], tb = (dims[a] - go[a]) / d[a];
@@ -40,31 +43,31 @@ void TraceRay(const Eigen::Vector3d& go, const Eigen::Vector3d& gq, const Eigen:
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
-  if (!(t0 < t1)) return;
-  bool return_inside = true;
-  for (int a = 0; a < 3; ++a) return_inside = return_inside && gq[a] >= 0.0 && gq[a] < dims[a];
-  const Eigen::Vector3d s = go + t0 * d, e = return_inside ? gq : Eigen::Vector3d(go + t1 * d);
+  if (!(t0 <= t1)) return true;
+  bool end_inside = true;
+  for (int a = 0; a < 3; ++a) end_inside = end_inside && gq[a] >= 0.0 && gq[a] < dims[a];
+  const Eigen::Vector3d s = go + t0 * d, e = end_inside ? gq : Eigen::Vector3d(go + t1 * d);
   const std::ptrdiff_t stride[3] = {1, dims.x(), static_cast<std::ptrdiff_t>(dims.x()) * dims.y()};
   std::ptrdiff_t step[3], idx = 0;
   double t_max[3], t_delta[3];
   int total = 0;
   for (int a = 0; a < 3; ++a) {
     const int first = std::clamp(static_cast<int>(std::floor(s[a])), 0, dims[a] - 1);
-    const int last = std::clamp(static_cast<int>(std::floor(e[a])), 0, dims[a] - 1);
+    const int end = std::clamp(static_cast<int>(std::floor(e[a])), 0, dims[a] - 1);
     idx += first * stride[a];
-    total += std::abs(last - first);
-    const int dir = last > first ? 1 : -1;
+    total += std::abs(end - first);
+    const int dir = end > first ? 1 : -1;
     step[a] = dir * stride[a];
     t_delta[a] = d[a] != 0.0 ? 1.0 / std::abs(d[a]) : kInf;
     // t (along the whole segment) at which the ray leaves the first voxel along this axis; never,
     // for an axis it does not step along.
     const double boundary = dir > 0 ? first + 1.0 : first;
-    t_max[a] = last == first ? kInf : (d[a] != 0.0 ? (boundary - go[a]) / d[a] : 0.0);
+    t_max[a] = end == first ? kInf : (d[a] != 0.0 ? (boundary - go[a]) / d[a] : 0.0);
   }
   const std::size_t voxels = static_cast<std::size_t>(stride[2]) * static_cast<std::size_t>(dims.z());
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   for (int k = 0; k < total; ++k) {
-    if (static_cast<std::size_t>(idx) < voxels) mark[idx] = 1;
+    if (static_cast<std::size_t>(idx) < voxels && !visit(static_cast<std::size_t>(idx))) return false;
     const bool x = (tx <= ty) & (tx <= tz);
     const bool y = !x & (ty <= tz);
     const bool z = !(x | y);
@@ -73,7 +76,8 @@ void TraceRay(const Eigen::Vector3d& go, const Eigen::Vector3d& gq, const Eigen:
     ty += y ? t_delta[1] : 0.0;
     tz += z ? t_delta[2] : 0.0;
   }
-  if (!return_inside && static_cast<std::size_t>(idx) < voxels) mark[idx] = 1;
+  if ((last || !end_inside) && static_cast<std::size_t>(idx) < voxels) return visit(static_cast<std::size_t>(idx));
+  return true;
 }
 }  // namespace
 
@@ -104,7 +108,11 @@ core::Result<OccupancyGrid> OccupancyGrid::Build(const core::PointCloud& scan, c
   // The rays: each traced point and its origin, in grid units.
   const Eigen::Vector3d lo = g.roi_.min();
   const double inv = 1.0 / g.voxel_m_;
-  const Eigen::Vector3d default_origin = scan.X_WS.translation();
+  if (options.view_origins.empty()) {
+    g.origins_ = {scan.X_WS.translation()};
+  } else {
+    g.origins_ = options.view_origins;
+  }
   std::vector<std::size_t> traced;
   traced.reserve(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -133,10 +141,12 @@ core::Result<OccupancyGrid> OccupancyGrid::Build(const core::PointCloud& scan, c
     mark.assign(voxels, 0);
     for (std::size_t r = begin; r < end; ++r) {
       const std::size_t i = traced[r];
-      const std::uint32_t view = has_view ? scan.view[i] : 0u;
-      const Eigen::Vector3d& o = options.view_origins.empty() ? default_origin : options.view_origins[view];
+      const Eigen::Vector3d& o = g.origins_[options.view_origins.empty() || !has_view ? 0 : scan.view[i]];
       const Eigen::Vector3d p = scan.xyz.col(static_cast<Eigen::Index>(i)).cast<double>();
-      TraceRay((o - lo) * inv, (p - lo) * inv, g.dims_, mark.data());
+      Traverse((o - lo) * inv, (p - lo) * inv, g.dims_, false, [&mark](std::size_t idx) {
+        mark[idx] = 1;
+        return true;
+      });
     }
   });
   for (std::size_t k = 0; k < voxels; ++k) {
@@ -166,21 +176,25 @@ std::size_t OccupancyGrid::Count(Label label) const {
 FreeSpaceCheck OccupancyGrid::Test(const core::TriangleMesh& mesh, double margin_m, std::size_t n, core::Rng& rng) const {
   FreeSpaceCheck c;
   if (mesh.empty()) return c;
-  const int r = margin_m > 0 ? static_cast<int>(std::ceil(margin_m / voxel_m_)) : 0;
   const Eigen::Matrix3Xd s = core::SampleSurface(mesh, n, rng);
+  const Eigen::Vector3d lo = roi_.min();
+  const double inv = 1.0 / voxel_m_;
+  auto free = [this](std::size_t idx) { return labels_[idx] == Label::kFree; };
   for (Eigen::Index k = 0; k < s.cols(); ++k) {
-    const Eigen::Vector3i v = VoxelOf(s.col(k));
-    if (!Inside(v)) continue;
+    const Eigen::Vector3d p = s.col(k);
+    if (!Inside(VoxelOf(p))) continue;
     ++c.samples;
-    // Free with all its neighbourhood: the free space eroded by the margin.
-    bool all_free = true;
-    for (int z = v.z() - r; z <= v.z() + r && all_free; ++z)
-      for (int y = v.y() - r; y <= v.y() + r && all_free; ++y)
-        for (int x = v.x() - r; x <= v.x() + r && all_free; ++x) {
-          const Eigen::Vector3i u(x, y, z);
-          all_free = Inside(u) && labels_[Linear(u)] == Label::kFree;
-        }
-    c.free += all_free;
+    // Seen through from some origin: every voxel of the ray, from where it enters the region to
+    // margin_m beyond p, is free (the image test's "the return lies more than the margin beyond").
+    for (const Eigen::Vector3d& o : origins_) {
+      const Eigen::Vector3d ray = p - o;
+      if (!(ray.norm() > 0)) continue;
+      const Eigen::Vector3d beyond = p + margin_m * ray.normalized();
+      if (Inside(VoxelOf(beyond)) && Traverse((o - lo) * inv, (beyond - lo) * inv, dims_, true, free)) {
+        ++c.free;
+        break;
+      }
+    }
   }
   return c;
 }

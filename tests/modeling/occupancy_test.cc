@@ -134,6 +134,13 @@ TEST(modeling_Occupancy, SphereFromOneOrigin) {
       }
   EXPECT_EQ(off_surface, 0u);
   EXPECT_GT(g.Count(Label::kOccupied), 1000u);
+  // The sphere itself is not in free space: its front holds the returns, and the rays through its
+  // far side, also where its voxels straddle the silhouette, cross the front first.
+  core::Rng rng(3, 0);
+  const auto self = g.Test(core::MakeSphereMesh({kSphereC, kSphereR}, 96, 48), 0.0, 5000, rng);
+  std::cout << "the sphere, no margin: " << self.free << " of " << self.samples << " samples free\n";
+  EXPECT_EQ(self.samples, 5000u);
+  EXPECT_EQ(self.free, 0u);
 }
 
 TEST(modeling_Occupancy, SecondViewTracedOnlyWithItsOrigin) {
@@ -150,9 +157,24 @@ TEST(modeling_Occupancy, SecondViewTracedOnlyWithItsOrigin) {
     EXPECT_EQ(g.At(back_pole), Label::kOccupied);
     EXPECT_EQ(g.At(kSphereC), Label::kUnknown);
   }
+  // A small ball in the space between the sphere and the second origin: seen through only from
+  // there.
+  const core::TriangleMesh ball = core::MakeSphereMesh({kSphereC + 0.15 * Eigen::Vector3d::UnitZ(), 0.02});
+  auto ball_free = [&](const OccupancyGrid& g) {
+    core::Rng rng(4, 0);
+    const auto t = g.Test(ball, 0.01, 2000, rng);
+    EXPECT_EQ(t.samples, 2000u);
+    return t.free_fraction();
+  };
+  {
+    const OccupancyGrid g = Build(c, o);
+    EXPECT_EQ(ball_free(g), 0.0);
+  }
   o.view_origins = {o0, o1};
   {
     const OccupancyGrid g = Build(c, o);
+    std::cout << "the ball seen through from the second origin: " << ball_free(g) << " free\n";
+    EXPECT_GT(ball_free(g), 0.99);
     EXPECT_EQ(g.rays(), c.size());
     EXPECT_EQ(g.At(behind), Label::kFree);
     EXPECT_EQ(g.At(back_pole), Label::kOccupied);
@@ -166,8 +188,8 @@ TEST(modeling_Occupancy, SecondViewTracedOnlyWithItsOrigin) {
 
 // A cylinder (r 3 cm, 20 cm long, along x) in front of the plane, across it, and behind it. The
 // test's samples are regenerated from the same seed, so that the expected count is the geometry's:
-// a sample is free exactly when it lies in a voxel layer in front of the plane's (z < 1.0) and at
-// least ceil(margin / voxel) layers in front of it.
+// a sample is free exactly when the point margin_m beyond it along its ray from the origin still
+// lies in front of the plane's voxel layer (z < 1.0): all the voxels between are free.
 TEST(modeling_Occupancy, CylinderFreeFractionInFrontAcrossAndBehindAPlane) {
   const OccupancyGrid g = Build(PlaneCloud(), PlaneRoi());
   constexpr std::size_t kN = 20000;
@@ -180,9 +202,8 @@ TEST(modeling_Occupancy, CylinderFreeFractionInFrontAcrossAndBehindAPlane) {
     const core::TriangleMesh mesh = core::MakeCylinderMesh(cyl, 64);
     core::Rng rng(7, 0), same(7, 0);
     const Eigen::Matrix3Xd s = core::SampleSurface(mesh, kN, same);
-    const double cut = 1.0 - std::ceil(margin_m / g.voxel_m()) * g.voxel_m();
     *expected = 0;
-    for (Eigen::Index k = 0; k < s.cols(); ++k) *expected += s(2, k) < cut;
+    for (Eigen::Index k = 0; k < s.cols(); ++k) *expected += (s.col(k) + margin_m * s.col(k).normalized()).z() < 1.0;
     return g.Test(mesh, margin_m, kN, rng);
   };
   std::size_t expected = 0;
@@ -194,7 +215,7 @@ TEST(modeling_Occupancy, CylinderFreeFractionInFrontAcrossAndBehindAPlane) {
   EXPECT_EQ(behind.samples, kN);
   EXPECT_EQ(behind.free, 0u);
   // Across the plane (axis 1 cm in front of it): without a margin every sample in front of the
-  // plane's layer is free, with 1 cm (2 voxels) only those 2 layers further out.
+  // plane's layer is free, with 1 cm only those 1 cm further out along their rays.
   const auto across0 = test(0.99, 0.0, &expected);
   std::cout << "across, no margin: " << across0.free << " of " << across0.samples << " free (" << expected << " expected)\n";
   EXPECT_EQ(across0.free, expected);
@@ -203,7 +224,7 @@ TEST(modeling_Occupancy, CylinderFreeFractionInFrontAcrossAndBehindAPlane) {
   const auto across1 = test(0.99, 0.01, &expected);
   std::cout << "across, 1 cm margin: " << across1.free << " of " << across1.samples << " free (" << expected << " expected)\n";
   EXPECT_EQ(across1.free, expected);
-  EXPECT_NEAR(across1.free_fraction(), 0.5, 0.015);  // z < 0.99: the half in front of the axis; 0.499 measured
+  EXPECT_NEAR(across1.free_fraction(), 0.5, 0.015);  // z < 0.99 (rays within 6 deg of z): the half in front of the axis; 0.499 measured
   // Outside the region nothing is judged.
   const auto outside = test(2.0, 0.01, &expected);
   EXPECT_EQ(outside.samples, 0u);

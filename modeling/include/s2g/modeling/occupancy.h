@@ -40,10 +40,11 @@ struct OccupancyOptions {
   Eigen::AlignedBox3d roi;
   double voxel_m = kDefaultVoxelM;  ///< voxel edge, metres
   std::size_t max_voxels = kDefaultMaxVoxels;
-  /// Sensor origin of each view (world frame), indexed by the cloud's `view` field. Empty: the
-  /// cloud carries no per-view poses (core::PointCloud keeps only view 0's X_WS), so the points of
-  /// view 0 (all points when there is no `view` field) are traced from X_WS.translation() and the
-  /// points of other views only mark their voxels occupied.
+  /// Sensor origin of each view (world frame), indexed by the cloud's `view` field (view 0 for a
+  /// cloud without one). Empty: the cloud carries no per-view poses (core::PointCloud keeps only
+  /// view 0's X_WS; a multi-view scan's sidecar has the others), so the points of view 0 (all points
+  /// when there is no `view` field) are traced from X_WS.translation() and the points of other
+  /// views only mark their voxels occupied.
   std::vector<Eigen::Vector3d> view_origins;
   /// Fails naming the field: an empty or non-finite roi, voxel_m <= 0, or more than max_voxels.
   core::Status Validate() const;
@@ -66,11 +67,11 @@ class OccupancyGrid {
   Label At(const Eigen::Vector3d& p_world) const;
 
   /// Samples n points of the mesh's surface (world frame, seeded) and counts, of those inside the
-  /// region, the ones whose voxel and every voxel within margin_m of it (a cube of
-  /// ceil(margin_m / voxel) voxels each way, inside the region) are free: the free space eroded by
-  /// the margin, so that a model point just in front of a measured surface, or just behind a
-  /// silhouette where the voxels straddle it and the rays passing it, is not counted. The meaning of
-  /// FreeSpace::Test.
+  /// region, the ones the sensor saw through: for some ray origin, every voxel from where the ray
+  /// through the sample enters the region to margin_m beyond the sample is free. The meaning of
+  /// FreeSpace::Test in voxels: the return along the sample's ray lies more than the margin beyond
+  /// it, so a model point just in front of a measured surface is not counted, nor one on the far
+  /// side of an object whose voxel straddles the silhouette (its ray crosses the object's front).
   FreeSpaceCheck Test(const core::TriangleMesh& mesh, double margin_m, std::size_t n, core::Rng& rng) const;
 
   const Eigen::AlignedBox3d& roi() const { return roi_; }
@@ -97,6 +98,7 @@ class OccupancyGrid {
   double voxel_m_ = kDefaultVoxelM;
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::vector<Label> labels_;  // x fastest, then y, then z
+  std::vector<Eigen::Vector3d> origins_;  // the rays' origins (world frame)
   std::size_t rays_ = 0;
 };
 
