@@ -445,7 +445,7 @@ struct FitContext {
   const Support& noise;  // the noise measured on the support, by range
   Eigen::Vector3d viewpoint;
   int mesh_segments;
-  const FreeSpace* free_space;  // null when the scan cannot tell (unorganized)
+  const FreeSpace* free_space;  // null when the scan cannot tell (FreeSpace's status says why)
   // A cluster's inlier threshold: 3 sigma of the support's noise at the cluster's median range, and at
   // least the support's threshold.
   double ThresholdFor(const OrientedPoints& op) const {
@@ -709,6 +709,18 @@ class StageClock {
   std::vector<std::pair<std::string, double>>& out_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+
+// The region an unorganized scan's free space is labelled in (OccupancyGrid): the points above the
+// support and kVerificationMarginM round them, which takes in the support under the objects and the
+// models' completed back sides (assumed: the built-in tabletop objects' unseen sides lie within 10 cm
+// of their points).
+constexpr double kVerificationMarginM = 0.1;
+Eigen::AlignedBox3d VerificationRegion(const Eigen::Matrix3Xd& P, const std::vector<int>& above) {
+  Eigen::AlignedBox3d box;
+  for (int i : above) box.extend(P.col(i));
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(kVerificationMarginM);
+  return box.isEmpty() ? box : Eigen::AlignedBox3d(box.min() - margin, box.max() + margin);
+}
 }  // namespace
 
 ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
@@ -779,7 +791,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.
-  const FreeSpace free_space(scan);
+  const FreeSpace free_space(scan, VerificationRegion(P, rest));
   const FitContext ctx{support.fit.plane, support, viewpoint, o.mesh_segments,
                        free_space.status().ok() ? &free_space : nullptr};
   std::vector<Fitted> fitted;

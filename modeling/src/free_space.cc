@@ -23,9 +23,21 @@ bool FitLine(const std::vector<double>& x, const std::vector<double>& y, double&
 }
 }  // namespace
 
-FreeSpace::FreeSpace(const core::PointCloud& scan, double max_rms_px) : scan_(&scan), X_SW_(scan.X_WS.inverse()) {
+FreeSpace::FreeSpace(const core::PointCloud& scan, const Eigen::AlignedBox3d& roi, double max_rms_px)
+    : scan_(&scan), X_SW_(scan.X_WS.inverse()) {
   if (!scan.organized()) {
-    status_ = Status::Fail("free-space check: the scan is not organized");
+    if (roi.isEmpty()) {
+      status_ = Status::Fail("free-space check: the scan is not organized and no region of interest was given");
+      return;
+    }
+    OccupancyOptions o;
+    o.roi = roi;
+    auto grid = OccupancyGrid::Build(scan, o);
+    if (!grid.ok()) {
+      status_ = Status::Fail("free-space check: " + grid.status().message());
+      return;
+    }
+    grid_ = std::move(grid).value();
     return;
   }
   const int W = scan.width, H = scan.height;
@@ -74,6 +86,7 @@ FreeSpace::FreeSpace(const core::PointCloud& scan, double max_rms_px) : scan_(&s
 }
 
 FreeSpace::Check FreeSpace::Test(const core::TriangleMesh& mesh, double margin_m, std::size_t n, core::Rng& rng) const {
+  if (grid_) return grid_->Test(mesh, margin_m, n, rng);
   Check c;
   if (!status_.ok() || mesh.empty()) return c;
   const Eigen::Matrix3Xd s = core::SampleSurface(mesh, n, rng);

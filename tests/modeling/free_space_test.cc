@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "s2g/core/mesh.h"
@@ -10,6 +11,7 @@
 #include "s2g/modeling/free_space.h"
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
+#include "concave_panel.h"
 #include "kinect_scan.h"
 
 namespace s2g::modeling {
@@ -48,12 +50,91 @@ TEST(modeling_FreeSpace, RecoversThePinholeAndFindsACylinderInFreeSpace) {
   EXPECT_GT(moved.free_fraction(), 0.75);
 }
 
-TEST(modeling_FreeSpace, UnorganizedCloudsCannotBeChecked) {
+// The scan without its image structure: its points with a return, as a merged or a user's
+// unorganized PCD holds them (same order, labels kept, X_WS the sensor's pose).
+core::PointCloud Unorganized(const core::PointCloud& scan) {
+  std::vector<int> valid;
+  for (std::size_t i = 0; i < scan.size(); ++i)
+    if (scan.valid(i)) valid.push_back(static_cast<int>(i));
+  return scan.Select(valid);
+}
+
+// The objects' points (labels 2..) and `margin` round them.
+Eigen::AlignedBox3d ObjectRegion(const core::PointCloud& cloud, double margin) {
+  Eigen::AlignedBox3d roi;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.label[i] >= core::kFirstObjectLabel) roi.extend(cloud.xyz.col(static_cast<Eigen::Index>(i)).cast<double>());
+  return Eigen::AlignedBox3d(roi.min() - Eigen::Vector3d::Constant(margin), roi.max() + Eigen::Vector3d::Constant(margin));
+}
+
+// The share in free space (1 cm margin) of the cylinder over the bowl of tabletop/mixed: the bowl
+// rim's radius, its height.
+double CylinderOverTheBowl(const scenes::Scene& mixed, const FreeSpace& fs) {
+  for (const auto& gt : mixed.objects) {
+    if (gt.name != "bowl") continue;
+    const auto& bowl = std::get<core::Rotational>(gt.primitive);
+    core::Cylinder over;
+    over.axis = bowl.axis;
+    over.radius = bowl.profile.back().x();
+    over.height = bowl.profile.back().y();
+    over.center = bowl.base + 0.5 * over.height * over.axis;
+    core::Rng rng(2, 0);
+    const double f = fs.Test(core::MakeCylinderMesh(over, 64), 0.01, 2000, rng).free_fraction();
+    std::cout << "cylinder over the bowl: " << f << " in free space\n";
+    return f;
+  }
+  ADD_FAILURE() << "no bowl in the scene";
+  return 0.0;
+}
+
+// The model object holding most of the ground-truth object's points (failing the test when none).
+const ModeledObject* ModelOf(const scenes::SceneObject& gt, const core::PointCloud& cloud, const ModelingResult& r) {
+  std::map<std::uint32_t, std::size_t> votes;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.label[i] == gt.label) ++votes[r.segments.label[i]];
+  const auto best = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  const ModeledObject* m = best == votes.end() ? nullptr : r.world.FindObject(best->first);
+  EXPECT_NE(m, nullptr) << gt.name;
+  return m;
+}
+
+TEST(modeling_FreeSpace, UnorganizedCloudsNeedARegion) {
   core::PointCloud c = core::PointCloud::Unorganized(500);
   c.xyz.setRandom();
   const FreeSpace fs(c);
   EXPECT_FALSE(fs.status().ok());
   EXPECT_NE(fs.status().message().find("not organized"), std::string::npos);
+  EXPECT_EQ(fs.grid(), nullptr);
+}
+
+// The unorganized copy of the same scan is checked in an occupancy grid (the objects' points and
+// 30 cm round them, to take in the moved can), with the image test's verdicts on the same meshes.
+TEST(modeling_FreeSpace, UnorganizedScanIsCheckedInAnOccupancyGrid) {
+  const auto [scene, organized] = ScanBoxCan();
+  const core::PointCloud cloud = Unorganized(organized);
+  ASSERT_FALSE(cloud.organized());
+  const Eigen::AlignedBox3d roi = ObjectRegion(cloud, 0.3);
+  const FreeSpace grid(cloud, roi), image(organized, roi);
+  ASSERT_TRUE(grid.status().ok()) << grid.status().message();
+  ASSERT_NE(grid.grid(), nullptr);
+  EXPECT_EQ(image.grid(), nullptr);  // organized: the image test, whatever the region
+  EXPECT_EQ(grid.grid()->rays(), cloud.size());
+  core::Cylinder can = std::get<core::Cylinder>(scene.objects[0].primitive);
+  auto test = [&](const FreeSpace& fs, const core::Cylinder& c) {
+    core::Rng rng(1, 0);
+    return fs.Test(core::MakeCylinderMesh(c, 64), 0.01, 2000, rng);
+  };
+  const auto at_can = test(grid, can), at_can_image = test(image, can);
+  std::cout << "the can: " << at_can.free << " of " << at_can.samples << " samples in free space (image test: "
+            << at_can_image.free << " of " << at_can_image.samples << ")\n";
+  EXPECT_EQ(at_can.samples, 2000u);  // all inside the region
+  EXPECT_LT(at_can.free_fraction(), 0.005);  // 0 measured
+  can.center.x() += 0.2;  // onto bare table that the sensor saw
+  const auto moved = test(grid, can), moved_image = test(image, can);
+  std::cout << "moved: " << moved.free << " of " << moved.samples << " samples in free space (image test: " << moved_image.free
+            << " of " << moved_image.samples << ")\n";
+  EXPECT_GT(moved.free_fraction(), 0.8);
+  EXPECT_NEAR(moved.free_fraction(), moved_image.free_fraction(), 0.01);  // 0.837 vs 0.834 measured
 }
 
 // The pipeline: the objects of box_can are plausible (their models leave the seen free space
@@ -71,6 +152,61 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
   }
 }
 
+// The pipeline on unorganized scans: the verification runs in the occupancy grid. The models of
+// box_can stay plausible, and the cylinder that the concave panel's points lie on, whose near half
+// fills the space the sensor saw through, is found out as in the organized scan (rotational_test:
+// rejected at plausibility 0.55 there, and the panel triangulated in the image).
+TEST(modeling_FreeSpace, PipelineVerifiesUnorganizedScans) {
+  AutonomousOptions o;
+  o.up = Eigen::Vector3d::UnitZ();
+  {
+    const ModelingResult r = ModelScan(Unorganized(ScanBoxCan().cloud), o);
+    ASSERT_TRUE(r.status.ok()) << r.status.message();
+    ASSERT_EQ(r.world.objects.size(), 2u);
+    for (const auto& obj : r.world.objects) {
+      std::cout << "box_can, unorganized: " << obj.type() << ", plausibility " << obj.plausibility << "\n";
+      EXPECT_GT(obj.plausibility, 0.98) << obj.type();
+    }
+  }
+  const auto panel = testing::ConcavePanelScene(std::filesystem::path(::testing::TempDir()) / "s2g_unorganized_panel");
+  ASSERT_TRUE(panel.ok()) << panel.status().message();
+  const ModelingResult r = ModelScan(Unorganized(testing::KinectScan(panel.value(), 1)), o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.world.objects.size(), 1u);
+  const ModeledObject& m = r.world.objects[0];
+  std::cout << "panel, unorganized: " << m.type() << ", plausibility " << m.plausibility << "\n";
+  for (const auto& rej : m.rejected) std::cout << "  rejected " << rej.type << ": plausibility " << rej.plausibility << "\n";
+  // Without an image to triangulate the points in, the cylinder stays, flagged by its plausibility:
+  // below the rule's limit (40% in free space), where the unverified scan recorded 1.
+  EXPECT_EQ(m.type(), "cylinder");
+  EXPECT_LT(m.plausibility, 0.6);
+  EXPECT_NEAR(m.plausibility, 0.52, 0.03);  // 0.517 measured
+}
+
+// The cavities of tabletop/mixed in its unorganized copy: the grid finds the cylinder over the bowl
+// largely in free space, as the image test does (0.363 there), and the pipeline's models, the
+// lathes' shells among them, stay plausible, of the types the organized scan gives.
+TEST(modeling_FreeSpace, CavitiesOfAnUnorganizedScan) {
+  const auto scene = testing::BuiltInScene("tabletop/mixed");
+  const core::PointCloud cloud = Unorganized(testing::KinectScan(scene, 1));
+  const FreeSpace fs(cloud, ObjectRegion(cloud, 0.1));
+  ASSERT_TRUE(fs.status().ok()) << fs.status().message();
+  EXPECT_NEAR(CylinderOverTheBowl(scene, fs), 0.315, 0.03);  // 0.3145 measured
+  AutonomousOptions o;
+  o.up = Eigen::Vector3d::UnitZ();
+  const ModelingResult r = ModelScan(cloud, o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  const std::map<std::string, std::string> expected_type = {
+      {"box", "box"}, {"can", "cylinder"}, {"mug", "rotational"}, {"bowl", "rotational"}};
+  for (const auto& gt : scene.objects) {
+    const ModeledObject* m = ModelOf(gt, cloud, r);
+    if (!m) continue;
+    std::cout << gt.name << ", unorganized: " << m->type() << ", plausibility " << m->plausibility << "\n";
+    EXPECT_EQ(m->type(), expected_type.at(gt.name));
+    EXPECT_GT(m->plausibility, 0.98) << gt.name;  // 0.990 (bowl) to 1 measured
+  }
+}
+
 // The lathes of tabletop/mixed have cavities that the sensor sees into. A cylinder over the bowl
 // (its rim's radius, its height) lies largely in that free space; the surfaces of revolution the
 // pipeline models them with (open shells) do not, and neither do the box's and the can's models.
@@ -79,32 +215,14 @@ TEST(modeling_FreeSpace, CavitiesAreFreeSpaceForCylindersNotForTheShells) {
   const core::PointCloud cloud = testing::KinectScan(scene, 1);
   const FreeSpace fs(cloud);
   ASSERT_TRUE(fs.status().ok()) << fs.status().message();
-  for (const auto& gt : scene.objects) {
-    if (gt.name != "bowl") continue;
-    const auto& bowl = std::get<core::Rotational>(gt.primitive);
-    core::Cylinder over;
-    over.axis = bowl.axis;
-    over.radius = bowl.profile.back().x();
-    over.height = bowl.profile.back().y();
-    over.center = bowl.base + 0.5 * over.height * over.axis;
-    core::Rng rng(2, 0);
-    const auto t = fs.Test(core::MakeCylinderMesh(over, 64), 0.01, 2000, rng);
-    std::cout << "cylinder over the bowl: " << t.free_fraction() << " in free space\n";
-    EXPECT_GT(t.free_fraction(), 0.34);  // 0.363 measured
-  }
+  EXPECT_GT(CylinderOverTheBowl(scene, fs), 0.34);  // 0.363 measured
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
   const ModelingResult r = ModelScan(cloud, o);
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   for (const auto& gt : scene.objects) {
-    // The model object holding most of the object's points.
-    std::map<std::uint32_t, std::size_t> votes;
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-      if (cloud.label[i] == gt.label) ++votes[r.segments.label[i]];
-    const auto best = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-    ASSERT_NE(best, votes.end()) << gt.name;
-    const ModeledObject* m = r.world.FindObject(best->first);
-    ASSERT_NE(m, nullptr) << gt.name;
+    const ModeledObject* m = ModelOf(gt, cloud, r);
+    if (!m) continue;
     std::cout << gt.name << ": " << m->type() << ", plausibility " << m->plausibility << "\n";
     EXPECT_GT(m->plausibility, 0.95) << gt.name;  // 0.961 (bowl) to 0.996 measured
   }

@@ -44,8 +44,9 @@ struct ModeledObject {
   ObjectParams params;
   core::TriangleMesh mesh;        ///< closed for completed primitives, world frame
   double visible_fraction = 0.0;  ///< fraction of the model's surface that the scan observed
-  /// 1 - the fraction of the model's surface (of samples that fall on pixels with a return) lying in
-  /// space the sensor saw through (FreeSpace); 1 when the scan cannot tell (unorganized).
+  /// 1 - the fraction of the model's surface (of samples that fall on pixels with a return, or in the
+  /// occupancy grid of an unorganized scan) lying in space the sensor saw through (FreeSpace); 1 when
+  /// the scan cannot tell.
   double plausibility = 1.0;
   /// Faces of a box model that the scan's points support (of -x, +x, -y, +y, -z, +z in the box
   /// frame; 0 for other types), and whether the box was seen from one side only: one vertical face
