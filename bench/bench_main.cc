@@ -21,6 +21,7 @@
 
 #include "s2g/bench/segmentation_peers.h"
 #include "s2g/core/io.h"
+#include "s2g/core/mesh.h"
 #include "s2g/core/memory.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
@@ -171,23 +172,47 @@ const core::PointCloud& BoxCanScan() {
   }();
   return cloud;
 }
-void BM_FreeSpace_OccupancyGrid(benchmark::State& state) {
-  std::vector<int> valid;
-  for (std::size_t i = 0; i < BoxCanScan().size(); ++i)
-    if (BoxCanScan().valid(i)) valid.push_back(static_cast<int>(i));
-  const core::PointCloud cloud = BoxCanScan().Select(valid);
+// The scan's returns as an unorganized cloud, and the region round the objects.
+const core::PointCloud& BoxCanUnorganized() {
+  static const core::PointCloud cloud = [] {
+    std::vector<int> valid;
+    for (std::size_t i = 0; i < BoxCanScan().size(); ++i)
+      if (BoxCanScan().valid(i)) valid.push_back(static_cast<int>(i));
+    return BoxCanScan().Select(valid);
+  }();
+  return cloud;
+}
+modeling::OccupancyOptions BoxCanRegion() {
   modeling::OccupancyOptions o;
   const double top = -BoxCan().support_plane->d;  // the table top, z = top
   o.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-0.3, -0.3, top - 0.03), Eigen::Vector3d(0.3, 0.3, top + 0.37));
+  return o;
+}
+void BM_FreeSpace_OccupancyGrid(benchmark::State& state) {
+  const modeling::OccupancyOptions o = BoxCanRegion();
   std::size_t free = 0;
-  for (auto _ : state) free = modeling::OccupancyGrid::Build(cloud, o).value().Count(modeling::OccupancyGrid::Label::kFree);
-  const auto grid = modeling::OccupancyGrid::Build(cloud, o).value();
+  for (auto _ : state) free = modeling::OccupancyGrid::Build(BoxCanUnorganized(), o).value().Count(modeling::OccupancyGrid::Label::kFree);
+  const auto grid = modeling::OccupancyGrid::Build(BoxCanUnorganized(), o).value();
   state.counters["rays"] = static_cast<double>(grid.rays());
   state.counters["voxels"] = static_cast<double>(grid.dims().prod());
   state.counters["free"] = static_cast<double>(free);
 }
 // CPU time is the process's: both threads' rays.
 BENCHMARK(BM_FreeSpace_OccupancyGrid)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
+// One candidate's verification in the grid: the pipeline's 1500 samples (kFreeSamples) of the can,
+// each judged along its ray.
+void BM_FreeSpace_GridTest(benchmark::State& state) {
+  const auto grid = modeling::OccupancyGrid::Build(BoxCanUnorganized(), BoxCanRegion()).value();
+  const core::TriangleMesh can = core::MakeCylinderMesh(std::get<core::Cylinder>(BoxCan().objects[0].primitive), 64);
+  modeling::FreeSpaceCheck c;
+  for (auto _ : state) {
+    core::Rng rng(1, 0);
+    c = grid.Test(can, 0.01, 1500, rng);
+  }
+  state.counters["samples"] = static_cast<double>(c.samples);
+  state.counters["free"] = static_cast<double>(c.free);
+}
+BENCHMARK(BM_FreeSpace_GridTest)->Unit(benchmark::kMillisecond);
 void BM_FreeSpace_Image(benchmark::State& state) {
   bool ok = false;
   for (auto _ : state) ok = modeling::FreeSpace(BoxCanScan()).status().ok();
