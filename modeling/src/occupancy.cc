@@ -157,6 +157,16 @@ core::Result<OccupancyGrid> OccupancyGrid::Build(const core::PointCloud& scan, c
   return g;
 }
 
+bool OccupancyGrid::NextToUnknown(const Eigen::Vector3i& v) const {
+  for (int z = v.z() - 1; z <= v.z() + 1; ++z)
+    for (int y = v.y() - 1; y <= v.y() + 1; ++y)
+      for (int x = v.x() - 1; x <= v.x() + 1; ++x) {
+        const Eigen::Vector3i u(x, y, z);
+        if (!Inside(u) || labels_[Linear(u)] == Label::kUnknown) return true;
+      }
+  return false;
+}
+
 Eigen::Vector3i OccupancyGrid::VoxelOf(const Eigen::Vector3d& p_world) const {
   const Eigen::Vector3d g = ((p_world - roi_.min()) / voxel_m_).array().floor();
   // Far outside (or NaN): any index outside the grid.
@@ -182,8 +192,13 @@ FreeSpaceCheck OccupancyGrid::Test(const core::TriangleMesh& mesh, double margin
   auto free = [this](std::size_t idx) { return labels_[idx] == Label::kFree; };
   for (Eigen::Index k = 0; k < s.cols(); ++k) {
     const Eigen::Vector3d p = s.col(k);
-    if (!Inside(VoxelOf(p))) continue;
+    const Eigen::Vector3i v = VoxelOf(p);
+    if (!Inside(v)) continue;
     ++c.samples;
+    // At the edge of the seen-through space (a silhouette's voxels, crossed by the rays passing
+    // beside the object): not judged free (on the unorganized box_can scan, 13 of the pipeline's
+    // 1500 samples of the can's cylinder are free without this).
+    if (NextToUnknown(v)) continue;
     // Seen through from some origin: every voxel of the ray, from where it enters the region to
     // margin_m beyond p, is free (the image test's "the return lies more than the margin beyond").
     for (const Eigen::Vector3d& o : origins_) {

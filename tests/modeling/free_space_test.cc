@@ -10,6 +10,7 @@
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/free_space.h"
 #include "s2g/scenes/scene.h"
+#include "s2g/sim/multi_view.h"
 #include "s2g/sim/sensor.h"
 #include "concave_panel.h"
 #include "kinect_scan.h"
@@ -137,19 +138,21 @@ TEST(modeling_FreeSpace, UnorganizedScanIsCheckedInAnOccupancyGrid) {
   EXPECT_NEAR(moved.free_fraction(), moved_image.free_fraction(), 0.01);  // 0.837 vs 0.834 measured
 }
 
-// The pipeline: the objects of box_can are plausible (their models leave the seen free space
-// alone), and every model it outputs reports its plausibility.
-TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
-  const auto [scene, cloud] = ScanBoxCan();
+// The pipeline (up given) on a scan of box_can: its models, printed with their plausibility.
+std::vector<ModeledObject> ModelBoxCan(const core::PointCloud& cloud, const std::string& what) {
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
   const ModelingResult r = ModelScan(cloud, o);
-  ASSERT_TRUE(r.status.ok()) << r.status.message();
-  ASSERT_EQ(r.world.objects.size(), 2u);
-  for (const auto& obj : r.world.objects) {
-    std::cout << obj.type() << ": plausibility " << obj.plausibility << "\n";
-    EXPECT_GT(obj.plausibility, 0.98) << obj.type();
-  }
+  EXPECT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_EQ(r.world.objects.size(), 2u) << what;
+  for (const auto& obj : r.world.objects) std::cout << what << ": " << obj.type() << ", plausibility " << obj.plausibility << "\n";
+  return r.world.objects;
+}
+
+// The pipeline: the objects of box_can are plausible (their models leave the seen free space
+// alone), and every model it outputs reports its plausibility.
+TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
+  for (const auto& obj : ModelBoxCan(ScanBoxCan().cloud, "box_can")) EXPECT_GT(obj.plausibility, 0.98) << obj.type();
 }
 
 // The pipeline on unorganized scans: the verification runs in the occupancy grid. The models of
@@ -157,17 +160,10 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
 // fills the space the sensor saw through, is found out as in the organized scan (rotational_test:
 // rejected at plausibility 0.55 there, and the panel triangulated in the image).
 TEST(modeling_FreeSpace, PipelineVerifiesUnorganizedScans) {
+  for (const auto& obj : ModelBoxCan(Unorganized(ScanBoxCan().cloud), "box_can, unorganized"))
+    EXPECT_GT(obj.plausibility, 0.98) << obj.type();
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
-  {
-    const ModelingResult r = ModelScan(Unorganized(ScanBoxCan().cloud), o);
-    ASSERT_TRUE(r.status.ok()) << r.status.message();
-    ASSERT_EQ(r.world.objects.size(), 2u);
-    for (const auto& obj : r.world.objects) {
-      std::cout << "box_can, unorganized: " << obj.type() << ", plausibility " << obj.plausibility << "\n";
-      EXPECT_GT(obj.plausibility, 0.98) << obj.type();
-    }
-  }
   const auto panel = testing::ConcavePanelScene(std::filesystem::path(::testing::TempDir()) / "s2g_unorganized_panel");
   ASSERT_TRUE(panel.ok()) << panel.status().message();
   const ModelingResult r = ModelScan(Unorganized(testing::KinectScan(panel.value(), 1)), o);
@@ -180,7 +176,55 @@ TEST(modeling_FreeSpace, PipelineVerifiesUnorganizedScans) {
   // below the rule's limit (40% in free space), where the unverified scan recorded 1.
   EXPECT_EQ(m.type(), "cylinder");
   EXPECT_LT(m.plausibility, 0.6);
-  EXPECT_NEAR(m.plausibility, 0.52, 0.03);  // 0.517 measured
+  EXPECT_NEAR(m.plausibility, 0.53, 0.03);  // 0.528 measured
+}
+
+// A merged multi-view scan (box_can from 3 views over 90 degrees): the cloud keeps view 0's pose
+// only, so the pipeline traces view 0's rays and the other views' returns only mark their voxels
+// occupied. Given every view's registered origin the grid sees more free space; with exact
+// registration the true can is still not in it, with the drawn registration errors (2 mm, 0.2 deg)
+// a crescent of it is: the can as view k registered it is shifted from the true one by a few mm.
+TEST(modeling_FreeSpace, MultiViewScans) {
+  const auto scene = testing::BuiltInScene("tabletop/box_can");
+  const sim::SceneRaycaster rc(scene);
+  const core::TriangleMesh can = core::MakeCylinderMesh(std::get<core::Cylinder>(scene.objects[0].primitive), 64);
+  auto can_free = [&](const core::PointCloud& cloud, const OccupancyOptions& o) {
+    const auto g = OccupancyGrid::Build(cloud, o);
+    EXPECT_TRUE(g.ok()) << g.status().message();
+    core::Rng rng(1, 0);
+    const auto t = g.value().Test(can, 0.01, 2000, rng);
+    std::cout << "the can, " << o.view_origins.size() << " view origins given: " << t.free << " of " << t.samples
+              << " samples in free space; " << g.value().Count(OccupancyGrid::Label::kFree) << " free voxels\n";
+    return std::pair{t.free_fraction(), g.value().Count(OccupancyGrid::Label::kFree)};
+  };
+  for (const bool exact : {true, false}) {
+    sim::MultiViewOptions mv;
+    for (const auto& v : sim::ViewsAround({scene.sensor.position, scene.sensor.look_at}, 3, 90.0))
+      mv.views.push_back(sim::SensorPose(v));
+    mv.scan.seed = 3;
+    if (exact) mv.registration_sigma_m = mv.registration_sigma_deg = 0.0;
+    const core::PointCloud cloud = sim::ScanViews(scene, rc, *sim::MakeSensor("kinect_v1").value(), mv).cloud;
+    const auto errors = sim::RegistrationErrors(mv);
+    OccupancyOptions one, all;
+    one.roi = all.roi = ObjectRegion(cloud, 0.1);
+    for (std::size_t k = 0; k < mv.views.size(); ++k)
+      all.view_origins.push_back(errors[k].Transform(mv.views[k]) * mv.views[k].translation());
+    std::cout << (exact ? "exact registration\n" : "registration errors drawn\n");
+    const auto [f1, free1] = can_free(cloud, one);
+    const auto [f3, free3] = can_free(cloud, all);
+    EXPECT_EQ(f1, 0.0);
+    EXPECT_GT(static_cast<double>(free3), 1.4 * static_cast<double>(free1));  // 1.44 measured
+    if (exact) {
+      EXPECT_EQ(f3, 0.0);
+      continue;
+    }
+    EXPECT_NEAR(f3, 0.047, 0.01);  // 0.047 measured
+    // The pipeline (view 0's rays): the can's cylinder is plausible; the box, modeled as a surface
+    // of revolution from the merged views with or without the verification, is flagged a little
+    // (0.958 measured, 1 unverified).
+    for (const auto& obj : ModelBoxCan(cloud, "box_can, 3 views"))
+      EXPECT_GT(obj.plausibility, obj.type() == "cylinder" ? 0.98 : 0.93) << obj.type();
+  }
 }
 
 // The cavities of tabletop/mixed in its unorganized copy: the grid finds the cylinder over the bowl
@@ -191,7 +235,7 @@ TEST(modeling_FreeSpace, CavitiesOfAnUnorganizedScan) {
   const core::PointCloud cloud = Unorganized(testing::KinectScan(scene, 1));
   const FreeSpace fs(cloud, ObjectRegion(cloud, 0.1));
   ASSERT_TRUE(fs.status().ok()) << fs.status().message();
-  EXPECT_NEAR(CylinderOverTheBowl(scene, fs), 0.315, 0.03);  // 0.3145 measured
+  EXPECT_NEAR(CylinderOverTheBowl(scene, fs), 0.30, 0.03);  // 0.301 measured
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
   const ModelingResult r = ModelScan(cloud, o);
@@ -203,7 +247,7 @@ TEST(modeling_FreeSpace, CavitiesOfAnUnorganizedScan) {
     if (!m) continue;
     std::cout << gt.name << ", unorganized: " << m->type() << ", plausibility " << m->plausibility << "\n";
     EXPECT_EQ(m->type(), expected_type.at(gt.name));
-    EXPECT_GT(m->plausibility, 0.98) << gt.name;  // 0.990 (bowl) to 1 measured
+    EXPECT_GT(m->plausibility, 0.98) << gt.name;  // 0.997 (bowl) to 1 measured
   }
 }
 

@@ -68,10 +68,12 @@ class OccupancyGrid {
 
   /// Samples n points of the mesh's surface (world frame, seeded) and counts, of those inside the
   /// region, the ones the sensor saw through: for some ray origin, every voxel from where the ray
-  /// through the sample enters the region to margin_m beyond the sample is free. The meaning of
-  /// FreeSpace::Test in voxels: the return along the sample's ray lies more than the margin beyond
-  /// it, so a model point just in front of a measured surface is not counted, nor one on the far
-  /// side of an object whose voxel straddles the silhouette (its ray crosses the object's front).
+  /// through the sample enters the region to margin_m beyond the sample is free, and no voxel next
+  /// to the sample's (of the 27 round it) is unknown. The meaning of FreeSpace::Test in voxels: the
+  /// return along the sample's ray lies more than the margin beyond it, so a model point just in
+  /// front of a measured surface is not counted, nor one on the far side of an object (its ray
+  /// crosses the object's front); the neighbours play the part of the image test's 3 x 3 pixels,
+  /// for a voxel that straddles a silhouette, crossed by the rays passing beside the object.
   FreeSpaceCheck Test(const core::TriangleMesh& mesh, double margin_m, std::size_t n, core::Rng& rng) const;
 
   const Eigen::AlignedBox3d& roi() const { return roi_; }
@@ -83,6 +85,8 @@ class OccupancyGrid {
 
  private:
   OccupancyGrid() = default;
+  // Whether any of the 27 voxels round v (itself included) is unknown or outside the grid.
+  bool NextToUnknown(const Eigen::Vector3i& v) const;
   // The voxel index of p along each axis (may lie outside [0, dims)).
   Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p_world) const;
   bool Inside(const Eigen::Vector3i& v) const {
