@@ -23,7 +23,8 @@ class FreeSpace {
   /// pinhole to within max_rms_px (3 px leaves room for a sensor's lateral noise, such as the
   /// simulated Kinect's 0.8 px and more at grazing incidence). Unorganized scans: an OccupancyGrid
   /// over `roi` (world frame, metres) at the default voxel size, its rays traced from
-  /// scan.X_WS.translation(); fails when roi is empty (the default) or too large.
+  /// scan.X_WS.translation() (of a merged multi-view scan, view 0's rays; the other views' returns
+  /// only mark their voxels occupied); fails when roi is empty (the default) or too large.
   explicit FreeSpace(const core::PointCloud& scan, const Eigen::AlignedBox3d& roi = Eigen::AlignedBox3d(),
                      double max_rms_px = 3.0);
   const core::Status& status() const { return status_; }
