@@ -67,7 +67,7 @@ void AddEvalCommand(CLI::App& app) {
     std::size_t samples = 20000;
   };
   static Args a;
-  cmd->add_option("--scene", a.scene, "built-in scene name or scene file")->required();
+  cmd->add_option("--scene", a.scene, "built-in scene name, generated/tabletop-<seed>, or scene file")->required();
   cmd->add_option("--model", a.model, "model folder written by `s2g model`")->required();
   cmd->add_option("--scan", a.scan, "the scan the model came from (its labels give the segmentation score)");
   cmd->add_option("--samples", a.samples, "surface samples per mesh for the distances")->default_val(20000);

@@ -10,14 +10,14 @@
 namespace s2g::cli {
 
 void AddScenesCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("scenes", "List or show the built-in scenes");
+  auto* cmd = app.add_subcommand("scenes", "List or show the built-in scenes (any generated/tabletop-<seed> too)");
   cmd->require_subcommand(1);
-  cmd->add_subcommand("list", "List built-in scene names")->callback([] {
+  cmd->add_subcommand("list", "List built-in scene names (generated tabletops, not listed, load as generated/tabletop-<seed>)")->callback([] {
     for (const auto& n : scenes::BuiltinSceneNames()) std::cout << n << "\n";
   });
   auto* show = cmd->add_subcommand("show", "Show a scene: its objects, labels and ground-truth parameters");
   static std::string name;
-  show->add_option("SCENE", name, "built-in scene name or scene file")->required();
+  show->add_option("SCENE", name, "built-in scene name, generated/tabletop-<seed>, or scene file")->required();
   show->callback([] {
     const auto spec = Take(scenes::LoadSceneSpec(name));
     const auto scene = Take(scenes::CompileScene(spec));
@@ -83,7 +83,7 @@ void AddScanCommand(CLI::App& app) {
     double arc_deg = sim::kDefaultViewArcDeg;
   };
   static Args a;
-  cmd->add_option("SCENE", a.scene, "built-in scene name (see `s2g scenes list`) or scene file");
+  cmd->add_option("SCENE", a.scene, "built-in scene name (see `s2g scenes list`), generated/tabletop-<seed>, or scene file");
   cmd->add_option("--sensor", a.sensor, "sensor preset (default: the scene's sensor block; see --list-sensors)");
   cmd->add_option("--set", a.set, "override a sensor parameter, KEY=VALUE (repeatable; see the preset files)");
   cmd->add_flag("--list-sensors", a.list, "print one line per sensor preset and exit");

@@ -9,6 +9,7 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/scenes/generate.h"
 
 #ifndef S2G_SCENE_LIBRARY
 #error "S2G_SCENE_LIBRARY must name the built-in scene folder"
@@ -299,13 +300,15 @@ Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path) {
   fs::path path = name_or_path;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
+    if (IsGeneratedSceneName(name_or_path)) return GeneratedSceneSpec(name_or_path);
     const fs::path builtin = BuiltinSceneDir() / (name_or_path + ".yaml");
     if (fs::exists(builtin, ec)) {
       path = builtin;
     } else {
       std::string list;
       for (const auto& n : BuiltinSceneNames()) list += " " + n;
-      return Status::Fail(name_or_path + ": no such scene file, and not a built-in scene (built-in:" + list + ")");
+      return Status::Fail(name_or_path + ": no such scene file, and not a built-in scene (built-in:" + list +
+                          "; generated: " + kGeneratedTabletopPrefix + "<seed>)");
     }
   }
   auto text = core::ReadTextFile(path);

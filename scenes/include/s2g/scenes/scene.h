@@ -89,7 +89,8 @@ struct SceneSpec {
 /// "source:line: key: problem".
 core::Result<SceneSpec> ParseSceneSpec(const std::string& yaml_text, const std::string& source,
                                        const std::filesystem::path& base_dir);
-/// Loads a scene file, or a built-in scene by name (e.g. "tabletop/box_can").
+/// Loads a scene file, a built-in scene by name (e.g. "tabletop/box_can"), or a generated tabletop
+/// ("generated/tabletop-<seed>", e.g. "generated/tabletop-7"; generate.h).
 core::Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path);
 
 /// Names of the built-in scenes under scenes/library/, sorted.
