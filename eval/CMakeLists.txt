@@ -1,5 +1,6 @@
 s2g_module(eval
   SOURCES
+    src/aggregate.cc
     src/mesh_metrics.cc
     src/primitive_errors.cc
     src/results_store.cc
