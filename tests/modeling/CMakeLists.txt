@@ -7,3 +7,4 @@ s2g_test(s2g_modeling_rotational_test SOURCES rotational_test.cc LIBS s2g::model
 s2g_test(s2g_modeling_preprocess_test SOURCES preprocess_test.cc LIBS s2g::modeling)
 s2g_test(s2g_modeling_rsd_test SOURCES rsd_test.cc LIBS s2g::modeling pcl_common pcl_search pcl_kdtree pcl_features)
 target_include_directories(s2g_modeling_rsd_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+s2g_test(s2g_modeling_generated_tabletops_test SOURCES generated_tabletops_test.cc LIBS s2g::modeling s2g::sim s2g::eval)
