@@ -23,7 +23,7 @@ namespace {
 
 constexpr std::uint64_t kFirstSeed = 1, kScenes = 30;  // generated/tabletop-1 .. -30
 
-// The size of a ground-truth object, for the rows: "box 120x60x150", "r 40 h 120" (mm).
+// The size of a ground-truth object, for the rows: a box's "120x60x150", else "r 40 h 120" (mm).
 std::string SizeOf(const scenes::SceneObject& o) {
   char buf[64];
   if (const auto* b = std::get_if<core::Box>(&o.primitive)) {
@@ -100,6 +100,19 @@ void CheckTail(const std::string& metric, double measured, double limit, bool at
   }
 }
 
+// What fails, over generated/tabletop-1..30 (the rows say which object; "occl" is the share of its
+// visible surface hidden by other objects):
+// - types, 3 of 137: a can (r 38 h 100; two more in seeds 31-40) taken for a surface of
+//   revolution and a mug body (r 38 h 110, 7.5% flare: 2.9 mm, inside the 5 mm inlier threshold) for a
+//   cylinder: both candidates hold all the points, so the choice falls to their plausibility, where the
+//   cylinder's silhouette reaches into observed free space; and a box 66% hidden behind a can, whose
+//   pieces no candidate fits (not modeled).
+// - boxes seen on one side and the top ("2 faces seen"): the size across the one side comes from the
+//   top face's far edge (median 2.3 mm, up to 7.6 mm; 1.4 mm with 3 faces).
+// - cylinders beyond 1.05 m: radius and centre err together along the view (the visible arc fixes
+//   neither), up to 3.5 mm unoccluded; F@5mm drops to 0.71-0.85 as the back side moves.
+// - bowls: the foot, under the flared wall, is not seen and the profile's extrapolation misses it by
+//   5-9 mm (profile RMS 3.8-4.4 mm).
 TEST(modeling_GeneratedTabletops, IssueSixGoals) {
   std::vector<eval::SceneMetrics> scenes_metrics;
   double model_seconds = 0;
