@@ -43,6 +43,7 @@ Modeled ModelTeapots(std::uint64_t seed, int mesh_segments) {
 // comes out in 450-460 faces, its handle and spout as 2 parts, mirrored about a plane 2-4 deg from
 // its own, F@5mm 0.869-0.886 against 0.842-0.871 for its body alone (+0.016 to +0.027); the mug's
 // handle 1 part, mirrored, the plane 2.0-5.5 deg off, F@5mm 0.966-0.982 (body alone 0.956-0.973).
+// The teapot's body axis is 0.71-1.90 mm off, its profile 3.23-4.16 mm RMS (the unseen underside).
 class modeling_Remainder : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjectsPlane) {
   constexpr int kSegments = 16;
@@ -70,7 +71,12 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
               << off_deg << " deg off, plausibility " << obj->mirror->plausibility << ", symmetry "
               << obj->mirror->symmetry_m * 1000 << " mm; F@5mm " << om.distances->fscore << " (body alone " << body_f << ")\n";
     EXPECT_LT(off_deg, 6.5) << om.name;
+    ASSERT_TRUE(om.profile.has_value()) << om.name;
+    std::cout << "  body: axis " << om.profile->axis_offset_m * 1000 << " mm off, profile RMS " << om.profile->rms_m * 1000 << " mm\n";
     if (om.name == "teapot") {
+      // Refitted without the handle and spout; the profile is off where the underside is unseen.
+      EXPECT_LT(om.profile->axis_offset_m, 0.0022);
+      EXPECT_LT(om.profile->rms_m, 0.0046);
       EXPECT_LE(obj->mesh.num_faces(), 600u);
       EXPECT_GT(om.distances->fscore, 0.85);
       EXPECT_GT(om.distances->fscore, body_f + 0.012);
