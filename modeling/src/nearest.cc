@@ -14,6 +14,51 @@ constexpr int kMaxCubeRadius = 4;
 // most points find their k nearest in the 27 cells around them (measured fastest of 1.2-1.7 on the
 // fit-cylinder bench's half-views and the mOSD clusters).
 constexpr double kCellFactor = 1.7;
+// Taken off the reach of a searched cube, in cells: more than the rounding of a point's position in
+// cells (coordinates of metres over cells of millimetres: ~1e-13), so no point on the cube's boundary
+// is taken for inside it.
+constexpr double kReachMargin = 1e-9;
+// A point's k-th neighbour distance over its cell neighbour's, at most (mostly): the radius tried
+// first. Any value gives the same result; this one (measured fastest of 1.1-1.5 on the fit-cylinder
+// bench's half-views) keeps the candidates few and the retries rare.
+constexpr double kGuessMargin = 1.2;
+
+// The members of some cells with their coordinates side by side (structure of arrays), so that one
+// query's squared distances to all of them are one vectorizable loop.
+struct Block {
+  std::vector<int> member;
+  std::vector<double> x, y, z, d2;
+  void Clear() { member.clear(), x.clear(), y.clear(), z.clear(); }
+  void Add(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, const std::vector<int>& members) {
+    for (int m : members) {
+      const auto p = P.col(idx[static_cast<std::size_t>(m)]);
+      member.push_back(m), x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+    }
+  }
+  // d2[j] = |member j - q|^2 for every member.
+  void Distances(const Eigen::Vector3d& q) {
+    const std::size_t n = member.size();
+    d2.resize(n);
+    const double qx = q.x(), qy = q.y(), qz = q.z();
+    const double *px = x.data(), *py = y.data(), *pz = z.data();
+    double* out = d2.data();
+    for (std::size_t j = 0; j < n; ++j) {
+      const double dx = px[j] - qx, dy = py[j] - qy, dz = pz[j] - qz;
+      out[j] = dx * dx + dy * dy + dz * dz;
+    }
+  }
+  // Appends to `near` the members within squared distance r2 (of the last Distances); their count.
+  // Writes to `at` (room for every member) the members within squared distance r2 (of the last
+  // Distances); returns their count. Without branches: the members' distances are in no order.
+  std::size_t Within(double r2, std::pair<double, int>* at) const {
+    std::size_t count = 0;
+    for (std::size_t j = 0; j < d2.size(); ++j) {
+      at[count] = {d2[j], member[j]};
+      count += d2[j] <= r2;
+    }
+    return count;
+  }
+};
 }  // namespace
 
 KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k, bool sorted) {
@@ -35,58 +80,65 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
   // The cells are shared out between two threads; each point's neighbours depend on it alone.
   auto run = [&](std::size_t first_cell, std::size_t last_cell) {
-  std::vector<std::pair<double, int>> near, cand;
-  std::vector<int> block;  // the members of the 27 cells around one cell
-  auto keep = [&](std::size_t q, std::vector<std::pair<double, int>>& nb) {
-    if (sorted) std::sort(nb.begin(), nb.begin() + static_cast<std::ptrdiff_t>(kk));
-    for (std::size_t j = 0; j < kk; ++j) {
-      out.squared_distance[q * kk + j] = nb[j].first;
-      out.index[q * kk + j] = nb[j].second;
-    }
-  };
-  // The k nearest of q among the members of cubes of growing radius R cells around its cell: a cube
-  // holds every point within R cells' size, so the search stops once the k-th lies within that.
-  auto search = [&](std::size_t q, int R0) {
-    const Eigen::Vector3d pq = P.col(idx[q]);
-    const Eigen::Vector3i key = grid.Key(pq);
-    for (int R = R0;; ++R) {
-      cand.clear();
-      if (R > kMaxCubeRadius) {  // an isolated point: all of them
-        for (std::size_t m = 0; m < n; ++m) cand.emplace_back((P.col(idx[m]) - pq).squaredNorm(), static_cast<int>(m));
-      } else {
-        grid.ForCube(key, R, [&](int c) {
-          for (int m : grid.members[static_cast<std::size_t>(c)])
-            cand.emplace_back((P.col(idx[static_cast<std::size_t>(m)]) - pq).squaredNorm(), m);
-        });
+    // Only the members within the distance a searched cube is known to hold are candidates: if k of
+    // them are, they hold the k nearest. near[0, m) holds the candidates.
+    std::vector<std::pair<double, int>> near;
+    std::size_t m = 0;
+    Block block, cube;  // the 27 cells around one cell; a larger cube around one point
+    auto within = [&](const Block& b, double r2) {
+      if (near.size() < b.member.size()) near.resize(b.member.size());
+      return m = b.Within(r2, near.data());
+    };
+    // Moves the kk nearest candidates to near[0, kk), the farthest of them last.
+    auto select = [&] { std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(kk - 1), near.begin() + static_cast<std::ptrdiff_t>(m)); };
+    auto keep = [&](std::size_t q) {
+      if (sorted) std::sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(kk));
+      for (std::size_t j = 0; j < kk; ++j) {
+        out.squared_distance[q * kk + j] = near[j].first;
+        out.index[q * kk + j] = near[j].second;
       }
-      if (cand.size() < kk) continue;
-      std::nth_element(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(kk - 1), cand.end());
-      const double reach = R * grid.cell;
-      if (R > kMaxCubeRadius || cand[kk - 1].first <= reach * reach) return;
-    }
-  };
-  for (std::size_t c = first_cell; c < last_cell; ++c) {
-    block.clear();
-    grid.ForCube(grid.keys[c], 1, [&](int b) {
-      const auto& m = grid.members[static_cast<std::size_t>(b)];
-      block.insert(block.end(), m.begin(), m.end());
-    });
-    for (int qm : grid.members[c]) {
-      const auto q = static_cast<std::size_t>(qm);
-      const Eigen::Vector3d pq = P.col(idx[q]);
-      near.clear();
-      for (int m : block) near.emplace_back((P.col(idx[static_cast<std::size_t>(m)]) - pq).squaredNorm(), m);
-      if (near.size() >= kk) {
-        std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(kk - 1), near.end());
-        if (near[kk - 1].first <= grid.cell * grid.cell) {
-          keep(q, near);
-          continue;
+    };
+    // Every point within this distance of pq lies in the cube of radius R cells around pq's cell.
+    auto reach = [&](const Eigen::Vector3d& pq, int R) {
+      const Eigen::Vector3d in_cell = pq / grid.cell - (pq / grid.cell).array().floor().matrix();
+      return (R + in_cell.cwiseMin(Eigen::Vector3d::Ones() - in_cell).minCoeff() - kReachMargin) * grid.cell;
+    };
+    // The k nearest of q among the members of cubes of growing radius R cells around its cell.
+    auto search = [&](const Eigen::Vector3d& pq, int R0) {
+      const Eigen::Vector3i key = grid.Key(pq);
+      for (int R = R0; R <= kMaxCubeRadius; ++R) {
+        cube.Clear();
+        grid.ForCube(key, R, [&](int c) { cube.Add(P, idx, grid.members[static_cast<std::size_t>(c)]); });
+        if (cube.member.size() < kk) continue;
+        cube.Distances(pq);
+        const double r = reach(pq, R);
+        if (within(cube, r * r) >= kk) return select();
+      }
+      near.resize(std::max(near.size(), n));  // an isolated point: all of them
+      for (m = 0; m < n; ++m) near[m] = {(P.col(idx[m]) - pq).squaredNorm(), static_cast<int>(m)};
+      select();
+    };
+    for (std::size_t c = first_cell; c < last_cell; ++c) {
+      block.Clear();
+      grid.ForCube(grid.keys[c], 1, [&](int b) { block.Add(P, idx, grid.members[static_cast<std::size_t>(b)]); });
+      // The k-th distance of the cell's last point, squared: the next point's is about as large, so
+      // the candidates within a little more than that are tried first, fewer than within the reach.
+      double last_kth2 = 0.0;
+      for (int qm : grid.members[c]) {
+        const auto q = static_cast<std::size_t>(qm);
+        const Eigen::Vector3d pq = P.col(idx[q]);
+        bool found = false;
+        if (block.member.size() >= kk) {
+          block.Distances(pq);
+          const double r = reach(pq, 1), r2 = r * r, guess2 = kGuessMargin * kGuessMargin * last_kth2;
+          found = (guess2 > 0 && guess2 < r2 && within(block, guess2) >= kk) || within(block, r2) >= kk;
         }
+        if (found) select();
+        else search(pq, 2);
+        last_kth2 = found ? near[kk - 1].first : 0.0;
+        keep(q);
       }
-      search(q, 2);
-      keep(q, cand);
     }
-  }
   };
   SplitInTwo(grid.keys.size(), n >= kMinPointsForThreads, run);
   return out;
