@@ -1,6 +1,5 @@
 #include "s2g/modeling/fitting.h"
 
-#include "least_squares.h"
 #include "robust_stats.h"
 
 #include <Eigen/Eigenvalues>
@@ -16,6 +15,13 @@ using internal::MadSigma;
 using internal::Median;
 using internal::RobustExtreme;
 constexpr double kDeg = M_PI / 180.0;
+// The cylinder refinement's Levenberg-Marquardt, with internal::MinimizeLevenbergMarquardt's
+// (least_squares.h) settings: the first damping, damping increases before giving up, the smallest
+// damping, the relative cost gain below which it stops.
+constexpr double kInitialDamping = 1e-3;
+constexpr int kMaxDampingIncreases = 10;
+constexpr double kMinDamping = 1e-9;
+constexpr double kRelativeCostGain = 1e-14;
 
 // Least-squares plane through the given columns (PCA): the normal is the smallest eigenvector.
 core::Plane PcaPlane(const Eigen::Matrix3Xd& pts, const std::vector<int>& idx) {
@@ -113,23 +119,68 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
 
 // --------------------------------------------------------------------------------------- cylinder
 core::Cylinder RefineCylinder(const Eigen::Matrix3Xd& pts, const core::Cylinder& init, int iterations) {
-  core::Cylinder c0 = init;
-  c0.axis.normalize();
-  // Parameters around the initial estimate: axis tilt (2), axis shift (2), radius (1).
-  const Eigen::Vector3d u = core::AnyOrthogonal(c0.axis), v = c0.axis.cross(u);
-  auto apply = [&](const Eigen::Matrix<double, 5, 1>& x) {
-    core::Cylinder out = c0;
-    out.axis = (c0.axis + x[0] * u + x[1] * v).normalized();
-    out.center = c0.center + x[2] * u + x[3] * v;
-    out.radius = c0.radius + x[4];
-    return out;
+  // Levenberg-Marquardt on r_i = dist(p_i, axis) - radius with the Jacobian in closed form, in
+  // parameters around the current estimate: axis tilt (2), axis shift (2), radius (1). With w_i the
+  // radial vector of p_i - center, w^_i its direction and h_i its height along the axis, a tilt t
+  // (orthogonal to the axis) changes r_i by -h_i (w^_i . t), a shift s by -(w^_i . s), the radius by -1.
+  using Vec = Eigen::Matrix<double, 5, 1>;
+  using Mat = Eigen::Matrix<double, 5, 5>;
+  struct Linear {
+    double cost = 0.0;  // sum of r_i^2
+    Mat JtJ = Mat::Zero();
+    Vec Jtr = Vec::Zero();
   };
-  auto residuals = [&](const Eigen::Matrix<double, 5, 1>& x, Eigen::VectorXd& r) {
-    const core::Cylinder cyl = apply(x);
-    r.resize(pts.cols());
-    for (Eigen::Index i = 0; i < pts.cols(); ++i) r[i] = RadialDistance(cyl, pts.col(i)) - cyl.radius;
+  auto linearize = [&](const core::Cylinder& c, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    Linear l;
+    for (Eigen::Index i = 0; i < pts.cols(); ++i) {
+      const Eigen::Vector3d d = pts.col(i) - c.center;
+      const double h = d.dot(c.axis);
+      const Eigen::Vector3d w = d - h * c.axis;
+      const double rho = w.norm(), r = rho - c.radius;
+      // On the axis the direction is undefined: the point then constrains the radius alone.
+      const double wu = rho > 0 ? w.dot(u) / rho : 0.0, wv = rho > 0 ? w.dot(v) / rho : 0.0;
+      Vec J;
+      J << -h * wu, -h * wv, -wu, -wv, -1.0;
+      l.cost += r * r;
+      l.JtJ.noalias() += J * J.transpose();
+      l.Jtr += r * J;
+    }
+    return l;
   };
-  return apply(internal::MinimizeLevenbergMarquardt<5>(residuals, Eigen::Matrix<double, 5, 1>::Zero(), iterations));
+  auto frame = [](const core::Cylinder& c) {
+    const Eigen::Vector3d u = core::AnyOrthogonal(c.axis);
+    return std::pair<Eigen::Vector3d, Eigen::Vector3d>(u, c.axis.cross(u));
+  };
+  core::Cylinder c = init;
+  c.axis.normalize();
+  auto [u, v] = frame(c);
+  Linear at = linearize(c, u, v);
+  double lambda = kInitialDamping;
+  for (int it = 0; it < iterations; ++it) {
+    bool improved = false;
+    for (int tries = 0; tries < kMaxDampingIncreases && !improved; ++tries) {
+      Mat A = at.JtJ;
+      A.diagonal() *= 1.0 + lambda;
+      const Vec x = A.ldlt().solve(-at.Jtr);
+      core::Cylinder cand = c;
+      cand.axis = (c.axis + x[0] * u + x[1] * v).normalized();
+      cand.center = c.center + x[2] * u + x[3] * v;
+      cand.radius = c.radius + x[4];
+      const auto [cu, cv] = frame(cand);
+      Linear next = linearize(cand, cu, cv);
+      if (next.cost < at.cost) {
+        const double old = at.cost;
+        c = cand, u = cu, v = cv, at = next;
+        lambda = std::max(kMinDamping, lambda / 10);
+        improved = true;
+        if (old - at.cost < kRelativeCostGain * std::max(1.0, old)) return c;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  return c;
 }
 
 CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, core::Rng& rng) {
@@ -141,15 +192,20 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
     return fit;
   }
   const double cos_n = std::cos(o.normal_threshold_deg * kDeg);
-  auto inliers_of = [&](const core::Cylinder& c, std::vector<int>* out) {
+  // The inliers of c (into *out if given); or, with `to_beat`, their count if it exceeds to_beat,
+  // else any count not above it (the count stops once the points left cannot make it exceed).
+  auto inliers_of = [&](const core::Cylinder& c, std::vector<int>* out, int to_beat = -1) {
     int k = 0;
+    Eigen::Index misses_allowed = to_beat < 0 ? pts.p.cols() : pts.p.cols() - to_beat;
     for (Eigen::Index i = 0; i < pts.p.cols(); ++i) {
+      if (misses_allowed <= 0) break;
+      --misses_allowed;  // taken back for an inlier
       const Eigen::Vector3d d = pts.p.col(i) - c.center;
       const Eigen::Vector3d radial = d - d.dot(c.axis) * c.axis;
       const double rd = radial.norm();
       if (std::abs(rd - c.radius) >= o.inlier_threshold_m || rd < 1e-12) continue;
       if (std::abs(pts.n.col(i).dot(radial / rd)) < cos_n) continue;
-      ++k;
+      ++k, ++misses_allowed;
       if (out) out->push_back(static_cast<int>(i));
     }
     return k;
@@ -188,7 +244,7 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
       c.radius = 0.5 * (RadialDistance(c, pi) + RadialDistance(c, pj));
     }
     if (c.radius < o.min_radius_m || c.radius > o.max_radius_m) continue;
-    const int k = inliers_of(c, nullptr);
+    const int k = inliers_of(c, nullptr, best);
     if (k > best) {
       best = k;
       best_c = c;

@@ -1,6 +1,7 @@
 #pragma once
-// Levenberg-Marquardt with a forward-difference Jacobian (internal to modeling): the cylinder
-// refinement and the surface-of-revolution axis (the single-view modeling paper, equation (4)) use it.
+// Levenberg-Marquardt with a forward-difference Jacobian (internal to modeling): the surface-of-revolution
+// axis (the single-view modeling paper, equation (4)) uses it; the cylinder refinement (fitting.cc) has
+// its Jacobian in closed form and the same settings.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
