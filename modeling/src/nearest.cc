@@ -14,13 +14,14 @@ constexpr int kMaxCubeRadius = 4;
 // most points find their k nearest in the 27 cells around them (measured fastest of 1.2-1.7 on the
 // fit-cylinder bench's half-views and the mOSD clusters).
 constexpr double kCellFactor = 1.7;
-// Taken off the reach of a searched cube, in cells: more than the rounding of a point's position in
-// cells (coordinates of metres over cells of millimetres: ~1e-13), so no point on the cube's boundary
-// is taken for inside it.
+// Taken off the reach of a searched cube beyond its R cells, in cells: more than the rounding of a
+// point's position in cells, 1e-13 for metres over millimetres (which grows with the coordinates and is
+// taken off as well), so that no point on the cube's boundary is taken for inside it.
 constexpr double kReachMargin = 1e-9;
 // A point's k-th neighbour distance over its cell neighbour's, at most (mostly): the radius tried
-// first. Any value gives the same result; this one (measured fastest of 1.1-1.5 on the fit-cylinder
-// bench's half-views) keeps the candidates few and the retries rare.
+// first. Any value gives the same result; this one keeps the candidates few and the retries rare
+// (fit-cylinder bench's half-views, CPU time of the normals: 1.1 and 1.2 the fastest of 1.05-1.3, and
+// 20% faster than no first try).
 constexpr double kGuessMargin = 1.2;
 
 // The members of some cells with their coordinates side by side (structure of arrays), so that one
@@ -99,9 +100,11 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
       }
     };
     // Every point within this distance of pq lies in the cube of radius R cells around pq's cell.
+    // R cells at least, plus the point's least distance to a face of its cell.
     auto reach = [&](const Eigen::Vector3d& pq, int R) {
-      const Eigen::Vector3d in_cell = pq / grid.cell - (pq / grid.cell).array().floor().matrix();
-      return (R + in_cell.cwiseMin(Eigen::Vector3d::Ones() - in_cell).minCoeff() - kReachMargin) * grid.cell;
+      const Eigen::Vector3d in_cells = pq / grid.cell, in_cell = in_cells - in_cells.array().floor().matrix();
+      const double rounding = kReachMargin + 8 * std::numeric_limits<double>::epsilon() * in_cells.cwiseAbs().maxCoeff();
+      return (R + std::max(0.0, in_cell.cwiseMin(Eigen::Vector3d::Ones() - in_cell).minCoeff() - rounding)) * grid.cell;
     };
     // The k nearest of q among the members of cubes of growing radius R cells around its cell.
     auto search = [&](const Eigen::Vector3d& pq, int R0) {
