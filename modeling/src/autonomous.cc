@@ -5,11 +5,13 @@
 #include <array>
 #include <chrono>
 #include <limits>
+#include <map>
 #include <set>
 #include <cmath>
 
 #include "candidates.h"
 #include "freeform.h"
+#include "nearest.h"
 #include "remainder.h"
 #include "point_grid.h"
 #include "robust_stats.h"
@@ -739,6 +741,129 @@ void SplitStacked(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng&
   }
 }
 
+// Stage "split touching": objects that touch side by side (a box against a box, a can against a box),
+// which Euclidean clustering merges. Where two objects touch, the surface folds inwards: the cluster
+// is cut into pieces connected across its convex and flat edges only (LCCP's criterion: an edge
+// between neighbours is concave when (n_i - n_j).(p_i - p_j) < 0 and their normals differ by more than
+// kTouchConcaveDeg, the peer's 10 deg), its kTouchNeighbours nearest within the cluster tolerance
+// being a point's edges. The pieces that a model explains (Explains, plausibly) are fitted and the
+// ones that one primitive explains joined again (JoinPieces: a box's faces are pieces only where noise
+// cut them); pieces no model explains (a mug's handle) go back to the piece nearest to them. The cut is
+// kept when the pieces' best models together have kSplitGain more inliers than the whole's (issue 6,
+// step 4). Assumed, but the 10 deg.
+constexpr double kTouchConcaveDeg = 10.0;
+constexpr int kTouchNeighbours = 8;
+
+std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tolerance, std::size_t min_points) {
+  std::vector<int> all(op.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  const internal::KNearest nn = internal::FindKNearest(op.p, all, kTouchNeighbours, false);
+  std::vector<int> parent(op.size());
+  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = static_cast<int>(k);
+  auto root = [&](int c) {
+    while (parent[static_cast<std::size_t>(c)] != c)
+      c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
+    return c;
+  };
+  const double cos_concave = std::cos(kTouchConcaveDeg * M_PI / 180), tol2 = tolerance * tolerance;
+  const std::size_t n = op.size();
+  auto edge = [&](std::size_t q, std::size_t m) { return static_cast<std::size_t>(nn.Of(q)[m]); };
+  auto usable = [&](std::size_t q, std::size_t m) { return edge(q, m) != q && nn.SquaredOf(q)[m] <= tol2; };
+  // A point with a concave edge lies on a fold: PCA normals blend across it, so that two fold points
+  // can look flat to each other and bridge the objects. Fold points join no piece here; they go to
+  // the piece of their nearest point afterwards.
+  std::vector<bool> fold(n, false);
+  for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t m = 0; m < nn.k; ++m) {
+      if (!usable(q, m)) continue;
+      const std::size_t j = edge(q, m);
+      const Eigen::Vector3d d = op.p.col(static_cast<Eigen::Index>(q)) - op.p.col(static_cast<Eigen::Index>(j));
+      const Eigen::Vector3d ni = op.n.col(static_cast<Eigen::Index>(q)), nj = op.n.col(static_cast<Eigen::Index>(j));
+      if ((ni - nj).dot(d) < 0 && ni.dot(nj) < cos_concave) fold[q] = fold[j] = true;
+    }
+  for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t m = 0; m < nn.k; ++m)
+      if (usable(q, m) && !fold[q] && !fold[edge(q, m)])
+        parent[static_cast<std::size_t>(root(static_cast<int>(q)))] = root(static_cast<int>(edge(q, m)));
+  std::map<int, std::vector<int>> by_root;
+  for (std::size_t k = 0; k < n; ++k)
+    if (!fold[k]) by_root[root(static_cast<int>(k))].push_back(static_cast<int>(k));
+  std::vector<std::vector<int>> pieces;
+  for (auto& [r, members] : by_root)
+    if (members.size() >= min_points) pieces.push_back(std::move(members));
+  std::sort(pieces.begin(), pieces.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return pieces;
+}
+
+void SplitTouching(std::vector<Fitted>& fitted, const FitContext& ctx, double tolerance, std::size_t min_points,
+                   core::Rng& rng) {
+  const std::size_t n = fitted.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Fitted& whole = fitted[i];
+    const OrientedPoints& op = whole.cluster.points;
+    auto pieces = ConvexPieces(op, tolerance, min_points);
+    if (pieces.size() < 2) continue;
+    const core::Plane& base = whole.support ? *whole.support : ctx.support;
+    const FitContext pctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
+    // The explained pieces; each of the others' points (and the pieces' leftovers, too small to be
+    // pieces) to the explained piece of its nearest point.
+    std::vector<Fitted> parts;
+    std::vector<int> owner(op.size(), -1);
+    for (const auto& piece : pieces) {
+      Cluster c = Part(whole.cluster, piece);
+      auto f = FitCandidates(c.points, pctx, rng);
+      if (!f || !Explains(f->Best(), piece.size()) || f->Best().plausibility < 1.0 - kMaxFreeFraction) continue;
+      for (int k : piece) owner[static_cast<std::size_t>(k)] = static_cast<int>(parts.size());
+      parts.push_back({std::move(*f), std::move(c), 0, whole.support});
+    }
+    if (parts.size() < 2) continue;
+    JoinPieces(parts, pctx, rng);
+    if (parts.size() < 2) continue;
+    // Owners after the joins: by each part's points.
+    std::vector<int> owned(op.size(), -1);
+    std::vector<std::vector<int>> members(parts.size());
+    {
+      std::map<int, int> of_point;  // whole.cluster.index -> position in op
+      for (std::size_t k = 0; k < op.size(); ++k) of_point[whole.cluster.index[k]] = static_cast<int>(k);
+      for (std::size_t p = 0; p < parts.size(); ++p)
+        for (int v : parts[p].cluster.index) owned[static_cast<std::size_t>(of_point[v])] = static_cast<int>(p);
+    }
+    std::vector<int> claimed;
+    for (std::size_t k = 0; k < op.size(); ++k)
+      if (owned[k] >= 0) claimed.push_back(static_cast<int>(k));
+    const internal::PointGrid grid(op.p, claimed, tolerance);
+    for (std::size_t k = 0; k < op.size(); ++k) {
+      if (owned[k] < 0) {
+        double best = std::numeric_limits<double>::infinity();
+        const Eigen::Vector3d p = op.p.col(static_cast<Eigen::Index>(k));
+        for (int reach = 1; !std::isfinite(best) && reach <= 8; reach *= 2)
+          grid.ForCube(grid.Key(p), reach, [&](int c) {
+            for (int m : grid.members[static_cast<std::size_t>(c)]) {
+              const auto at = static_cast<std::size_t>(claimed[static_cast<std::size_t>(m)]);
+              const double d = (op.p.col(static_cast<Eigen::Index>(at)) - p).squaredNorm();
+              if (d < best) best = d, owned[k] = owned[at];
+            }
+          });
+      }
+      if (owned[k] >= 0) members[static_cast<std::size_t>(owned[k])].push_back(static_cast<int>(k));
+    }
+    // Refit the parts on all their points, and keep the cut when they explain clearly more.
+    std::vector<Fitted> cut;
+    double sum = 0;
+    for (const auto& m : members) {
+      if (m.size() < min_points) continue;
+      Cluster c = Part(whole.cluster, m);
+      auto f = FitCandidates(c.points, pctx, rng);
+      if (!f) continue;
+      sum += static_cast<double>(f->Best().inliers);
+      cut.push_back({std::move(*f), std::move(c), 0, whole.support});
+    }
+    if (cut.size() < 2 || sum <= (1 + kSplitGain) * static_cast<double>(whole.fits.Best().inliers)) continue;
+    fitted[i] = std::move(cut.front());
+    for (std::size_t k = 1; k < cut.size(); ++k) fitted.push_back(std::move(cut[k]));
+  }
+}
+
 // Wall-clock time of the named stages.
 class StageClock {
  public:
@@ -846,6 +971,8 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   clock.Stage("join");
   SplitStacked(fitted, ctx, rng);
   clock.Stage("split");
+  SplitTouching(fitted, ctx, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points), rng);
+  clock.Stage("split touching");
   for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, f.support ? FitContext{*f.support, support, viewpoint, o.mesh_segments, o.freeform_stride, ctx.free_space} : ctx, o.seed + next_label), f.cluster.index);
   auto& label = result.segments.label;
   for (const Cluster& c : clusters)

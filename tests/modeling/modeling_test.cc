@@ -7,6 +7,7 @@
 
 #include "s2g/core/mesh.h"
 #include "s2g/eval/primitive_errors.h"
+#include "s2g/eval/scene_eval.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/fitting.h"
 #include "s2g/modeling/normals.h"
@@ -128,6 +129,31 @@ TEST_P(modeling_Stacked, StackedBoxesAreSplitIntoTwoBoxes) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Stacked, ::testing::Values(1, 2, 3));
+
+// Objects touching side by side (tabletop/touching): Euclidean clustering gives two clusters for the
+// four objects; the cut at the folds between them gives four objects of the right types. Measured
+// over seeds 1-3: F@5mm 1.000 for the can and box_c, 0.926-1.000 for box_a, 0.781-0.995 for box_b (the
+// fold's points go to the nearest piece, and some of box_b's to box_a), means 0.927-0.999; before the
+// cut, two of the four had no model.
+class modeling_Touching : public ::testing::TestWithParam<std::uint64_t> {};
+TEST_P(modeling_Touching, TouchingObjectsAreCutAtTheirFolds) {
+  const auto [scene, r, gt_labels] = ScanAndModel("tabletop/touching", GetParam());
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  const eval::SceneMetrics m = eval::EvaluateWorld(scene, r.world, nullptr, nullptr, eval::SceneEvalOptions{});
+  EXPECT_EQ(r.world.objects.size(), 4u);
+  double sum = 0;
+  for (const auto& o : m.objects) {
+    std::cout << "seed " << GetParam() << " " << o.name << ": " << o.model_type;
+    if (o.distances) std::cout << ", F@5mm " << o.distances->fscore;
+    std::cout << "\n";
+    EXPECT_EQ(o.model_type, o.gt_type) << o.name;
+    ASSERT_TRUE(o.distances.has_value()) << o.name;
+    EXPECT_GT(o.distances->fscore, 0.75) << o.name;
+    sum += o.distances->fscore;
+  }
+  EXPECT_GT(sum / static_cast<double>(m.objects.size()), 0.92);  // 0.927-0.999 measured
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Touching, ::testing::Values(1, 2, 3));
 
 TEST(modeling_Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
   // Points on a cylinder r = 0.04 with 3 mm radial noise: the geometric refinement stays unbiased,

@@ -5,7 +5,7 @@
 /// removed (preprocess.h; its MLS and the veiling-point filter are options, off by default), per
 /// cluster the registered candidates (box and cylinder standing on the support, surface of
 /// revolution) verified against the free space the sensor saw, pieces joined where one model explains
-/// them, stacks split at inner faces, and the choice (or the triangulated points when nothing
+/// them, stacks split at inner faces, touching objects cut at the folds between them, and the choice (or the triangulated points when nothing
 /// explains them), with what the chosen primitive does not explain (a handle, a spout) triangulated
 /// beside it and mirrored about the object's plane of symmetry when the mirror passes the free-space
 /// check (remainder.h). Not yet: the RSD (rsd.h) in the fits.
