@@ -13,6 +13,7 @@
 #include "freeform.h"
 #include "nearest.h"
 #include "remainder.h"
+#include "union_find.h"
 #include "point_grid.h"
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
@@ -758,13 +759,7 @@ std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tole
   std::vector<int> all(op.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
   const internal::KNearest nn = internal::FindKNearest(op.p, all, kTouchNeighbours, false);
-  std::vector<int> parent(op.size());
-  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = static_cast<int>(k);
-  auto root = [&](int c) {
-    while (parent[static_cast<std::size_t>(c)] != c)
-      c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
-    return c;
-  };
+  internal::UnionFind sets(op.size());
   const double cos_concave = std::cos(kTouchConcaveDeg * M_PI / 180), tol2 = tolerance * tolerance;
   const std::size_t n = op.size();
   auto edge = [&](std::size_t q, std::size_t m) { return static_cast<std::size_t>(nn.Of(q)[m]); };
@@ -784,10 +779,10 @@ std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tole
   for (std::size_t q = 0; q < n; ++q)
     for (std::size_t m = 0; m < nn.k; ++m)
       if (usable(q, m) && !fold[q] && !fold[edge(q, m)])
-        parent[static_cast<std::size_t>(root(static_cast<int>(q)))] = root(static_cast<int>(edge(q, m)));
+        sets.Join(static_cast<int>(q), static_cast<int>(edge(q, m)));
   std::map<int, std::vector<int>> by_root;
   for (std::size_t k = 0; k < n; ++k)
-    if (!fold[k]) by_root[root(static_cast<int>(k))].push_back(static_cast<int>(k));
+    if (!fold[k]) by_root[sets.Root(static_cast<int>(k))].push_back(static_cast<int>(k));
   std::vector<std::vector<int>> pieces;
   for (auto& [r, members] : by_root)
     if (members.size() >= min_points) pieces.push_back(std::move(members));

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "point_grid.h"
+#include "union_find.h"
 
 namespace s2g::modeling {
 
@@ -13,30 +14,23 @@ std::vector<std::vector<int>> EuclideanClusters(const Eigen::Matrix3Xd& P, const
   const internal::PointGrid grid(P, idx, tolerance / std::sqrt(3.0));
   const auto& keys = grid.keys;
   const auto& members = grid.members;
-  std::vector<int> parent(keys.size());
-  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = static_cast<int>(c);
-  auto root = [&](int c) {
-    while (parent[static_cast<std::size_t>(c)] != c)
-      c = parent[static_cast<std::size_t>(c)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(c)])];
-    return c;
-  };
+  internal::UnionFind sets(keys.size());
   const double tol2 = tolerance * tolerance;
   for (std::size_t a = 0; a < keys.size(); ++a)
     // Cells two apart can still hold points closer than the tolerance (cells are tolerance / sqrt 3).
     grid.ForCube(keys[a], 2, [&](int b) {
       if (b <= static_cast<int>(a)) return;  // each pair once
-      const int ra = root(static_cast<int>(a)), rb = root(b);
-      if (ra == rb) return;
+      if (sets.Root(static_cast<int>(a)) == sets.Root(b)) return;
       for (int i : members[a])
         for (int j : members[static_cast<std::size_t>(b)])
           if ((P.col(idx[static_cast<std::size_t>(i)]) - P.col(idx[static_cast<std::size_t>(j)])).squaredNorm() < tol2) {
-            parent[static_cast<std::size_t>(rb)] = ra;
+            sets.Join(static_cast<int>(a), b);
             return;
           }
     });
   std::unordered_map<int, std::vector<int>> by_root;
   for (std::size_t c = 0; c < keys.size(); ++c) {
-    auto& out = by_root[root(static_cast<int>(c))];
+    auto& out = by_root[sets.Root(static_cast<int>(c))];
     for (int k : members[c]) out.push_back(idx[static_cast<std::size_t>(k)]);
   }
   std::vector<std::vector<int>> clusters;
