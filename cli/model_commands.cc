@@ -66,10 +66,8 @@ void AddModelCommand(CLI::App& app) {
     for (const auto& obj : r.world.objects) {
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
                 << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << ", " << obj.mesh.num_faces() << " faces";
-      std::size_t open = 0;
-      for (const auto& part : obj.remainder) open += !part.mirrored;
       if (!obj.remainder.empty())
-        std::cout << ", " << obj.remainder.size() << " remainder part(s) " << (open ? "left open" : "mirrored");
+        std::cout << ", " << obj.remainder.size() << " remainder part(s) " << (obj.RemainderOpen() ? "left open" : "mirrored");
       std::cout << "\n";
     }
     if (a.timings)

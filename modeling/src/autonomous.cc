@@ -451,6 +451,10 @@ struct FitContext {
   int mesh_segments;
   int freeform_stride;
   const FreeSpace* free_space;  // null when the scan cannot tell (FreeSpace's status says why)
+  // The same context for an object standing on another plane (the face of the object it stands on).
+  FitContext On(const core::Plane& plane) const {
+    return {plane, noise, viewpoint, mesh_segments, freeform_stride, free_space};
+  }
   // A cluster's inlier threshold: 3 sigma of the support's noise at the cluster's median range, and at
   // least the support's threshold.
   double ThresholdFor(const OrientedPoints& op) const {
@@ -724,8 +728,7 @@ void SplitStacked(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng&
         (base.SignedDistance(whole.cluster.points.p.col(k)) < z + whole.fits.threshold_m ? lower : upper).push_back(static_cast<int>(k));
       if (lower.size() < kFaceMinPoints || upper.size() < kFaceMinPoints) continue;
       const core::Plane face{base.normal, base.d - z};
-      const FitContext lower_ctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
-      const FitContext upper_ctx{face, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
+      const FitContext lower_ctx = ctx.On(base), upper_ctx = ctx.On(face);
       Cluster lc = Part(whole.cluster, lower), uc = Part(whole.cluster, upper);
       auto fl = FitCandidates(lc.points, lower_ctx, rng);
       auto fu = FitCandidates(uc.points, upper_ctx, rng);
@@ -798,17 +801,14 @@ void SplitTouching(std::vector<Fitted>& fitted, const FitContext& ctx, double to
     const OrientedPoints& op = whole.cluster.points;
     auto pieces = ConvexPieces(op, tolerance, min_points);
     if (pieces.size() < 2) continue;
-    const core::Plane& base = whole.support ? *whole.support : ctx.support;
-    const FitContext pctx{base, ctx.noise, ctx.viewpoint, ctx.mesh_segments, ctx.freeform_stride, ctx.free_space};
+    const FitContext pctx = ctx.On(whole.support ? *whole.support : ctx.support);
     // The explained pieces; each of the others' points (and the pieces' leftovers, too small to be
     // pieces) to the explained piece of its nearest point.
     std::vector<Fitted> parts;
-    std::vector<int> owner(op.size(), -1);
     for (const auto& piece : pieces) {
       Cluster c = Part(whole.cluster, piece);
       auto f = FitCandidates(c.points, pctx, rng);
       if (!f || !Explains(f->Best(), piece.size()) || f->Best().plausibility < 1.0 - kMaxFreeFraction) continue;
-      for (int k : piece) owner[static_cast<std::size_t>(k)] = static_cast<int>(parts.size());
       parts.push_back({std::move(*f), std::move(c), 0, whole.support});
     }
     if (parts.size() < 2) continue;
@@ -968,7 +968,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   clock.Stage("split");
   SplitTouching(fitted, ctx, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points), rng);
   clock.Stage("split touching");
-  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, f.support ? FitContext{*f.support, support, viewpoint, o.mesh_segments, o.freeform_stride, ctx.free_space} : ctx, o.seed + next_label), f.cluster.index);
+  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, ctx.On(f.support ? *f.support : ctx.support), o.seed + next_label), f.cluster.index);
   auto& label = result.segments.label;
   for (const Cluster& c : clusters)
     for (const auto& [outlier, near] : c.outliers)

@@ -33,12 +33,16 @@ constexpr double kMirrorMaxFree = 0.25;
 constexpr std::size_t kMirrorSamples = 1000;
 constexpr double kMirrorMargin = 2.0;
 
+Eigen::Vector3d Reflect(const core::Plane& plane, const Eigen::Vector3d& p) {
+  return p - 2.0 * plane.SignedDistance(p) * plane.normal;
+}
+
 // Median distance from the points mirrored about `plane` to the nearest point of Q (capped).
 double SymmetryDistance(const Eigen::Matrix3Xd& Q, const PointGrid& grid, const core::Plane& plane) {
   const int reach = static_cast<int>(std::ceil(kSymmetryCapM / grid.cell));
   std::vector<double> d(static_cast<std::size_t>(Q.cols()));
   for (Eigen::Index i = 0; i < Q.cols(); ++i) {
-    const Eigen::Vector3d m = Q.col(i) - 2.0 * plane.SignedDistance(Q.col(i)) * plane.normal;
+    const Eigen::Vector3d m = Reflect(plane, Q.col(i));
     double best = kSymmetryCapM * kSymmetryCapM;
     grid.ForCube(grid.Key(m), reach, [&](int c) {
       for (int k : grid.members[static_cast<std::size_t>(c)]) best = std::min(best, (Q.col(k) - m).squaredNorm());
@@ -51,8 +55,7 @@ double SymmetryDistance(const Eigen::Matrix3Xd& Q, const PointGrid& grid, const 
 
 core::TriangleMesh Mirrored(const core::TriangleMesh& mesh, const core::Plane& plane) {
   core::TriangleMesh m = mesh;
-  for (Eigen::Index v = 0; v < m.vertices.cols(); ++v)
-    m.vertices.col(v) -= 2.0 * plane.SignedDistance(m.vertices.col(v)) * plane.normal;
+  for (Eigen::Index v = 0; v < m.vertices.cols(); ++v) m.vertices.col(v) = Reflect(plane, m.vertices.col(v));
   m.faces.row(1).swap(m.faces.row(2));  // a reflection turns the winding
   return m;
 }
@@ -102,11 +105,13 @@ Remainder ModelRemainder(const RemainderInput& in, core::Rng& rng) {
   Remainder out;
   if (!in.scan.organized()) return out;
   const OrientedPoints& op = in.points;
-  const core::AabbTree tree(in.model.mesh);
   std::vector<int> off;
   for (Eigen::Index i = 0; i < op.p.cols(); ++i)
-    if (in.model.distance(op.p.col(i)) > kRemainderDistance * in.threshold_m && !tree.Contains(op.p.col(i)))
-      off.push_back(static_cast<int>(i));
+    if (in.model.distance(op.p.col(i)) > kRemainderDistance * in.threshold_m) off.push_back(static_cast<int>(i));
+  if (off.size() < kRemainderMinPoints) return out;
+  // Of those, the ones outside the model (not a cavity's inner wall that the model closes over).
+  const core::AabbTree tree(in.model.mesh);
+  off.erase(std::remove_if(off.begin(), off.end(), [&](int i) { return tree.Contains(op.p.col(i)); }), off.end());
   const auto parts = EuclideanClusters(op.p, off, kRemainderGapM, kRemainderMinPoints, op.size());
   std::vector<int>& all = out.points;  // EuclideanClusters returns columns of op.p
   for (const auto& part : parts) {
@@ -167,7 +172,6 @@ Remainder ModelRemainder(const RemainderInput& in, core::Rng& rng) {
   }
   out.mirror = best;
   if (!best || !best->accepted) return out;
-  for (auto& rp : out.parts) rp.mirrored = true;
   out.mesh.Append(mirror);
   return out;
 }

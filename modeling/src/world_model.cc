@@ -196,7 +196,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
     for (const auto& r : o.rejected)
       rejected.push_back({{"type", r.type}, {"plausibility", r.plausibility}, {"inliers", r.inliers}});
     json remainder = json::array();
-    for (const auto& r : o.remainder) remainder.push_back({{"points", r.points}, {"faces", r.faces}, {"open", !r.mirrored}});
+    for (const auto& r : o.remainder) remainder.push_back({{"points", r.points}, {"faces", r.faces}});
     json mirror = nullptr;
     if (o.mirror)
       mirror = {{"normal", Vec(o.mirror->plane.normal)}, {"d", o.mirror->plane.d}, {"symmetry_m", o.mirror->symmetry_m},
@@ -212,6 +212,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"rejected", rejected},
                             {"completion", o.completion},
                             {"remainder", remainder},
+                            {"remainder_open", o.RemainderOpen()},
                             {"mirror", mirror},
                             {"segment_points", o.segment_points},
                             {"fit", {{"inliers", o.fit_inliers},
@@ -295,8 +296,7 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       if (o.contains("remainder"))  // since issue 6
         for (const json& r : At(o, "remainder", where)) {
           const std::string rw = where + ".remainder";
-          m.remainder.push_back({static_cast<std::size_t>(Num(r, "points", rw)), static_cast<std::size_t>(Num(r, "faces", rw)),
-                                 !At(r, "open", rw).get<bool>()});
+          m.remainder.push_back({static_cast<std::size_t>(Num(r, "points", rw)), static_cast<std::size_t>(Num(r, "faces", rw))});
         }
       if (o.contains("mirror") && !o["mirror"].is_null()) {
         const json& mj = o["mirror"];

@@ -148,7 +148,9 @@ TEST_P(modeling_Touching, TouchingObjectsAreCutAtTheirFolds) {
     std::cout << "\n";
     EXPECT_EQ(o.model_type, o.gt_type) << o.name;
     ASSERT_TRUE(o.distances.has_value()) << o.name;
-    EXPECT_GT(o.distances->fscore, 0.75) << o.name;
+    // The can and the box beside it measured 1.000; box_a, against box_b, 0.926 and more.
+    const double at_least = o.name == "box_b" ? 0.75 : o.name == "box_a" ? 0.9 : 0.98;
+    EXPECT_GT(o.distances->fscore, at_least) << o.name;
     sum += o.distances->fscore;
   }
   EXPECT_GT(sum / static_cast<double>(m.objects.size()), 0.92);  // 0.927-0.999 measured

@@ -122,7 +122,7 @@ TEST(modeling_RealScans, MosdSegmentsAgainstTheirLabelsAndThePclPeers) {
   // objects modeled on them, measured.
   std::cout << "types right for the category: " << right_type << " of " << typed << "\n";
   EXPECT_EQ(right_type, typed);
-  EXPECT_GE(typed, 20);
+  EXPECT_GE(typed, 25);
 }
 
 // Scans of a simulated tabletop: in the world frame (z up) and moved into the camera's own frame, as a

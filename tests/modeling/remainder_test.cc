@@ -59,7 +59,7 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
     ASSERT_EQ(obj->remainder.size(), parts) << om.name;
     ASSERT_TRUE(obj->mirror.has_value()) << om.name;
     EXPECT_TRUE(obj->mirror->accepted) << om.name << " plausibility " << obj->mirror->plausibility;
-    for (const auto& part : obj->remainder) EXPECT_TRUE(part.mirrored) << om.name;
+    EXPECT_FALSE(obj->RemainderOpen()) << om.name;
     // The object's plane of symmetry is its x-z plane: normal = its frame's y axis.
     const double off_deg = PlaneAngleDeg(obj->mirror->plane.normal, gt->X_WO.linear().col(1));
     // The body alone, meshed as the pipeline meshes it, against the whole object.
@@ -70,14 +70,14 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
     std::cout << om.name << ": " << obj->mesh.num_faces() << " faces, " << obj->remainder.size() << " part(s), mirror "
               << off_deg << " deg off, plausibility " << obj->mirror->plausibility << ", symmetry "
               << obj->mirror->symmetry_m * 1000 << " mm; F@5mm " << om.distances->fscore << " (body alone " << body_f << ")\n";
-    EXPECT_LT(off_deg, 6.5) << om.name;
+    EXPECT_LT(off_deg, om.name == "teapot" ? 5.0 : 6.5) << om.name;
     ASSERT_TRUE(om.profile.has_value()) << om.name;
     std::cout << "  body: axis " << om.profile->axis_offset_m * 1000 << " mm off, profile RMS " << om.profile->rms_m * 1000 << " mm\n";
     if (om.name == "teapot") {
       // Refitted without the handle and spout; the profile is off where the underside is unseen.
       EXPECT_LT(om.profile->axis_offset_m, 0.0022);
       EXPECT_LT(om.profile->rms_m, 0.0046);
-      EXPECT_LE(obj->mesh.num_faces(), 600u);
+      EXPECT_LE(obj->mesh.num_faces(), 480u);  // the paper's teapots: "roughly 600" 
       EXPECT_GT(om.distances->fscore, 0.85);
       EXPECT_GT(om.distances->fscore, body_f + 0.012);
     } else {
@@ -103,8 +103,8 @@ TEST(modeling_RemainderJson, PartsAndMirrorReadBack) {
     for (std::size_t k = 0; k < a.remainder.size(); ++k) {
       EXPECT_EQ(b.remainder[k].points, a.remainder[k].points);
       EXPECT_EQ(b.remainder[k].faces, a.remainder[k].faces);
-      EXPECT_EQ(b.remainder[k].mirrored, a.remainder[k].mirrored);
     }
+    EXPECT_EQ(b.RemainderOpen(), a.RemainderOpen());
     ASSERT_TRUE(b.mirror.has_value());
     EXPECT_NEAR(b.mirror->plane.normal.dot(a.mirror->plane.normal), 1.0, 1e-12);
     EXPECT_DOUBLE_EQ(b.mirror->plane.d, a.mirror->plane.d);
@@ -143,12 +143,12 @@ TEST_P(modeling_RemainderOpen, AnAsymmetricPartIsLeftOpenAndFlagged) {
   ASSERT_EQ(can.remainder.size(), 1u);
   std::cout << "strap: " << can.remainder[0].points << " points, " << can.remainder[0].faces << " faces; mirror plausibility "
             << can.mirror->plausibility << ", symmetry " << can.mirror->symmetry_m * 1000 << " mm\n";
-  EXPECT_FALSE(can.remainder[0].mirrored);
+  EXPECT_TRUE(can.RemainderOpen());
   EXPECT_GT(can.remainder[0].points, 250u);
   EXPECT_GT(can.remainder[0].faces, 10u);
   ASSERT_TRUE(can.mirror.has_value());
   EXPECT_FALSE(can.mirror->accepted);
-  EXPECT_LT(can.mirror->plausibility, 0.4);
+  EXPECT_LT(can.mirror->plausibility, 0.32);
   // The body is a straight lathe: a cylinder. The open part is in the mesh once (no mirror image).
   ASSERT_EQ(can.type(), "cylinder");
   EXPECT_EQ(can.mesh.num_faces(), core::MakeCylinderMesh(std::get<core::Cylinder>(can.params), o.mesh_segments).num_faces() +

@@ -45,7 +45,6 @@ struct RejectedModel {
 struct RemainderPart {
   std::size_t points = 0;
   std::size_t faces = 0;  ///< of its triangulated surface (a mirror image adds as many)
-  bool mirrored = false;  ///< completed by the object's mirror; otherwise open (world.json "open")
 };
 
 /// The object's best plane of symmetry perpendicular to the support, about which its remainder is
@@ -79,6 +78,9 @@ struct ModeledObject {
   /// that completes it, if any.
   std::vector<RemainderPart> remainder;
   std::optional<Mirror> mirror;
+  /// A remainder that no accepted mirror completes: open, its back side unknown (world.json
+  /// "remainder_open").
+  bool RemainderOpen() const { return !remainder.empty() && !(mirror && mirror->accepted); }
   std::size_t fit_inliers = 0;
   double fit_rms_m = 0.0;
   /// Derived from the data for this object (world.json "fit"): its inlier threshold (3 sigma of the
