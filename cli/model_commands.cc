@@ -61,8 +61,10 @@ void AddModelCommand(CLI::App& app) {
     const auto& sp = r.world.support_planes[0].plane.plane;
     std::cout << "model " << a.scan << ": up [" << r.world.derived.up.transpose() << "] (" << r.world.derived.up_source << ", "
               << r.world.derived.up_from_image_up_deg << " deg from the image's up), support plane normal ["
-              << sp.normal.transpose() << "], d = " << sp.d << " m, "
-              << r.world.objects.size() << " objects (noise " << r.world.derived.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
+              << sp.normal.transpose() << "], d = " << sp.d << " m";
+    for (std::size_t k = 1; k < r.world.support_planes.size(); ++k)
+      std::cout << (k == 1 ? " (shelves at d = " : ", ") << r.world.support_planes[k].plane.plane.d << (k + 1 == r.world.support_planes.size() ? " m)" : "");
+    std::cout << ", " << r.world.objects.size() << " objects (noise " << r.world.derived.noise_sigma_m * 1000 << " mm, " << r.seconds << " s)\n";
     for (const auto& obj : r.world.objects) {
       std::cout << "  label " << obj.label << "  " << obj.type() << "  " << obj.segment_points << " points, fit rms "
                 << obj.fit_rms_m * 1000 << " mm, visible " << obj.visible_fraction << ", " << obj.mesh.num_faces() << " faces";

@@ -25,6 +25,9 @@ void AddScenesCommand(CLI::App& app) {
     if (scene.support)
       std::cout << "  label 1  support   box " << scene.support->size.transpose() << " m, top at z = "
                 << -scene.support_plane->d << " m\n";
+    for (std::size_t k = 0; k < scene.shelves.size(); ++k)
+      std::cout << "  label 1  shelf " << k + 1 << "   box " << scene.shelves[k].size.transpose() << " m, top at z = "
+                << scene.shelves[k].center.z() + scene.shelves[k].size.z() / 2 << " m\n";
     for (const auto& o : scene.objects) {
       const Eigen::Vector3d c = o.mesh.Bounds().center(), s = o.mesh.Bounds().sizes();
       std::cout << "  label " << o.label << "  " << o.name << "  " << scenes::ShapeName(o.shape) << "  centre ["

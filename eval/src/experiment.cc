@@ -110,7 +110,6 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world, const GraspRunOptions& o) {
   GraspRun run;
   if (world.support_planes.empty()) return run;
-  const core::Plane model_support = world.support_planes[0].plane.plane;
   const auto match = MatchObjects(scene, world, 0.03);
   for (std::size_t i = 0; i < world.objects.size(); ++i) {
     const auto& m = world.objects[i];
@@ -120,16 +119,15 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
     summary.model_label = m.label;
     summary.object_name = gt ? gt->name : "";
     core::Rng rng(o.seed, 1000 + m.label);
-    const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, model_support, o.gripper, o.plan, rng);
+    const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, m.stands_on, o.gripper, o.plan, rng);
     summary.sampled = plan.sampled;
     summary.collision_free = plan.collision_free;
     summary.force_closed = plan.force_closed;
     summary.status = plan.status.message();
     run.plans.push_back(summary);
     if (!gt || !plan.status.ok()) continue;
-    // The ground truth rests on the table top, or (no table) on the ground at its lowest point.
-    const core::Plane gt_support = scene.support_plane ? *scene.support_plane
-                                                       : core::Plane{Eigen::Vector3d::UnitZ(), -gt->mesh.Bounds().min().z()};
+    // The ground truth rests on its table top or shelf, or (placed freely) on the ground at its lowest point.
+    const core::Plane& gt_support = gt->stands_on;
     int executed = 0;
     for (std::size_t r = 0; r < plan.grasps.size() && executed < o.grasps_per_object; ++r) {
       const grasp::Grasp& g = plan.grasps[r];

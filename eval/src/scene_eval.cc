@@ -138,13 +138,17 @@ SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldMode
   if (!scene.objects.empty()) out.mean_fscore = fscore_sum / static_cast<double>(scene.objects.size());
 
   if (scene.support_plane && !world.support_planes.empty()) {
-    const core::Plane& mp = world.support_planes[0].plane.plane;
+    // The model's support plane nearest to the table's (a scan with shelves has several), by the
+    // height error at the table's centre along the true normal.
     const core::Plane& gp = *scene.support_plane;
-    // Height error at the table's centre, along the true normal.
     const Eigen::Vector3d c = scene.support->center + 0.5 * scene.support->size.z() * gp.normal;
-    const double t = -mp.SignedDistance(c) / mp.normal.dot(gp.normal);
-    out.support_height_error_m = t;
-    out.support_normal_error_deg = std::acos(std::clamp(std::abs(mp.normal.dot(gp.normal)), 0.0, 1.0)) * 180.0 / M_PI;
+    for (const auto& sp : world.support_planes) {
+      const core::Plane& mp = sp.plane.plane;
+      const double t = -mp.SignedDistance(c) / mp.normal.dot(gp.normal);
+      if (out.support_height_error_m && std::abs(*out.support_height_error_m) <= std::abs(t)) continue;
+      out.support_height_error_m = t;
+      out.support_normal_error_deg = std::acos(std::clamp(std::abs(mp.normal.dot(gp.normal)), 0.0, 1.0)) * 180.0 / M_PI;
+    }
   }
   if (have_seg) {
     std::size_t right = 0, n = 0;

@@ -40,6 +40,8 @@ Status AutonomousOptions::Validate() const {
     return Status::Fail("AutonomousOptions: jump_edge_max_angle_deg must be in [0, 90)");
   if (support_threshold_m <= 0 || cluster_tolerance_m <= 0 || min_inlier_threshold_m <= 0)
     return Status::Fail("AutonomousOptions: thresholds must be positive");
+  if (max_supports < 1 || !(shelf_min_length_m > 0))
+    return Status::Fail("AutonomousOptions: need max_supports >= 1 and shelf_min_length_m > 0");
   if (min_cluster_points < 1 || max_cluster_points < min_cluster_points)
     return Status::Fail("AutonomousOptions: need 1 <= min_cluster_points <= max_cluster_points");
   return Status::Ok();
@@ -209,10 +211,24 @@ struct Segment {
 // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
 // kRangeBinM of range: robust sigma (1.4826 x median |d|) of the support's points near the plane.
 constexpr double kRangeBinM = 0.25;
-struct Support {
-  PlaneFit fit;
+// A support surface: its plane (normal up, towards the sensor), its points and their bounds. A point
+// is over the board when its projection lies within kHullMarginM of the bounds (assumed).
+constexpr double kHullMarginM = 0.02;
+struct Board {
+  core::Plane plane;
+  std::vector<int> inliers;
   BoundedPlane bounded;
-  std::vector<int> inliers, above;  // points on the support, and clearly above it
+  std::vector<Eigen::Vector2d> hull;  // the bounds in PlaneFrame(plane)
+  void SetBounds(const Eigen::Matrix3Xd& P) {
+    bounded = Bound(plane, P, inliers);
+    const PlaneFrame f(plane);
+    hull.clear();
+    for (const auto& b : bounded.boundary) hull.push_back(f.To2d(b));
+  }
+  bool Holds(const Eigen::Vector3d& p) const { return InsidePolygon(hull, PlaneFrame(plane).To2d(p), kHullMarginM); }
+};
+struct Support {
+  std::vector<Board> boards;  // the dominant one first, then the shelves (FindShelves)
   double noise_sigma_m = 0.0, threshold_m = 0.0;
   std::vector<double> sigma_by_range;  // per kRangeBinM bin (the overall sigma where a bin is sparse)
   Status status;
@@ -228,18 +244,18 @@ Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint,
   po.inlier_threshold_m = o.support_threshold_m;
   po.normal_prior = derived.up;
   po.max_angle_deg = o.support_max_tilt_deg;
-  s.fit = FitPlane(P, po, rng);
-  if (!s.fit.status.ok() || s.fit.inliers.size() < 0.05 * static_cast<double>(P.cols())) {
+  const PlaneFit fit = FitPlane(P, po, rng);
+  if (!fit.status.ok() || fit.inliers.size() < 0.05 * static_cast<double>(P.cols())) {
     s.status = Status::Fail("no support plane within " + std::to_string(static_cast<int>(o.support_max_tilt_deg)) +
                             " deg of up (" + derived.up_source + ") holds 5% of the points" +
-                            (s.fit.status.ok() ? "" : ": " + s.fit.status.message()));
+                            (fit.status.ok() ? "" : ": " + fit.status.message()));
     return s;
   }
   auto bin_of = [&](Eigen::Index i) { return static_cast<std::size_t>((P.col(i) - viewpoint).norm() / kRangeBinM); };
   std::vector<std::vector<double>> near_by_bin;
   std::vector<double> near;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = std::abs(s.fit.plane.SignedDistance(P.col(i)));
+    const double d = std::abs(fit.plane.SignedDistance(P.col(i)));
     if (d >= 3 * o.support_threshold_m) continue;
     near.push_back(d);
     const std::size_t b = bin_of(i);
@@ -251,13 +267,100 @@ Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint,
   for (std::size_t b = 0; b < near_by_bin.size(); ++b)
     if (near_by_bin[b].size() >= 200) s.sigma_by_range[b] = MadSigma(near_by_bin[b]);
   s.threshold_m = std::max(o.min_inlier_threshold_m, 3.0 * s.noise_sigma_m);
+  Board table;
+  table.plane = fit.plane;
   for (Eigen::Index i = 0; i < P.cols(); ++i) {
-    const double d = s.fit.plane.SignedDistance(P.col(i)), sigma = s.Sigma((P.col(i) - viewpoint).norm());
-    if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) s.inliers.push_back(static_cast<int>(i));
-    else if (d > std::max(o.above_support_m, 3.0 * sigma)) s.above.push_back(static_cast<int>(i));
+    const double d = fit.plane.SignedDistance(P.col(i)), sigma = s.Sigma((P.col(i) - viewpoint).norm());
+    if (std::abs(d) < std::max(3.0 * sigma, o.support_threshold_m)) table.inliers.push_back(static_cast<int>(i));
   }
-  s.bounded = Bound(s.fit.plane, P, s.inliers);
+  table.SetBounds(P);
+  s.boards.push_back(std::move(table));
   return s;
+}
+
+// The extent of a plane's points along their own principal directions, the smaller first (the
+// hull's bounding box in a fixed frame would over-estimate a diagonal strip): a uniform strip of
+// width w has variance w^2 / 12.
+Eigen::Vector2d Extents(const Eigen::Matrix3Xd& R, const std::vector<int>& idx, const core::Plane& plane) {
+  const PlaneFrame f(plane);
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int i : idx) mean += f.To2d(R.col(i));
+  mean /= static_cast<double>(idx.size());
+  for (int i : idx) {
+    const Eigen::Vector2d q = f.To2d(R.col(i)) - mean;
+    cov += q * q.transpose();
+  }
+  const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov / static_cast<double>(idx.size())).eigenvalues();
+  return (12.0 * ev.cwiseMax(0.0)).cwiseSqrt();
+}
+
+// Stage "shelves": more support surfaces in the scan (issue 6, step 4: "tables, shelves, several per
+// scan"). Among the points on no board yet, the largest plane within kShelfMaxTiltDeg of the first
+// board's normal (at the support's threshold) is a shelf when the sensor is above it and its largest
+// connected part (connected as walls are, ExtractStructure) holds structure_plane_min_points, is
+// shelf_min_length_m long (an object's top is a horizontal plane too, but shorter) and kShelfMinDepthM
+// deep (the front face of a table is a strip whose points also fit tilted planes). A plane that is no
+// shelf leaves the pool and the next is tried, kShelfTries in all. All assumed.
+constexpr int kShelfTries = 4;
+constexpr double kShelfMaxTiltDeg = 5.0;
+constexpr double kShelfMinDepthM = 0.1;
+constexpr double kBoardConnectFactor = 3.0;  // x cluster_tolerance_m, as for walls (assumed)
+void FindShelves(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, Support& s,
+                 const AutonomousOptions& o, core::Rng& rng) {
+  std::vector<char> taken(static_cast<std::size_t>(P.cols()), 0);
+  for (int i : s.boards.front().inliers) taken[static_cast<std::size_t>(i)] = 1;
+  const auto min_points = static_cast<std::size_t>(o.structure_plane_min_points);
+  for (int attempt = 0; attempt < kShelfTries && s.boards.size() < static_cast<std::size_t>(o.max_supports); ++attempt) {
+    std::vector<int> pool;
+    for (Eigen::Index i = 0; i < P.cols(); ++i)
+      if (!taken[static_cast<std::size_t>(i)]) pool.push_back(static_cast<int>(i));
+    if (pool.size() < min_points) return;
+    const Eigen::Matrix3Xd R = Columns(P, pool);
+    PlaneFitOptions po;
+    po.inlier_threshold_m = s.threshold_m;
+    po.normal_prior = s.boards.front().plane.normal;
+    po.max_angle_deg = kShelfMaxTiltDeg;
+    const PlaneFit fit = FitPlane(R, po, rng);
+    if (!fit.status.ok() || fit.inliers.size() < min_points) return;
+    for (int k : fit.inliers) taken[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])] = 1;
+    Board b;
+    b.plane = fit.plane;
+    if (b.plane.normal.dot(s.boards.front().plane.normal) < 0) b.plane = {-b.plane.normal, -b.plane.d};
+    if (b.plane.SignedDistance(viewpoint) <= 0) continue;  // seen from below: no support
+    const auto parts = EuclideanClusters(R, fit.inliers, kBoardConnectFactor * o.cluster_tolerance_m, 1, fit.inliers.size());
+    if (parts.empty() || parts.front().size() < min_points) continue;
+    const Eigen::Vector2d extent = Extents(R, parts.front(), b.plane);
+    if (extent.y() < o.shelf_min_length_m || extent.x() < kShelfMinDepthM) continue;
+    for (int k : parts.front()) b.inliers.push_back(pool[static_cast<std::size_t>(k)]);
+    b.SetBounds(P);
+    s.boards.push_back(std::move(b));
+  }
+}
+
+// Stage "above": the points on no board that lie clearly above one (above_support_m, and 3 sigma
+// of the noise at their range), but not in a board's own body: within kBoardBodyM under a board and
+// inside its bounds lies its front edge (assumed: boards are thinner; an object whose top comes this
+// close to the shelf above it loses its top).
+constexpr double kBoardBodyM = 0.05;
+std::vector<int> AboveBoards(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, const Support& s,
+                             const AutonomousOptions& o) {
+  std::vector<char> on(static_cast<std::size_t>(P.cols()), 0);
+  for (const Board& b : s.boards)
+    for (int i : b.inliers) on[static_cast<std::size_t>(i)] = 1;
+  std::vector<int> above;
+  for (Eigen::Index i = 0; i < P.cols(); ++i) {
+    if (on[static_cast<std::size_t>(i)]) continue;
+    const double thr = std::max(o.above_support_m, 3.0 * s.Sigma((P.col(i) - viewpoint).norm()));
+    bool over = false, body = false;
+    for (const Board& b : s.boards) {
+      const double d = b.plane.SignedDistance(P.col(i));
+      over = over || d > thr;
+      body = body || (d <= thr && d > -kBoardBodyM && b.Holds(P.col(i)));
+    }
+    if (over && !body) above.push_back(static_cast<int>(i));
+  }
+  return above;
 }
 
 // Stage "structure": large connected planes among the points `rest` (walls); removes their points
@@ -278,20 +381,7 @@ std::vector<Segment> ExtractStructure(const Eigen::Matrix3Xd& P, std::vector<int
     wall.inliers = parts.front();
     if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     const BoundedPlane bp = Bound(wall.plane, R, wall.inliers);
-    const PlaneFrame f(wall.plane);
-    // Extent along the plane's own principal directions (the hull's bounding box in a fixed frame
-    // would over-estimate a diagonal strip).
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (int i : wall.inliers) mean += f.To2d(R.col(i));
-    mean /= static_cast<double>(wall.inliers.size());
-    for (int i : wall.inliers) {
-      const Eigen::Vector2d q = f.To2d(R.col(i)) - mean;
-      cov += q * q.transpose();
-    }
-    const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov / static_cast<double>(wall.inliers.size())).eigenvalues();
-    // The extent of a uniform strip of width w has variance w^2 / 12.
-    if (std::sqrt(12.0 * ev.minCoeff()) < o.structure_plane_min_extent_m) break;
+    if (Extents(R, wall.inliers, wall.plane).x() < o.structure_plane_min_extent_m) break;
     Segment seg;
     std::vector<int> keep;
     std::vector<bool> is_in(rest.size(), false);
@@ -309,14 +399,20 @@ std::vector<Segment> ExtractStructure(const Eigen::Matrix3Xd& P, std::vector<int
   return walls;
 }
 
-// Stage "over support": the points of `rest` whose projection falls inside the support's bounds.
-std::vector<int> OverSupport(const Eigen::Matrix3Xd& P, const std::vector<int>& rest, const BoundedPlane& support) {
-  const PlaneFrame f(support.plane);
-  std::vector<Eigen::Vector2d> hull;
-  for (const auto& b : support.boundary) hull.push_back(f.To2d(b));
+// Stage "over supports": each point of `rest` to the nearest board below it whose bounds hold its
+// projection (`board`, per valid point: its index in s.boards, or -1); the points with one.
+std::vector<int> OverSupports(const Eigen::Matrix3Xd& P, const std::vector<int>& rest, const Support& s,
+                              std::vector<int>& board) {
+  board.assign(static_cast<std::size_t>(P.cols()), -1);
   std::vector<int> inside;
-  for (int i : rest)
-    if (InsidePolygon(hull, f.To2d(P.col(i)), 0.02)) inside.push_back(i);
+  for (int i : rest) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < s.boards.size(); ++k) {
+      const double d = s.boards[k].plane.SignedDistance(P.col(i));
+      if (d > 0 && d < nearest && s.boards[k].Holds(P.col(i))) nearest = d, board[static_cast<std::size_t>(i)] = static_cast<int>(k);
+    }
+    if (board[static_cast<std::size_t>(i)] >= 0) inside.push_back(i);
+  }
   return inside;
 }
 
@@ -563,6 +659,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   const OrientedPoints& op = cluster.points;
   const Candidate& best = fits.Best();
   ModeledObject obj;
+  obj.stands_on = ctx.support;
   obj.rejected = fits.rejected;
   obj.fit_threshold_m = fits.threshold_m;
   obj.outlier_distance_m = cluster.outlier_distance_m;
@@ -619,7 +716,7 @@ struct Fitted {
   Fits fits;
   Cluster cluster;
   int id = 0;  // new for every union, so that a pair tried once is not fitted again
-  std::optional<core::Plane> support;  // when not the table: the face of the object it stands on
+  core::Plane support;  // what it stands on: a board, or the face of the object under it
 };
 bool Near(const Cluster& a, const Cluster& b, double gap) {
   return ((a.lo.array() - gap) <= b.hi.array()).all() && ((b.lo.array() - gap) <= a.hi.array()).all();
@@ -637,6 +734,7 @@ Cluster Union(const Cluster& a, const Cluster& b) {
   u.outlier_distance_m = std::max(a.outlier_distance_m, b.outlier_distance_m);
   return u;
 }
+bool SamePlane(const core::Plane& a, const core::Plane& b) { return a.normal == b.normal && a.d == b.d; }
 void JoinPieces(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& rng) {
   int next_id = 0;
   for (Fitted& f : fitted) f.id = next_id++;
@@ -645,13 +743,14 @@ void JoinPieces(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng& r
     joined = false;
     for (std::size_t i = 0; i < fitted.size() && !joined; ++i)
       for (std::size_t j = i + 1; j < fitted.size() && !joined; ++j) {
-        if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM) || !tried.insert({fitted[i].id, fitted[j].id}).second)
+        if (!Near(fitted[i].cluster, fitted[j].cluster, kJoinGapM) || !SamePlane(fitted[i].support, fitted[j].support) ||
+            !tried.insert({fitted[i].id, fitted[j].id}).second)
           continue;
         Cluster u = Union(fitted[i].cluster, fitted[j].cluster);
-        auto fits = FitCandidates(u.points, ctx, rng);
+        auto fits = FitCandidates(u.points, ctx.On(fitted[i].support), rng);
         const double apart = static_cast<double>(fitted[i].fits.Best().inliers + fitted[j].fits.Best().inliers);
         if (!fits || static_cast<double>(fits->Best().inliers) < kJoinInlierShare * apart) continue;
-        fitted[i] = {std::move(*fits), std::move(u), next_id++, std::nullopt};
+        fitted[i] = {std::move(*fits), std::move(u), next_id++, fitted[i].support};
         fitted.erase(fitted.begin() + static_cast<std::ptrdiff_t>(j));
         joined = true;
       }
@@ -718,7 +817,7 @@ void SplitStacked(std::vector<Fitted>& fitted, const FitContext& ctx, core::Rng&
   for (std::size_t i = 0; i < fitted.size(); ++i) {
     const Fitted& whole = fitted[i];
     // The support this object stands on (the table, or the face it was cut at).
-    const core::Plane& base = whole.support ? *whole.support : ctx.support;
+    const core::Plane& base = whole.support;
     const double inliers = static_cast<double>(whole.fits.Best().inliers);
     std::optional<std::pair<Fitted, Fitted>> best;
     double best_sum = (1 + kSplitGain) * inliers;
@@ -801,7 +900,7 @@ void SplitTouching(std::vector<Fitted>& fitted, const FitContext& ctx, double to
     const OrientedPoints& op = whole.cluster.points;
     auto pieces = ConvexPieces(op, tolerance, min_points);
     if (pieces.size() < 2) continue;
-    const FitContext pctx = ctx.On(whole.support ? *whole.support : ctx.support);
+    const FitContext pctx = ctx.On(whole.support);
     // The explained pieces; each of the others' points (and the pieces' leftovers, too small to be
     // pieces) to the explained piece of its nearest point.
     std::vector<Fitted> parts;
@@ -933,9 +1032,14 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   derived.noise_sigma_by_range_m = support.sigma_by_range;
   derived.range_bin_m = kRangeBinM;
   derived.inlier_threshold_m = support.threshold_m;
-  result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, support.bounded});
-  assign(support.inliers, core::kLabelSupport);
   clock.Stage("support");
+  core::Rng shelf_rng(o.seed, 3);  // its own stream: a scan without shelves is modelled as before
+  FindShelves(P, viewpoint, support, o, shelf_rng);
+  for (const Board& b : support.boards) {
+    result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, b.bounded});
+    assign(b.inliers, core::kLabelSupport);
+  }
+  clock.Stage("shelves");
 
   std::uint32_t next_label = core::kFirstObjectLabel;
   auto add = [&](ModeledObject obj, const std::vector<int>& points) {
@@ -944,23 +1048,31 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     assign(points, obj.label);
     result.world.objects.push_back(std::move(obj));
   };
-  std::vector<int> rest = std::move(support.above);
-  for (Segment& wall : ExtractStructure(P, rest, support.threshold_m, o, rng)) add(std::move(wall.object), wall.points);
+  std::vector<int> rest = AboveBoards(P, viewpoint, support, o);
+  for (Segment& wall : ExtractStructure(P, rest, support.threshold_m, o, rng)) {
+    wall.object.stands_on = support.boards.front().plane;  // walls rise from the floor, or from the dominant support
+    add(std::move(wall.object), wall.points);
+  }
   clock.Stage("structure");
 
-  rest = OverSupport(P, rest, support.bounded);
+  std::vector<int> board_of;
+  rest = OverSupports(P, rest, support, board_of);
   if (rest.empty()) return done(Status::Ok());
   const std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
   clock.Stage("normals and clusters");
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
-  // free-space verification.
+  // free-space verification. A cluster stands on the board under most of its points.
   const FreeSpace free_space(scan, VerificationRegion(P, rest));
-  const FitContext ctx{support.fit.plane, support, viewpoint, o.mesh_segments, o.freeform_stride,
+  const FitContext ctx{support.boards.front().plane, support, viewpoint, o.mesh_segments, o.freeform_stride,
                        free_space.status().ok() ? &free_space : nullptr};
   std::vector<Fitted> fitted;
-  for (const Cluster& c : clusters)
-    if (auto fits = FitCandidates(c.points, ctx, rng)) fitted.push_back({std::move(*fits), c, 0, std::nullopt});
+  for (const Cluster& c : clusters) {
+    std::vector<std::size_t> votes(support.boards.size(), 0);
+    for (int i : c.index) ++votes[static_cast<std::size_t>(board_of[static_cast<std::size_t>(i)])];
+    const core::Plane& on = support.boards[static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin())].plane;
+    if (auto fits = FitCandidates(c.points, ctx.On(on), rng)) fitted.push_back({std::move(*fits), c, 0, on});
+  }
   clock.Stage("fits");
   JoinPieces(fitted, ctx, rng);
   clock.Stage("join");
@@ -968,7 +1080,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   clock.Stage("split");
   SplitTouching(fitted, ctx, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points), rng);
   clock.Stage("split touching");
-  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, ctx.On(f.support ? *f.support : ctx.support), o.seed + next_label), f.cluster.index);
+  for (const Fitted& f : fitted) add(Choose(f.fits, f.cluster, scan, valid, ctx.On(f.support), o.seed + next_label), f.cluster.index);
   auto& label = result.segments.label;
   for (const Cluster& c : clusters)
     for (const auto& [outlier, near] : c.outliers)

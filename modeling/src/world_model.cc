@@ -205,6 +205,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                             {"type", o.type()},
                             {"params", Params(o.params)},
                             {"mesh", mesh},
+                            {"stands_on", {{"normal", Vec(o.stands_on.normal)}, {"d", o.stands_on.d}}},
                             {"visible_fraction", o.visible_fraction},
                             {"plausibility", o.plausibility},
                             {"seen_faces", o.seen_faces},
@@ -280,6 +281,12 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
       const json& type = At(o, "type", where);
       if (!type.is_string()) throw FieldError{where + ".type: expected a string"};
       m.params = ParseParams(type.get<std::string>(), At(o, "params", where), where + ".params");
+      if (o.contains("stands_on")) {  // since issue 6; before, every object stood on the first support plane
+        const json& so = o["stands_on"];
+        m.stands_on = {V3(so, "normal", where + ".stands_on").normalized(), Num(so, "d", where + ".stands_on")};
+      } else if (!w.support_planes.empty()) {
+        m.stands_on = w.support_planes.front().plane.plane;
+      }
       m.visible_fraction = Num(o, "visible_fraction", where);
       if (o.contains("plausibility")) m.plausibility = Num(o, "plausibility", where);  // since issue 6
       if (o.contains("seen_faces")) m.seen_faces = static_cast<int>(Num(o, "seen_faces", where));

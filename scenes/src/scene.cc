@@ -163,7 +163,7 @@ class Parser {
     o.name = String(Required(node, "name", where0), where0 + ".name");
     const std::string where = where0 + " '" + o.name + "'";
     const std::string shape = String(Required(node, "shape", where), where + ".shape");
-    std::set<std::string> keys = {"name", "shape", "position", "yaw_deg", "pose", "mass", "material"};
+    std::set<std::string> keys = {"name", "shape", "position", "on", "yaw_deg", "pose", "mass", "material"};
     if (shape == "box") {
       o.shape = Shape::kBox;
       keys.insert("size");
@@ -211,6 +211,7 @@ class Parser {
     if (node["mass"]) o.mass_kg = Positive(node["mass"], where + ".mass");
     if (node["material"]) o.material = ParseMaterial(node["material"], where + ".material");
     if (node["position"] && node["pose"]) Fail(node, where, "give either 'position' (standing on the support) or 'pose', not both");
+    if (node["on"] && !node["position"]) Fail(node["on"], where + ".on", "'on' names the shelf that 'position: [x, y]' stands the object on");
     if (node["pose"]) {
       const YAML::Node pose = node["pose"];
       CheckKeys(pose, where + ".pose", {"position", "rpy_deg"});
@@ -223,27 +224,40 @@ class Parser {
     } else {
       o.on_support = true;
       o.position_xy = Vector(Required(node, "position", where), where + ".position", 2);
+      if (node["on"]) {
+        const double on = Number(node["on"], where + ".on");
+        if (on < 0 || on != std::floor(on)) Fail(node["on"], where + ".on", "expected a shelf number: 0 (the support), 1, 2, ...");
+        o.on = static_cast<int>(on);
+      }
       if (node["yaw_deg"]) o.yaw_deg = Number(node["yaw_deg"], where + ".yaw_deg");
     }
     return o;
   }
 
+  // A support board: `support:` (with its material) or one of `shelves:` (without).
+  SupportSpec Board(const YAML::Node& s, const std::string& where, bool with_material) const {
+    if (with_material) CheckKeys(s, where, {"size", "height", "position", "material"});
+    else CheckKeys(s, where, {"size", "height", "position"});
+    SupportSpec sup;
+    sup.size = Vector(Required(s, "size", where), where + ".size", 3);
+    for (int i = 0; i < 3; ++i)
+      if (sup.size[i] <= 0) Fail(s["size"], where + ".size", "sizes must be positive");
+    sup.height = Number(Required(s, "height", where), where + ".height");
+    if (s["position"]) sup.position_xy = Vector(s["position"], where + ".position", 2);
+    if (s["material"]) sup.material = ParseMaterial(s["material"], where + ".material");
+    return sup;
+  }
+
   SceneSpec Scene(const YAML::Node& root) const {
-    CheckKeys(root, "scene", {"name", "support", "objects", "sensor"});
+    CheckKeys(root, "scene", {"name", "support", "shelves", "objects", "sensor"});
     SceneSpec spec;
     spec.source = source_;
     spec.name = String(Required(root, "name", "scene"), "name");
-    if (root["support"]) {
-      const YAML::Node s = root["support"];
-      CheckKeys(s, "support", {"size", "height", "position", "material"});
-      SupportSpec sup;
-      sup.size = Vector(Required(s, "size", "support"), "support.size", 3);
-      for (int i = 0; i < 3; ++i)
-        if (sup.size[i] <= 0) Fail(s["size"], "support.size", "sizes must be positive");
-      sup.height = Number(Required(s, "height", "support"), "support.height");
-      if (s["position"]) sup.position_xy = Vector(s["position"], "support.position", 2);
-      if (s["material"]) sup.material = ParseMaterial(s["material"], "support.material");
-      spec.support = sup;
+    if (root["support"]) spec.support = Board(root["support"], "support", true);
+    if (const YAML::Node sh = root["shelves"]) {
+      if (!sh.IsSequence()) Fail(sh, "shelves", "expected a list of {size, height, position}");
+      if (!spec.support) Fail(sh, "shelves", "shelves need a support (their material is the support's)");
+      for (std::size_t i = 0; i < sh.size(); ++i) spec.shelves.push_back(Board(sh[i], "shelves[" + std::to_string(i) + "]", false));
     }
     const YAML::Node objs = Required(root, "objects", "scene");
     if (!objs.IsSequence()) Fail(objs, "objects", "expected a list of objects");
@@ -254,6 +268,10 @@ class Parser {
       if (o.on_support && !spec.support)
         Fail(objs[i], "objects[" + std::to_string(i) + "] '" + o.name + "'",
              "'position: [x, y]' stands an object on the support, but the scene has no support; use 'pose'");
+      if (o.on > static_cast<int>(spec.shelves.size()))
+        Fail(objs[i]["on"], "objects[" + std::to_string(i) + "] '" + o.name + "'.on",
+             "shelf " + std::to_string(o.on) + " does not exist (the scene has " + std::to_string(spec.shelves.size()) +
+                 "; 0 is the support)");
       spec.objects.push_back(std::move(o));
     }
     if (root["sensor"]) {
@@ -347,7 +365,9 @@ Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path) {
 
 // ---------------------------------------------------------------------------------------- compile
 core::TriangleMesh Scene::SupportMesh() const {
-  return support ? core::MakeBoxMesh(*support) : core::TriangleMesh{};
+  core::TriangleMesh mesh = support ? core::MakeBoxMesh(*support) : core::TriangleMesh{};
+  for (const core::Box& shelf : shelves) mesh.Append(core::MakeBoxMesh(shelf));
+  return mesh;
 }
 
 namespace {
@@ -380,7 +400,10 @@ std::vector<std::uint32_t> Scene::SupportFaceParts() const {
   core::Box b = *support;
   b.center.setZero();
   b.rotation.setIdentity();
-  return FaceParts(core::MakeBoxMesh(b), Shape::kBox);
+  std::vector<std::uint32_t> parts = FaceParts(core::MakeBoxMesh(b), Shape::kBox);
+  const std::size_t per_board = parts.size();
+  for (std::size_t k = 0; k < shelves.size(); ++k) parts.insert(parts.end(), parts.begin(), parts.begin() + static_cast<std::ptrdiff_t>(per_board));
+  return parts;
 }
 
 const SceneObject* Scene::FindObject(std::uint32_t label) const {
@@ -470,26 +493,31 @@ Result<Scene> CompileScene(const SceneSpec& spec) {
   scene.name = spec.name;
   scene.source = spec.source;
   scene.sensor = spec.sensor;
-  if (spec.support) {
+  auto board = [](const SupportSpec& b) {
     core::Box top;
-    top.size = spec.support->size;
-    top.center = Eigen::Vector3d(spec.support->position_xy.x(), spec.support->position_xy.y(),
-                                 spec.support->height - spec.support->size.z() / 2);
-    scene.support = top;
+    top.size = b.size;
+    top.center = Eigen::Vector3d(b.position_xy.x(), b.position_xy.y(), b.height - b.size.z() / 2);
+    return top;
+  };
+  if (spec.support) {
+    scene.support = board(*spec.support);
     scene.support_plane = core::Plane{Eigen::Vector3d::UnitZ(), -spec.support->height};
     scene.support_material = spec.support->material;
   }
+  for (const SupportSpec& s : spec.shelves) scene.shelves.push_back(board(s));
   std::uint32_t label = core::kFirstObjectLabel;
   for (const auto& o : spec.objects) {
     auto geom = ObjectGeometry(o);
     if (!geom.ok()) return Status::Fail(spec.source + ": object '" + o.name + "': " + geom.status().message());
     auto [mesh, primitive] = std::move(geom).value();
     core::Pose X = o.X_WO;
+    double base_z = mesh.Transformed(X).Bounds().min().z();
     if (o.on_support) {
       X = core::Pose::Identity();
       X.linear() = Eigen::AngleAxisd(o.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       const double min_z = mesh.Transformed(X).Bounds().min().z();
-      X.translation() = Eigen::Vector3d(o.position_xy.x(), o.position_xy.y(), spec.support->height - min_z);
+      base_z = o.on == 0 ? spec.support->height : spec.shelves[static_cast<std::size_t>(o.on - 1)].height;
+      X.translation() = Eigen::Vector3d(o.position_xy.x(), o.position_xy.y(), base_z - min_z);
     }
     SceneObject so;
     so.name = o.name;
@@ -499,6 +527,7 @@ Result<Scene> CompileScene(const SceneSpec& spec) {
     so.primitive = TransformPrimitive(primitive, X);
     so.thickness = o.thickness;
     so.X_WO = X;
+    so.stands_on = core::Plane{Eigen::Vector3d::UnitZ(), -base_z};
     so.mass_kg = o.mass_kg ? *o.mass_kg : std::abs(mesh.Volume()) * kDefaultDensityKgM3;
     so.material = o.material;
     so.face_part = FaceParts(mesh, o.shape);

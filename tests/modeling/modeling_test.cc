@@ -157,6 +157,48 @@ TEST_P(modeling_Touching, TouchingObjectsAreCutAtTheirFolds) {
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Touching, ::testing::Values(1, 2, 3));
 
+// Two supports in one view (shelf/two_boards: a board at 0.45 m and a shelf at 0.95 m, two objects on
+// each; issue 6, step 4): both boards are support planes, each object stands on its own (world.json
+// "stands_on"), and its model is fitted standing there. Before the shelves stage, the shelf was the
+// only support and the two objects under it had no model.
+class modeling_Shelves : public ::testing::TestWithParam<std::uint64_t> {};
+TEST_P(modeling_Shelves, ObjectsOnEachBoardStandOnIt) {
+  const auto [scene, r, gt_labels] = ScanAndModel("shelf/two_boards", GetParam());
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_EQ(r.world.support_planes.size(), 2u);
+  std::vector<double> heights;
+  for (const auto& sp : r.world.support_planes) heights.push_back(-sp.plane.plane.d / sp.plane.plane.normal.z());
+  std::sort(heights.begin(), heights.end());
+  EXPECT_NEAR(heights[0], 0.45, 0.003);
+  EXPECT_NEAR(heights[1], 0.95, 0.003);
+  const eval::SceneMetrics m = eval::EvaluateWorld(scene, r.world, nullptr, nullptr, eval::SceneEvalOptions{});
+  EXPECT_EQ(r.world.objects.size(), 4u);
+  ASSERT_TRUE(m.support_height_error_m.has_value());
+  EXPECT_LT(std::abs(*m.support_height_error_m), 0.003);
+  for (const auto& o : m.objects) {
+    ASSERT_TRUE(o.model_label.has_value()) << o.name;
+    const ModeledObject* mo = r.world.FindObject(*o.model_label);
+    const scenes::SceneObject* gt = scene.FindObject(o.gt_label);
+    ASSERT_NE(mo, nullptr);
+    ASSERT_NE(gt, nullptr);
+    std::cout << "seed " << GetParam() << " " << o.name << ": " << o.model_type << ", stands at "
+              << -mo->stands_on.d << " m, F@5mm " << (o.distances ? o.distances->fscore : 0.0) << "\n";
+    EXPECT_EQ(o.model_type, o.gt_type) << o.name;
+    EXPECT_NEAR(-mo->stands_on.d / mo->stands_on.normal.z(), -gt->stands_on.d, 0.003) << o.name;
+    ASSERT_TRUE(o.distances.has_value()) << o.name;
+    EXPECT_GT(o.distances->fscore, 0.82) << o.name;  // 0.837 (high_can, seed 1: radius +2.4 mm) to 1.000 measured
+  }
+  // The boards' tops are the support's (their front edges, 10% of their points, are not: a table's
+  // aren't either).
+  std::size_t n = 0, right = 0;
+  for (std::size_t i = 0; i < gt_labels.size(); ++i)
+    if (gt_labels[i] == core::kLabelSupport) ++n, right += r.segments.label[i] == core::kLabelSupport;
+  ASSERT_GT(n, 10000u);
+  std::cout << "seed " << GetParam() << ": " << static_cast<double>(right) / static_cast<double>(n) << " of the boards' points on a support\n";
+  EXPECT_GT(static_cast<double>(right) / static_cast<double>(n), 0.89);  // 0.90-0.91 measured
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Shelves, ::testing::Values(1, 2, 3));
+
 TEST(modeling_Fitting, CylinderRefinementIsUnbiasedUnderNoise) {
   // Points on a cylinder r = 0.04 with 3 mm radial noise: the geometric refinement stays unbiased,
   // where minimising dist^2 - r^2 would give ~sqrt(r^2 + sigma^2).

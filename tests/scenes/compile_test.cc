@@ -346,7 +346,10 @@ TEST(scenes_Builtin, EveryBuiltinLoadsAndCompilesWithWatertightMeshes) {
       EXPECT_GT(o.mass_kg, 0.0);
       if (spec.value().objects[i].on_support) {
         ASSERT_TRUE(s.support.has_value());
-        EXPECT_NEAR(o.mesh.Bounds().min().z(), s.support->center.z() + 0.5 * s.support->size.z(), 1e-9);
+        const int on = spec.value().objects[i].on;
+        const core::Box& board = on == 0 ? *s.support : s.shelves[static_cast<std::size_t>(on - 1)];
+        EXPECT_NEAR(o.mesh.Bounds().min().z(), board.center.z() + 0.5 * board.size.z(), 1e-9);
+        EXPECT_NEAR(o.mesh.Bounds().min().z(), -o.stands_on.d, 1e-9);
       }
     }
     if (s.support) {

@@ -217,6 +217,47 @@ TEST(scenes_ParseErrors, PositionWithoutSupport) {
       4, {"objects[1] 'b'", "position", "no support"});
 }
 
+// Shelves: more support boards, objects on them by `on: k`, standing on the board's top; errors
+// name the shelf and the line.
+TEST(scenes_Parse, ShelvesAndObjectsOnThem) {
+  const std::string yaml = R"(name: shelves
+support: {size: [0.9, 0.4, 0.03], height: 0.45}
+shelves:
+  - {size: [0.9, 0.35, 0.025], height: 0.95, position: [0.0, 0.02]}
+objects:
+  - {name: low, shape: box, size: [0.1, 0.1, 0.1], position: [0, 0]}
+  - {name: high, shape: cylinder, radius: 0.04, height: 0.15, position: [0.1, 0], on: 1}
+)";
+  auto r = ParseSceneSpec(yaml, "shelves.yaml", ".");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r.value().shelves.size(), 1u);
+  EXPECT_EQ(r.value().shelves[0].height, 0.95);
+  EXPECT_EQ(r.value().shelves[0].position_xy, Eigen::Vector2d(0.0, 0.02));
+  EXPECT_EQ(r.value().objects[0].on, 0);
+  EXPECT_EQ(r.value().objects[1].on, 1);
+  auto scene = CompileScene(r.value());
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  const Scene& sc = scene.value();
+  ASSERT_EQ(sc.shelves.size(), 1u);
+  EXPECT_NEAR(sc.shelves[0].center.z(), 0.95 - 0.0125, 1e-12);
+  EXPECT_NEAR(sc.objects[0].mesh.Bounds().min().z(), 0.45, 1e-9);
+  EXPECT_NEAR(sc.objects[1].mesh.Bounds().min().z(), 0.95, 1e-9);
+  EXPECT_NEAR(-sc.objects[0].stands_on.d, 0.45, 1e-12);
+  EXPECT_NEAR(-sc.objects[1].stands_on.d, 0.95, 1e-12);
+  EXPECT_EQ(sc.SupportMesh().num_faces(), 24u);  // two boxes
+  EXPECT_EQ(sc.SupportFaceParts().size(), 24u);
+  const char* head = "name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 0.75}\nshelves:\n  - {size: [1, 0.3, 0.02], height: 1.2}\nobjects:\n";
+  ExpectParseError(std::string(head) + "  - {name: b, shape: box, size: [1, 1, 1], position: [0, 0], on: 2}\n", 6,
+                   {"objects[0] 'b'.on", "shelf 2 does not exist", "has 1"});
+  ExpectParseError(std::string(head) + "  - {name: b, shape: box, size: [1, 1, 1], position: [0, 0], on: 0.5}\n", 6,
+                   {"objects[0] 'b'.on", "shelf number"});
+  ExpectParseError(std::string(head) + "  - {name: b, shape: box, size: [1, 1, 1], pose: {position: [0, 0, 1]}, on: 1}\n", 6,
+                   {"objects[0] 'b'.on", "'position"});
+  ExpectParseError("name: t\nshelves:\n  - {size: [1, 0.3, 0.02], height: 1.2}\nobjects: []\n", 3, {"shelves", "need a support"});
+  ExpectParseError("name: t\nsupport: {size: [1, 1, 0.05], height: 0.7}\nshelves:\n  - {size: [1, 0.3, 0.02], height: 1.2, material: {reflectivity: 0.3}}\nobjects: []\n",
+                   4, {"shelves[0]", "material"});
+}
+
 TEST(scenes_ParseErrors, BothPositionAndPose) {
   ExpectParseError(std::string(kHead) +
                        "  - {name: b, shape: box, size: [1, 1, 1], position: [0, 0], pose: {position: [0, 0, 1]}}\n",

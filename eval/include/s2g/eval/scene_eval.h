@@ -38,7 +38,7 @@ struct ObjectMetrics {
 struct SceneMetrics {
   std::string scene;
   std::vector<ObjectMetrics> objects;
-  std::optional<double> support_height_error_m;  ///< model support plane vs the table top
+  std::optional<double> support_height_error_m;  ///< the model's support plane nearest to the table top, vs it
   std::optional<double> support_normal_error_deg;
   std::optional<double> segmentation_accuracy;   ///< fraction of valid points whose segment is right
   int unmatched_model_objects = 0;

@@ -1,7 +1,8 @@
 #pragma once
 /// The autonomous single-view modeling pipeline (the single-view modeling paper, Sec. III-IV), as
-/// named stages: up (given or detected), support plane and its noise by range, large structural
-/// planes, normals and Euclidean clusters above the support, each cluster's statistical outliers
+/// named stages: up (given or detected), support plane and its noise by range, shelves (more
+/// horizontal supports), large structural planes, normals and Euclidean clusters above the supports
+/// (each standing on the nearest below it), each cluster's statistical outliers
 /// removed (preprocess.h; its MLS and the veiling-point filter are options, off by default), per
 /// cluster the registered candidates (box and cylinder standing on the support, surface of
 /// revolution) verified against the free space the sensor saw, pieces joined where one model explains
@@ -58,6 +59,12 @@ struct AutonomousOptions {
   /// inliers span at least this much in both directions.
   double structure_plane_min_extent_m = 0.5;
   int structure_plane_min_points = 3000;
+  /// Support planes per scan: the dominant one and up to max_supports - 1 shelves, planes parallel to
+  /// it (within 5 deg) below the sensor, of structure_plane_min_points points, 0.1 m deep and at
+  /// least this long (assumed: a shelf is as long as a wall is wide; the built-in tabletop objects
+  /// are at most 0.2 m long).
+  int max_supports = 4;
+  double shelf_min_length_m = 0.5;
   /// Fit inlier threshold = max(this, 3 x the noise measured on the support plane).
   double min_inlier_threshold_m = 0.005;
   int mesh_segments = 64;  ///< mesh density: segments around the axis of cylinders and surfaces of revolution

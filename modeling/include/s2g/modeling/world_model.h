@@ -60,6 +60,9 @@ struct ModeledObject {
   std::uint32_t label = core::kFirstObjectLabel;
   ObjectParams params;
   core::TriangleMesh mesh;        ///< closed for completed primitives, world frame
+  /// The plane it stands on (world.json "stands_on" {normal, d}): one of the support planes, or the
+  /// top of the object under it.
+  core::Plane stands_on;
   double visible_fraction = 0.0;  ///< fraction of the model's surface that the scan observed
   /// 1 - the fraction of the model's surface (of samples that fall on pixels with a return, or in the
   /// occupancy grid of an unorganized scan) lying in space the sensor saw through (FreeSpace); 1 when

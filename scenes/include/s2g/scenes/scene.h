@@ -47,6 +47,8 @@ struct ObjectSpec {
   std::filesystem::path file;                      ///< mesh: absolute path (resolved against the scene file)
   /// Standing on the support at (x, y) with the given yaw, or placed freely.
   bool on_support = true;
+  /// Which support it stands on (`on:` in a scene file): 0 the table, k the scene's k-th shelf.
+  int on = 0;
   Eigen::Vector2d position_xy = Eigen::Vector2d::Zero();
   double yaw_deg = 0.0;
   core::Pose X_WO = core::Pose::Identity();  ///< free pose (when !on_support)
@@ -88,6 +90,9 @@ struct SensorSpec {
 struct SceneSpec {
   std::string name;
   std::optional<SupportSpec> support;
+  /// More support boards (`shelves:`, each as `support:` but of the support's material), labelled as
+  /// the support; objects stand on shelf k with `on: k`.
+  std::vector<SupportSpec> shelves;
   std::vector<ObjectSpec> objects;
   SensorSpec sensor;
   std::string source;  ///< the file it was read from, or the built-in name
@@ -118,6 +123,8 @@ struct SceneObject {
   Primitive primitive;      ///< exact parameters (monostate for mesh objects)
   double thickness = 0.0;   ///< lathe wall thickness
   core::Pose X_WO = core::Pose::Identity();
+  /// The plane it rests on: the top of its table or shelf, or (placed freely) z = its lowest point.
+  core::Plane stands_on;
   double mass_kg = 0.0;
   Material material;
   /// Part index of each mesh face (PointCloud::part: box faces 0-5 as -x, +x, -y, +y, -z, +z of the
@@ -131,13 +138,14 @@ struct Scene {
   std::string source;
   std::optional<core::Box> support;      ///< the table top box (label 1), if any
   std::optional<core::Plane> support_plane;  ///< its upper face, normal +z
+  std::vector<core::Box> shelves;         ///< more support boards (label 1, the support's material)
   Material support_material;
   std::vector<SceneObject> objects;
   SensorSpec sensor;
 
-  /// The support's mesh (empty if none).
+  /// The support's mesh, its shelves' after it (empty if none).
   core::TriangleMesh SupportMesh() const;
-  /// Part index of each face of SupportMesh() (box faces 0-5).
+  /// Part index of each face of SupportMesh() (box faces 0-5 of each board).
   std::vector<std::uint32_t> SupportFaceParts() const;
   /// The object with this label, or nullptr.
   const SceneObject* FindObject(std::uint32_t label) const;
