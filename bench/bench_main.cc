@@ -246,6 +246,25 @@ void BM_Model_Mosd(benchmark::State& state) {
 }
 BENCHMARK(BM_Model_Mosd)->DenseRange(0, static_cast<int>(std::size(kMosdScans)) - 1)->Unit(benchmark::kMillisecond);
 
+// The same on simulated Kinect scans (seed 1) of the built-in scenes with the most objects: the
+// generated tabletops with six, tabletop/mixed (four, two of them lathes) and shelf/two_boards (two
+// supports). Issue 6's goal: <= 1 s for a 640 x 480 scan with up to six objects.
+constexpr const char* kSimulatedScenes[] = {"generated/tabletop-3", "generated/tabletop-5", "generated/tabletop-11",
+                                            "tabletop/mixed", "shelf/two_boards"};
+void BM_Model_Simulated(benchmark::State& state) {
+  const std::string name = kSimulatedScenes[state.range(0)];
+  const auto scene = scenes::CompileScene(scenes::LoadSceneSpec(name).value()).value();
+  const sim::SceneRaycaster rc(scene);
+  sim::ScanOptions o;
+  o.seed = 1;
+  const core::PointCloud cloud = sim::ScanScene(scene, rc, Kinect(), sim::SensorPose(scene.sensor), o).cloud;
+  state.SetLabel(name);
+  std::size_t objects = 0;
+  for (auto _ : state) objects = modeling::ModelScan(cloud, modeling::AutonomousOptions{}).world.objects.size();
+  state.counters["objects"] = static_cast<double>(objects);
+}
+BENCHMARK(BM_Model_Simulated)->DenseRange(0, static_cast<int>(std::size(kSimulatedScenes)) - 1)->Unit(benchmark::kMillisecond);
+
 // The two PCL peers of issue 6 on the same scans (their IoU against the labels is in
 // s2g_modeling_real_scans_test): Euclidean clusters, and supervoxels with LCCP, each after a RANSAC plane.
 template <std::vector<std::uint32_t> (*Peer)(const core::PointCloud&)>

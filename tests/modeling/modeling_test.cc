@@ -358,6 +358,8 @@ TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
   ASSERT_EQ(back.value().objects.size(), r.world.objects.size());
   for (std::size_t i = 0; i < r.world.objects.size(); ++i) {
     const ModeledObject& o = back.value().objects[i];
+    EXPECT_NEAR(o.stands_on.d, r.world.support_planes[0].plane.plane.d, 1e-12);  // both on the table
+    EXPECT_NEAR((o.stands_on.normal - r.world.objects[i].stands_on.normal).norm(), 0.0, 1e-12);
     std::cout << o.type() << ": threshold " << o.fit_threshold_m * 1000 << " mm, outliers beyond "
               << o.outlier_distance_m * 1000 << " mm\n";
     EXPECT_DOUBLE_EQ(o.fit_threshold_m, r.world.objects[i].fit_threshold_m);
