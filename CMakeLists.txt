@@ -20,7 +20,7 @@ option(S2G_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features sample_consensus segmentation filters)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features sample_consensus segmentation filters surface)
 find_package(embree 3 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(Bullet REQUIRED)

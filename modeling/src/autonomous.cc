@@ -667,7 +667,9 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
   const double max_edge = kFreeformMaxEdge * fits.threshold_m;
   if (!Explains(best, op.size()) || best.plausibility < 1.0 - kMaxFreeFraction) {
-    core::TriangleMesh surface = internal::TriangulateOnGrid(scan, scan_index, ctx.freeform_stride, max_edge);
+    std::vector<int> all(op.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    core::TriangleMesh surface = internal::TriangulateSurface(scan, scan_index, op, all, ctx.freeform_stride, max_edge);
     if (!surface.empty()) {
       for (const auto& c : fits.cands) obj.rejected.push_back({ObjectType(c.params), c.plausibility, c.inliers});
       obj.params = Freeform{};

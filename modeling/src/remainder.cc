@@ -103,7 +103,6 @@ std::vector<core::Plane> SymmetryPlanes(const ObjectParams& model, const Eigen::
 
 Remainder ModelRemainder(const RemainderInput& in, core::Rng& rng) {
   Remainder out;
-  if (!in.scan.organized()) return out;
   const OrientedPoints& op = in.points;
   std::vector<int> off;
   for (Eigen::Index i = 0; i < op.p.cols(); ++i)
@@ -117,10 +116,10 @@ Remainder ModelRemainder(const RemainderInput& in, core::Rng& rng) {
   for (const auto& part : parts) {
     std::vector<int> scan_index;
     for (int k : part) scan_index.push_back(in.scan_index[static_cast<std::size_t>(k)]);
-    // A part too thin for the grid's stride (a handle a few pixels wide) is tried at finer strides.
+    // A part too thin for the stride (a handle a few pixels wide) is tried at finer strides.
     core::TriangleMesh surface;
     for (int stride = in.stride; stride >= 1 && surface.empty(); stride /= 2)
-      surface = TriangulateOnGrid(in.scan, scan_index, stride, in.max_edge_m);
+      surface = TriangulateSurface(in.scan, scan_index, op, part, stride, in.max_edge_m);
     if (surface.empty()) continue;
     RemainderPart rp;
     rp.points = part.size();

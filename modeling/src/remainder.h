@@ -18,7 +18,7 @@ struct RemainderInput {
   const Candidate& model;              ///< the object's chosen primitive
   const OrientedPoints& points;        ///< its cluster
   const std::vector<int>& scan_index;  ///< each point's index in the scan
-  const core::PointCloud& scan;        ///< organized: the parts are triangulated on its image grid
+  const core::PointCloud& scan;        ///< organized: the parts are triangulated on its image grid (TriangulateSurface)
   const core::Plane& support;
   double threshold_m;           ///< the cluster's inlier threshold
   const FreeSpace* free_space;  ///< null: the mirror cannot be verified, the parts stay open
@@ -37,7 +37,7 @@ struct Remainder {
 /// it) that form parts of at least kRemainderMinPoints (Euclidean, kRemainderGapM), triangulated; and
 /// the object's best plane of symmetry (SymmetryPlanes, by the median distance of the mirrored points
 /// to the observed ones), whose mirror image completes them when it passes the free-space check.
-/// Empty when there are no parts, or the scan is not organized.
+/// Empty when there are no parts.
 Remainder ModelRemainder(const RemainderInput& input, core::Rng& rng);
 
 /// The planes of symmetry of a model that are perpendicular to the support (normal `up`): for a

@@ -51,15 +51,6 @@ TEST(modeling_FreeSpace, RecoversThePinholeAndFindsACylinderInFreeSpace) {
   EXPECT_GT(moved.free_fraction(), 0.75);
 }
 
-// The scan without its image structure: its points with a return, as a merged or a user's
-// unorganized PCD holds them (same order, labels kept, X_WS the sensor's pose).
-core::PointCloud Unorganized(const core::PointCloud& scan) {
-  std::vector<int> valid;
-  for (std::size_t i = 0; i < scan.size(); ++i)
-    if (scan.valid(i)) valid.push_back(static_cast<int>(i));
-  return scan.Select(valid);
-}
-
 // The objects' points (labels 2..) and `margin` round them.
 Eigen::AlignedBox3d ObjectRegion(const core::PointCloud& cloud, double margin) {
   Eigen::AlignedBox3d roi;
@@ -112,7 +103,7 @@ TEST(modeling_FreeSpace, UnorganizedCloudsNeedARegion) {
 // 30 cm round them, to take in the moved can), with the image test's verdicts on the same meshes.
 TEST(modeling_FreeSpace, UnorganizedScanIsCheckedInAnOccupancyGrid) {
   const auto [scene, organized] = ScanBoxCan();
-  const core::PointCloud cloud = Unorganized(organized);
+  const core::PointCloud cloud = testing::Unorganized(organized);
   ASSERT_FALSE(cloud.organized());
   const Eigen::AlignedBox3d roi = ObjectRegion(cloud, 0.3);
   const FreeSpace grid(cloud, roi), image(organized, roi);
@@ -160,23 +151,26 @@ TEST(modeling_FreeSpace, PipelineModelsOfBoxCanArePlausible) {
 // fills the space the sensor saw through, is found out as in the organized scan (rotational_test:
 // rejected at plausibility 0.55 there, and the panel triangulated in the image).
 TEST(modeling_FreeSpace, PipelineVerifiesUnorganizedScans) {
-  for (const auto& obj : ModelBoxCan(Unorganized(ScanBoxCan().cloud), "box_can, unorganized"))
+  for (const auto& obj : ModelBoxCan(testing::Unorganized(ScanBoxCan().cloud), "box_can, unorganized"))
     EXPECT_GT(obj.plausibility, 0.98) << obj.type();
   AutonomousOptions o;
   o.up = Eigen::Vector3d::UnitZ();
   const auto panel = testing::ConcavePanelScene(std::filesystem::path(::testing::TempDir()) / "s2g_unorganized_panel");
   ASSERT_TRUE(panel.ok()) << panel.status().message();
-  const ModelingResult r = ModelScan(Unorganized(testing::KinectScan(panel.value(), 1)), o);
+  const ModelingResult r = ModelScan(testing::Unorganized(testing::KinectScan(panel.value(), 1)), o);
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   ASSERT_EQ(r.world.objects.size(), 1u);
   const ModeledObject& m = r.world.objects[0];
   std::cout << "panel, unorganized: " << m.type() << ", plausibility " << m.plausibility << "\n";
   for (const auto& rej : m.rejected) std::cout << "  rejected " << rej.type << ": plausibility " << rej.plausibility << "\n";
-  // Without an image to triangulate the points in, the cylinder stays, flagged by its plausibility:
-  // below the rule's limit (40% in free space), where the unverified scan recorded 1.
-  EXPECT_EQ(m.type(), "cylinder");
-  EXPECT_LT(m.plausibility, 0.6);
-  EXPECT_NEAR(m.plausibility, 0.53, 0.03);  // 0.528 measured
+  // As in the image: the cylinder is rejected (below the rule's limit, 40% in free space) and the
+  // points triangulated, here by greedy projection (TriangulatePoints). Before that, an unorganized
+  // scan had no triangulation, and the cylinder stayed, flagged by its plausibility.
+  EXPECT_EQ(m.type(), "freeform");
+  EXPECT_GT(m.mesh.num_faces(), 100u);
+  const auto cyl = std::find_if(m.rejected.begin(), m.rejected.end(), [](const RejectedModel& x) { return x.type == "cylinder"; });
+  ASSERT_NE(cyl, m.rejected.end());
+  EXPECT_NEAR(cyl->plausibility, 0.53, 0.03);  // 0.528 measured
 }
 
 // A merged multi-view scan (box_can from 3 views over 90 degrees): the cloud keeps view 0's pose
@@ -232,7 +226,7 @@ TEST(modeling_FreeSpace, MultiViewScans) {
 // lathes' shells among them, stay plausible, of the types the organized scan gives.
 TEST(modeling_FreeSpace, CavitiesOfAnUnorganizedScan) {
   const auto scene = testing::BuiltInScene("tabletop/mixed");
-  const core::PointCloud cloud = Unorganized(testing::KinectScan(scene, 1));
+  const core::PointCloud cloud = testing::Unorganized(testing::KinectScan(scene, 1));
   const FreeSpace fs(cloud, ObjectRegion(cloud, 0.1));
   ASSERT_TRUE(fs.status().ok()) << fs.status().message();
   EXPECT_NEAR(CylinderOverTheBowl(scene, fs), 0.30, 0.03);  // 0.301 measured

@@ -88,6 +88,41 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Remainder, ::testing::Values(1, 2, 3));
 
+// The same scan without its image grid (as a user's unorganized PCD or a merged scan holds it): the
+// handles and the spout are triangulated by PCL's greedy projection (TriangulatePoints) and mirrored
+// after the occupancy grid's check. Measured over seeds 1-3: the teapot's 2 parts in 270-312 faces,
+// F@5mm 0.834-0.896 (0.869-0.886 on the organized scans); the mug's part in 97-141 faces, F@5mm
+// 0.978-0.989; every mirror accepted. Before, an unorganized scan had no remainder at all.
+class modeling_RemainderUnorganized : public ::testing::TestWithParam<std::uint64_t> {};
+TEST_P(modeling_RemainderUnorganized, TriangulatedByGreedyProjection) {
+  const scenes::Scene scene = testing::BuiltInScene("tabletop/teapot");
+  const core::PointCloud cloud = testing::Unorganized(testing::KinectScan(scene, GetParam()));
+  AutonomousOptions o;
+  o.seed = GetParam();
+  o.mesh_segments = 16;
+  const ModelingResult r = ModelScan(cloud, o);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  const eval::SceneMetrics m = eval::EvaluateWorld(scene, r.world, &cloud, &r.segments, eval::SceneEvalOptions{});
+  ASSERT_EQ(m.objects.size(), 2u);
+  for (const auto& om : m.objects) {
+    ASSERT_TRUE(om.model_label) << om.name;
+    const ModeledObject* obj = r.world.FindObject(*om.model_label);
+    ASSERT_NE(obj, nullptr);
+    std::size_t faces = 0;
+    for (const auto& part : obj->remainder) faces += part.faces;
+    std::cout << om.name << " (unorganized): " << obj->type() << ", " << obj->remainder.size() << " part(s), " << faces
+              << " faces, mirror " << (obj->mirror && obj->mirror->accepted ? "accepted" : "not accepted") << ", F@5mm "
+              << om.distances->fscore << "\n";
+    EXPECT_EQ(obj->type(), "rotational") << om.name;
+    ASSERT_EQ(obj->remainder.size(), om.name == "teapot" ? 2u : 1u) << om.name;
+    for (const auto& part : obj->remainder) EXPECT_GT(part.faces, 10u) << om.name;
+    ASSERT_TRUE(obj->mirror.has_value()) << om.name;
+    EXPECT_TRUE(obj->mirror->accepted) << om.name;
+    EXPECT_GT(om.distances->fscore, om.name == "teapot" ? 0.82 : 0.97) << om.name;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, modeling_RemainderUnorganized, ::testing::Values(1, 2, 3));
+
 // world.json carries the parts and the mirror, and reads them back.
 TEST(modeling_RemainderJson, PartsAndMirrorReadBack) {
   const Modeled m = ModelTeapots(1, 16);
