@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -237,14 +238,53 @@ struct Support {
     return b < sigma_by_range.size() ? sigma_by_range[b] : sigma_by_range.back();
   }
 };
-Support FindSupport(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, const Derived& derived,
-                    const AutonomousOptions& o, core::Rng& rng) {
+// The supports are found by RANSAC with normals (issue 6, step 4) on an even subsample of the scan
+// (kSupportSamplePoints, assumed: a table holds thousands of them, and the normals of more cost more
+// than the rest of the stage), each point's normal from its normal_neighbours nearest in the
+// sample: an inlier lies within the threshold and its normal within kSupportNormalDeg of the plane's,
+// so that neither an object's side near the table nor the strip of a table's front edge counts
+// (assumed; PCA normals on the Kinect's noise are a few degrees off). The supports' points are then
+// taken from the whole scan by their distance.
+constexpr double kSupportNormalDeg = 20.0;
+constexpr Eigen::Index kSupportSamplePoints = 8000;
+struct NormalSample {
+  std::vector<int> index;  // into the points
+  Eigen::Matrix3Xd p, n;
+};
+NormalSample SampleNormals(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, const AutonomousOptions& o) {
+  NormalSample s;
+  const Eigen::Index step = std::max<Eigen::Index>(1, P.cols() / kSupportSamplePoints);
+  for (Eigen::Index i = 0; i < P.cols(); i += step) s.index.push_back(static_cast<int>(i));
+  s.p = Columns(P, s.index);
+  s.n = EstimateNormals(P, s.index, o.normal_neighbours, viewpoint);
+  return s;
+}
+// The sample's points for which keep(index) holds.
+NormalSample Subset(const NormalSample& s, const std::function<bool(int)>& keep) {
+  std::vector<int> cols;
+  for (std::size_t k = 0; k < s.index.size(); ++k)
+    if (keep(s.index[k])) cols.push_back(static_cast<int>(k));
+  NormalSample out{{}, Columns(s.p, cols), Columns(s.n, cols)};
+  for (int k : cols) out.index.push_back(s.index[static_cast<std::size_t>(k)]);
+  return out;
+}
+// The plane of the sample's RANSAC with normals, refined on the points `P` by their distance.
+PlaneFit FitWithNormals(const NormalSample& s, const Eigen::Matrix3Xd& P, PlaneFitOptions po, core::Rng& rng) {
+  PlaneFitOptions with = po;
+  with.normals = &s.n;
+  with.normal_threshold_deg = kSupportNormalDeg;
+  const PlaneFit found = FitPlane(s.p, with, rng);
+  return found.status.ok() ? RefinePlane(P, found.plane, po) : found;
+}
+
+Support FindSupport(const Eigen::Matrix3Xd& P, const NormalSample& sample, const Eigen::Vector3d& viewpoint,
+                    const Derived& derived, const AutonomousOptions& o, core::Rng& rng) {
   Support s;
   PlaneFitOptions po;
   po.inlier_threshold_m = o.support_threshold_m;
   po.normal_prior = derived.up;
   po.max_angle_deg = o.support_max_tilt_deg;
-  const PlaneFit fit = FitPlane(P, po, rng);
+  const PlaneFit fit = FitWithNormals(sample, P, po, rng);
   if (!fit.status.ok() || fit.inliers.size() < 0.05 * static_cast<double>(P.cols())) {
     s.status = Status::Fail("no support plane within " + std::to_string(static_cast<int>(o.support_max_tilt_deg)) +
                             " deg of up (" + derived.up_source + ") holds 5% of the points" +
@@ -306,29 +346,31 @@ constexpr int kShelfTries = 4;
 constexpr double kShelfMaxTiltDeg = 5.0;
 constexpr double kShelfMinDepthM = 0.1;
 constexpr double kBoardConnectFactor = 3.0;  // x cluster_tolerance_m, as for walls (assumed)
-void FindShelves(const Eigen::Matrix3Xd& P, const Eigen::Vector3d& viewpoint, Support& s,
+void FindShelves(const Eigen::Matrix3Xd& P, const NormalSample& sample, const Eigen::Vector3d& viewpoint, Support& s,
                  const AutonomousOptions& o, core::Rng& rng) {
   std::vector<char> taken(static_cast<std::size_t>(P.cols()), 0);
   for (int i : s.boards.front().inliers) taken[static_cast<std::size_t>(i)] = 1;
   const auto min_points = static_cast<std::size_t>(o.structure_plane_min_points);
   for (int attempt = 0; attempt < kShelfTries && s.boards.size() < static_cast<std::size_t>(o.max_supports); ++attempt) {
-    std::vector<int> pool;
-    for (Eigen::Index i = 0; i < P.cols(); ++i)
-      if (!taken[static_cast<std::size_t>(i)]) pool.push_back(static_cast<int>(i));
-    if (pool.size() < min_points) return;
-    const Eigen::Matrix3Xd R = Columns(P, pool);
+    const NormalSample free = Subset(sample, [&](int i) { return !taken[static_cast<std::size_t>(i)]; });
+    if (free.index.size() < 3) return;
     PlaneFitOptions po;
     po.inlier_threshold_m = s.threshold_m;
     po.normal_prior = s.boards.front().plane.normal;
     po.max_angle_deg = kShelfMaxTiltDeg;
-    const PlaneFit fit = FitPlane(R, po, rng);
+    std::vector<int> pool;
+    for (Eigen::Index i = 0; i < P.cols(); ++i)
+      if (!taken[static_cast<std::size_t>(i)]) pool.push_back(static_cast<int>(i));
+    const Eigen::Matrix3Xd R = Columns(P, pool);
+    const PlaneFit fit = FitWithNormals(free, R, po, rng);
     if (!fit.status.ok() || fit.inliers.size() < min_points) return;
-    for (int k : fit.inliers) taken[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])] = 1;
+    const std::vector<int>& near = fit.inliers;  // into pool
+    for (int k : near) taken[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])] = 1;
     Board b;
     b.plane = fit.plane;
     if (b.plane.normal.dot(s.boards.front().plane.normal) < 0) b.plane = {-b.plane.normal, -b.plane.d};
     if (b.plane.SignedDistance(viewpoint) <= 0) continue;  // seen from below: no support
-    const auto parts = EuclideanClusters(R, fit.inliers, kBoardConnectFactor * o.cluster_tolerance_m, 1, fit.inliers.size());
+    const auto parts = EuclideanClusters(R, near, kBoardConnectFactor * o.cluster_tolerance_m, 1, near.size());
     if (parts.empty() || parts.front().size() < min_points) continue;
     const Eigen::Vector2d extent = Extents(R, parts.front(), b.plane);
     if (extent.y() < o.shelf_min_length_m || extent.x() < kShelfMinDepthM) continue;
@@ -1028,7 +1070,9 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   derived.up_from_image_up_deg = AngleFromImageUp(derived.up, scan.X_WS);
   clock.Stage("up");
 
-  Support support = FindSupport(P, viewpoint, derived, o, rng);
+  const NormalSample sample = SampleNormals(P, viewpoint, o);
+  clock.Stage("support normals");
+  Support support = FindSupport(P, sample, viewpoint, derived, o, rng);
   if (!support.status.ok()) return done(Status::Fail("modeling: " + support.status.message()));
   derived.noise_sigma_m = support.noise_sigma_m;
   derived.noise_sigma_by_range_m = support.sigma_by_range;
@@ -1036,7 +1080,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   derived.inlier_threshold_m = support.threshold_m;
   clock.Stage("support");
   core::Rng shelf_rng(o.seed, 3);  // its own stream: a scan without shelves is modelled as before
-  FindShelves(P, viewpoint, support, o, shelf_rng);
+  FindShelves(P, sample, viewpoint, support, o, shelf_rng);
   for (const Board& b : support.boards) {
     result.world.support_planes.push_back(SupportPlane{core::kLabelSupport, b.bounded});
     assign(b.inliers, core::kLabelSupport);

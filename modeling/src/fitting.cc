@@ -51,6 +51,8 @@ double RadialDistance(const core::Cylinder& c, const Eigen::Vector3d& p) {
 Status PlaneFitOptions::Validate() const {
   if (inlier_threshold_m <= 0) return Status::Fail("PlaneFitOptions: inlier_threshold_m must be positive");
   if (max_iterations <= 0) return Status::Fail("PlaneFitOptions: max_iterations must be positive");
+  if (!(normal_threshold_deg > 0 && normal_threshold_deg <= 90))
+    return Status::Fail("PlaneFitOptions: normal_threshold_deg must be in (0, 90]");
   return Status::Ok();
 }
 Status CylinderFitOptions::Validate() const {
@@ -76,10 +78,15 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
     fit.status = Status::Fail("plane fit: fewer than 3 points");
     return fit;
   }
-  const double cos_max = std::cos(o.max_angle_deg * kDeg);
+  if (o.normals && o.normals->cols() != pts.cols()) throw core::Error("FitPlane: normals must be 3 x the points' count");
+  const double cos_max = std::cos(o.max_angle_deg * kDeg), cos_normal = std::cos(o.normal_threshold_deg * kDeg);
+  auto inlier = [&](const core::Plane& pl, Eigen::Index i) {
+    return std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m &&
+           (!o.normals || std::abs(o.normals->col(i).dot(pl.normal)) >= cos_normal);  // NaN: false
+  };
   auto count = [&](const core::Plane& pl) {
     int c = 0;
-    for (Eigen::Index i = 0; i < pts.cols(); ++i) c += std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m;
+    for (Eigen::Index i = 0; i < pts.cols(); ++i) c += inlier(pl, i);
     return c;
   };
   int best = -1;
@@ -102,11 +109,24 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
     fit.status = Status::Fail("plane fit: no plane" + std::string(o.normal_prior ? " with the required orientation" : "") + " found");
     return fit;
   }
-  core::Plane pl = best_plane;
+  return RefinePlane(pts, best_plane, o);
+}
+
+PlaneFit RefinePlane(const Eigen::Matrix3Xd& pts, const core::Plane& start, const PlaneFitOptions& o) {
+  if (o.normals && o.normals->cols() != pts.cols()) throw core::Error("RefinePlane: normals must be 3 x the points' count");
+  const double cos_normal = std::cos(o.normal_threshold_deg * kDeg);
+  PlaneFit fit;
+  core::Plane pl = start;
   for (int round = 0; round < 2; ++round) {
     fit.inliers.clear();
     for (Eigen::Index i = 0; i < pts.cols(); ++i)
-      if (std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m) fit.inliers.push_back(static_cast<int>(i));
+      if (std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m &&
+          (!o.normals || std::abs(o.normals->col(i).dot(pl.normal)) >= cos_normal))
+        fit.inliers.push_back(static_cast<int>(i));
+    if (fit.inliers.size() < 3) {
+      fit.status = Status::Fail("plane fit: fewer than 3 inliers");
+      return fit;
+    }
     pl = PcaPlane(pts, fit.inliers);
   }
   if (o.normal_prior && pl.normal.dot(*o.normal_prior) < 0) pl = {-pl.normal, -pl.d};

@@ -24,6 +24,11 @@ struct PlaneFitOptions {
   /// If set, only planes whose normal is within `max_angle_deg` of this direction are accepted.
   std::optional<Eigen::Vector3d> normal_prior;
   double max_angle_deg = 10.0;
+  /// RANSAC with normals (3 x N, beside the points; PCL's SACSegmentationFromNormals idea): a point
+  /// is an inlier only when its normal is also within `normal_threshold_deg` of the plane's
+  /// (orientation ignored; NaN normals never are). Null: distance alone.
+  const Eigen::Matrix3Xd* normals = nullptr;
+  double normal_threshold_deg = 20.0;
   core::Status Validate() const;
 };
 struct PlaneFit {
@@ -34,6 +39,9 @@ struct PlaneFit {
 };
 /// RANSAC plane on 3 x N points (NaN-free), refined by least squares (PCA) on its inliers.
 PlaneFit FitPlane(const Eigen::Matrix3Xd& points, const PlaneFitOptions& options, core::Rng& rng);
+/// The refinement alone, from `start`: twice, the inliers (by the options' threshold, and normals if
+/// given) and their least-squares plane; normal towards +prior if given.
+PlaneFit RefinePlane(const Eigen::Matrix3Xd& points, const core::Plane& start, const PlaneFitOptions& options);
 
 struct CylinderFitOptions {
   double inlier_threshold_m = 0.005;  ///< max distance from the surface for an inlier
