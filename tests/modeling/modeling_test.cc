@@ -244,6 +244,27 @@ TEST(modeling_Fitting, PlaneRansacFindsTheTableNotTheBox) {
   EXPECT_LE(f.inliers.size(), 2100u);
 }
 
+// RANSAC with normals: the front face of a table, a strip 5 cm high and a metre long, lies within
+// 1 cm of planes tilted up to 15 deg from up; by distance alone one of them takes the whole strip, but
+// its points' normals (horizontal) are 75 deg or more from such a plane's, so with normals none holds.
+TEST(modeling_Fitting, PlaneRansacWithNormalsTakesNoStripForAPlane) {
+  core::Rng rng(5);
+  Eigen::Matrix3Xd p(3, 3000), n(3, 3000);
+  for (int i = 0; i < 3000; ++i) {
+    p.col(i) << rng.Uniform(-0.5, 0.5), -0.4 + rng.Normal(0, 0.001), rng.Uniform(0.70, 0.75);
+    n.col(i) = Eigen::Vector3d(0, -1, 0);
+  }
+  PlaneFitOptions o;
+  o.normal_prior = Eigen::Vector3d::UnitZ();
+  o.max_angle_deg = 15;
+  const PlaneFit by_distance = FitPlane(p, o, rng);
+  ASSERT_TRUE(by_distance.status.ok());
+  EXPECT_GT(by_distance.inliers.size(), 1500u);  // a tilted plane through the strip
+  o.normals = &n;
+  const PlaneFit with_normals = FitPlane(p, o, rng);
+  EXPECT_FALSE(with_normals.status.ok());
+}
+
 // industrial/corner_pipes at 2.2-2.5 m, where the Kinect's depth steps are 14-18 mm: Euclidean
 // clustering breaks the pipes into dozens of pieces (43-44 model objects for 5 before the join);
 // joined where one primitive explains them, each pipe is one cylinder. Up is detected (walls and
