@@ -6,6 +6,7 @@
 #include <chrono>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 #include <cmath>
 
@@ -20,6 +21,7 @@
 #include "s2g/modeling/free_space.h"
 #include "s2g/modeling/normals.h"
 #include "s2g/modeling/preprocess.h"
+#include "s2g/modeling/rsd.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -355,8 +357,7 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
     for (std::size_t k = 0; k < clean.kept.size(); ++k)
       if (std::isfinite(clean.points.n(0, static_cast<Eigen::Index>(k)))) with_normal.push_back(static_cast<int>(k));
     if (with_normal.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
-    c.points.p = Columns(clean.points.p, with_normal);
-    c.points.n = Columns(clean.points.n, with_normal);
+    c.points = clean.points.Select(with_normal);
     std::vector<int> kept;
     for (int k : with_normal) kept.push_back(clean.kept[static_cast<std::size_t>(k)]);
     auto valid_of = [&](int k) { return rest[static_cast<std::size_t>(cl[static_cast<std::size_t>(k)])]; };
@@ -369,6 +370,20 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
     out.push_back(std::move(c));
   }
   return out;
+}
+
+// Stage "rsd": each cluster's per-point minimal surface radius, after its normals (the paper, Sec. IV:
+// "at each point the surface normal and the minimal curve radius are estimated"), with the default
+// RsdOptions (3 cm, capped at 0.2 m). It goes with the points into every part, union and refit of
+// the cluster (OrientedPoints::Select, Append), for the fits.
+void EstimateClusterRsd(std::vector<Cluster>& clusters) {
+  const RsdOptions rsd_options;
+  for (Cluster& c : clusters) {
+    std::vector<int> all(c.points.size());
+    std::iota(all.begin(), all.end(), 0);
+    c.points.r_min = EstimateRsd(c.points.p, all, c.points.n, rsd_options).r_min;
+    c.points.r_cap_m = rsd_options.plane_radius_m;
+  }
 }
 
 // The faces of a box (bit k for face k: -x, +x, -y, +y, -z, +z of the box frame) on which at least
@@ -540,7 +555,7 @@ std::optional<Candidate> RefitWithout(const Candidate& best, const OrientedPoint
   std::vector<int> keep;
   for (std::size_t k = 0; k < op.size(); ++k)
     if (!dropped[k]) keep.push_back(static_cast<int>(k));
-  const OrientedPoints rest{Columns(op.p, keep), Columns(op.n, keep)};
+  const OrientedPoints rest = op.Select(keep);
   const std::string type = ObjectType(best.params);
   for (const auto& fitter : internal::CandidateFitters()) {
     if (fitter.name != type) continue;
@@ -626,10 +641,7 @@ bool Near(const Cluster& a, const Cluster& b, double gap) {
 }
 Cluster Union(const Cluster& a, const Cluster& b) {
   Cluster u;
-  u.points.p.resize(3, a.points.p.cols() + b.points.p.cols());
-  u.points.n.resize(3, a.points.n.cols() + b.points.n.cols());
-  u.points.p << a.points.p, b.points.p;
-  u.points.n << a.points.n, b.points.n;
+  u.points = a.points.Append(b.points);
   u.index = a.index;
   u.index.insert(u.index.end(), b.index.begin(), b.index.end());
   u.lo = a.lo.cwiseMin(b.lo);
@@ -676,8 +688,7 @@ constexpr std::size_t kSplitMaxCuts = 3;
 
 Cluster Part(const Cluster& c, const std::vector<int>& idx) {
   Cluster out;
-  out.points.p = Columns(c.points.p, idx);
-  out.points.n = Columns(c.points.n, idx);
+  out.points = c.points.Select(idx);
   for (int k : idx) out.index.push_back(c.index[static_cast<std::size_t>(k)]);
   out.lo = out.points.p.rowwise().minCoeff();
   out.hi = out.points.p.rowwise().maxCoeff();
@@ -950,8 +961,10 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
 
   rest = OverSupport(P, rest, support.bounded);
   if (rest.empty()) return done(Status::Ok());
-  const std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
+  std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
   clock.Stage("normals and clusters");
+  EstimateClusterRsd(clusters);
+  clock.Stage("rsd");
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification.

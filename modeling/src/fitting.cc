@@ -285,6 +285,20 @@ CylinderFit FitCylinder(const OrientedPoints& pts, const CylinderFitOptions& o, 
   return fit;
 }
 
+OrientedPoints OrientedPoints::Append(const OrientedPoints& other) const {
+  OrientedPoints out;
+  out.p.resize(3, p.cols() + other.p.cols());
+  out.n.resize(3, n.cols() + other.n.cols());
+  out.p << p, other.p;
+  out.n << n, other.n;
+  if (has_rsd() && other.has_rsd() && r_cap_m == other.r_cap_m) {
+    out.r_min.resize(r_min.size() + other.r_min.size());
+    out.r_min << r_min, other.r_min;
+    out.r_cap_m = r_cap_m;
+  }
+  return out;
+}
+
 // -------------------------------------------------------------------------------------------- box
 std::optional<double> PlanarFacePosition(std::vector<double> coords, std::size_t min_points, double max_spread_m) {
   if (coords.size() < std::max<std::size_t>(min_points, 1)) return std::nullopt;

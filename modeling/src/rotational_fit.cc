@@ -136,17 +136,6 @@ Walls FitWalls(const HalfPlane& hp, const RotationalFitOptions& o) {
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) / kDeg;
 }
-
-OrientedPoints Subset(const OrientedPoints& op, const std::vector<Eigen::Index>& idx) {
-  OrientedPoints s;
-  s.p.resize(3, static_cast<Eigen::Index>(idx.size()));
-  s.n.resize(3, static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    s.p.col(static_cast<Eigen::Index>(k)) = op.p.col(idx[k]);
-    s.n.col(static_cast<Eigen::Index>(k)) = op.n.col(idx[k]);
-  }
-  return s;
-}
 }  // namespace
 
 Status RotationalFitOptions::Validate() const {
@@ -236,7 +225,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
                               std::to_string(o.sample_lines) + " needed)");
     return fit;
   }
-  const OrientedPoints lines = Subset(op, side);
+  const OrientedPoints lines = op.Select(side);
   // The first start's direction: the prior, or the direction the normals vary least along (a
   // cylinder's normals are orthogonal to its axis).
   Eigen::Vector3d u0;
@@ -251,7 +240,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   std::vector<Eigen::Index> even;
   const Eigen::Index stride = std::max<Eigen::Index>(1, op.p.cols() / o.score_points);
   for (Eigen::Index i = 0; i < op.p.cols(); i += stride) even.push_back(i);
-  const OrientedPoints scored = Subset(op, even);
+  const OrientedPoints scored = op.Select(even);
   std::optional<Walls> best;
   Axis best_axis;
   // Each start: the axis through the sample's lines, upright (its position in closed form) or free.
@@ -270,7 +259,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   for (int s = 0; s < o.samples; ++s) {
     std::vector<Eigen::Index> pick(static_cast<std::size_t>(o.sample_lines));
     for (auto& k : pick) k = static_cast<Eigen::Index>(rng.UniformInt(static_cast<std::uint64_t>(lines.size())));
-    const OrientedPoints sample = Subset(lines, pick);
+    const OrientedPoints sample = lines.Select(pick);
     consider(solve(sample, {centroid, u0}));
   }
   if (!best) {
@@ -283,7 +272,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   {
     std::vector<Eigen::Index> in(best->outer->inliers.begin(), best->outer->inliers.end());
     if (best->inner) in.insert(in.end(), best->inner->inliers.begin(), best->inner->inliers.end());
-    consider(solve(Subset(scored, in), best_axis));
+    consider(solve(scored.Select(in), best_axis));
   }
   Axis axis = best_axis;
   if (prior && axis.direction.dot(*prior) < 0) axis.direction = -axis.direction;

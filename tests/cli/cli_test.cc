@@ -252,7 +252,7 @@ TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   ASSERT_EQ(mr.status, 0) << mr.err;
   for (const char* f : {"world.json", "model.ply", "segments.pcd", "objects/2.ply", "objects/3.ply"})
     EXPECT_TRUE(fs::exists(dir_ / "model" / f)) << f;
-  for (const char* stage : {"valid points", "up", "support", "structure", "normals and clusters", "fits", "join", "split", "choose"})
+  for (const char* stage : {"valid points", "up", "support", "structure", "normals and clusters", "rsd", "fits", "join", "split", "choose"})
     EXPECT_NE(mr.out.find(std::string("  time ") + stage + ": "), std::string::npos) << stage << " in\n" << mr.out;
   EXPECT_NE(Slurp(dir_ / "model" / "world.json").find("\"up_source\": \"detected\""), std::string::npos);
   const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 1 -o grasps.json");

@@ -11,11 +11,25 @@
 
 namespace s2g::modeling {
 
-/// Points (3 x N) and unit normals (3 x N) of one segment, world frame.
+/// Points (3 x N) and unit normals (3 x N) of one segment, world frame, and optionally each point's
+/// minimal surface radius (the RSD's r_min, rsd.h), for the fitters to use as the paper does
+/// (Sec. III-B: "incorporated ... in the random sampling step for each model fitting algorithm").
 struct OrientedPoints {
   Eigen::Matrix3Xd p;
   Eigen::Matrix3Xd n;
+  /// Empty (no RSD: every fitter behaves as without it), or N radii in metres, at most r_cap_m (planes
+  /// are capped there); NaN where the RSD had no neighbour.
+  Eigen::VectorXd r_min;
+  double r_cap_m = 0.0;  ///< the cap r_min was estimated with (RsdOptions::plane_radius_m)
   std::size_t size() const { return static_cast<std::size_t>(p.cols()); }
+  bool has_rsd() const { return r_min.size() > 0 && r_min.size() == p.cols() && r_cap_m > 0; }
+  /// The points at `idx` (in that order) with their normals and radii.
+  template <class Indices>
+  OrientedPoints Select(const Indices& idx) const {
+    return {p(Eigen::all, idx), n(Eigen::all, idx), has_rsd() ? Eigen::VectorXd(r_min(idx)) : Eigen::VectorXd(), r_cap_m};
+  }
+  /// These points followed by `other`'s; the radii only when both have them.
+  OrientedPoints Append(const OrientedPoints& other) const;
 };
 
 struct PlaneFitOptions {
