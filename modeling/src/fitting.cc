@@ -1,6 +1,7 @@
 #include "s2g/modeling/fitting.h"
 
 #include "robust_stats.h"
+#include "rsd_weights.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -330,14 +331,20 @@ BoxFit FitBoxOnPlane(const OrientedPoints& pts, const core::Plane& support, cons
   const Eigen::Vector3d up = support.normal.normalized();
   const Eigen::Vector3d ref = core::AnyOrthogonal(up), ref2 = up.cross(ref);
   const double sin_side = std::sin(o.normal_threshold_deg * kDeg), cos_par = std::cos(o.normal_threshold_deg * kDeg);
-  // Side points: normals orthogonal to the support normal. Their yaw angle in [0, 2pi).
+  // Side points: normals orthogonal to the support normal. Their yaw angle in [0, 2pi), and their
+  // weight: with the RSD, the share of the plane cap their minimal radius reaches (the paper, Sec.
+  // IV-C: "using the preferential sampling described before" -- points of high minimal radius -- and
+  // inliers "weighted by the size of their minimal radius to lower the effect of false positives");
+  // without it, 1.
+  const bool rsd = pts.has_rsd();
   std::vector<int> side;
-  std::vector<double> yaw;
+  std::vector<double> yaw, weight;
   for (Eigen::Index i = 0; i < pts.p.cols(); ++i) {
     const Eigen::Vector3d nn = pts.n.col(i);
     if (std::abs(nn.dot(up)) > sin_side) continue;
     side.push_back(static_cast<int>(i));
     yaw.push_back(std::atan2(nn.dot(ref2), nn.dot(ref)));
+    weight.push_back(rsd ? internal::CapShare(pts.r_min[i], pts.r_cap_m) : 1.0);
   }
   if (side.size() < static_cast<std::size_t>(o.min_face_points)) {
     fit.status = Status::Fail("box fit: only " + std::to_string(side.size()) + " points on vertical faces");
@@ -354,23 +361,25 @@ BoxFit FitBoxOnPlane(const OrientedPoints& pts, const core::Plane& support, cons
     const double d = std::abs(mod90(a) - mod90(b));
     return std::min(d, M_PI / 2 - d);
   };
-  int best = -1;
+  const internal::WeightedPick pick(weight);
+  double best = -1;
   double best_yaw = 0;
   for (int it = 0; it < o.max_iterations; ++it) {
-    const double y = yaw[rng.UniformInt(yaw.size())];
-    int k = 0;
-    for (double a : yaw) k += ang_diff(a, y) < tol;
+    const double y = yaw[rsd ? pick.Pick(rng) : rng.UniformInt(yaw.size())];
+    double k = 0;
+    for (std::size_t j = 0; j < yaw.size(); ++j)
+      if (ang_diff(yaw[j], y) < tol) k += weight[j];
     if (k > best) {
       best = k;
       best_yaw = y;
     }
   }
-  // Refine: circular mean of 4 * yaw over the inliers.
+  // Refine: circular mean of 4 * yaw over the inliers, with their weights.
   double cs = 0, sn = 0;
-  for (double a : yaw)
-    if (ang_diff(a, best_yaw) < tol) {
-      cs += std::cos(4 * a);
-      sn += std::sin(4 * a);
+  for (std::size_t j = 0; j < yaw.size(); ++j)
+    if (ang_diff(yaw[j], best_yaw) < tol) {
+      cs += weight[j] * std::cos(4 * yaw[j]);
+      sn += weight[j] * std::sin(4 * yaw[j]);
     }
   const double theta = std::atan2(sn, cs) / 4;
   Eigen::Matrix3d R;

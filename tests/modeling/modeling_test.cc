@@ -202,6 +202,67 @@ TEST(modeling_Fitting, PlaneRansacFindsTheTableNotTheBox) {
   EXPECT_LE(f.inliers.size(), 2100u);
 }
 
+// A box standing on z = 0 (yaw 20 deg; two sides seen) whose cluster also holds a curved part, an arc of
+// a 6 cm cylinder whose normals turn from 5 to 35 deg past the box's yaw (clutter leaning on it). Normals
+// with 1 deg noise, the RSD from them (rsd.h defaults). The yaw's sample consensus counts the arc's
+// normals near the box's as inliers; weighted by their minimal radius (the paper, Sec. IV-C), they
+// count less. Returns the yaw error (deg) with and without the RSD.
+std::pair<double, double> BoxYawErrorWithCurvedClutter(std::uint64_t seed) {
+  core::Rng rng(seed, 7);
+  const double yaw = 20 * M_PI / 180;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> p, n;
+  auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+    p.push_back(point);
+    n.push_back((normal + Eigen::Vector3d(rng.Normal(0, 0.0175), rng.Normal(0, 0.0175), rng.Normal(0, 0.0175))).normalized());
+  };
+  // Faces +x (8 x 15 cm) and +y (12 x 15 cm) of a 12 x 8 x 15 cm box at the origin, 3 mm apart.
+  for (int i = 0; i < 1333; ++i) add(R * Eigen::Vector3d(0.06, rng.Uniform(-0.04, 0.04), rng.Uniform(0, 0.15)), R.col(0));
+  for (int i = 0; i < 2000; ++i) add(R * Eigen::Vector3d(rng.Uniform(-0.06, 0.06), 0.04, rng.Uniform(0, 0.15)), R.col(1));
+  // The arc, beside the +x face, denser (nearer the sensor).
+  const Eigen::Vector3d axis_at = R * Eigen::Vector3d(0.06, -0.1, 0);
+  for (int i = 0; i < 1500; ++i) {
+    const double a = yaw + rng.Uniform(5, 35) * M_PI / 180;
+    const Eigen::Vector3d radial(std::cos(a), std::sin(a), 0);
+    add(axis_at + 0.06 * radial + Eigen::Vector3d(0, 0, rng.Uniform(0, 0.15)), radial);
+  }
+  OrientedPoints op;
+  op.p.resize(3, static_cast<Eigen::Index>(p.size()));
+  op.n.resize(3, static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) op.p.col(static_cast<Eigen::Index>(i)) = p[i], op.n.col(static_cast<Eigen::Index>(i)) = n[i];
+  std::vector<int> all(p.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const core::Plane table{Eigen::Vector3d::UnitZ(), 0.0};
+  auto yaw_error = [&](const OrientedPoints& points) {
+    core::Rng fit_rng(seed, 8);
+    const BoxFit fit = FitBoxOnPlane(points, table, BoxFitOptions{}, fit_rng);
+    EXPECT_TRUE(fit.status.ok()) << fit.status.message();
+    const double a = std::atan2(fit.box.rotation(1, 0), fit.box.rotation(0, 0)) - yaw;
+    const double m = std::fmod(std::abs(a), M_PI / 2);
+    return std::min(m, M_PI / 2 - m) * 180 / M_PI;
+  };
+  const double without = yaw_error(op);
+  const RsdOptions rsd;
+  op.r_min = EstimateRsd(op.p, all, op.n, rsd).r_min;
+  op.r_cap_m = rsd.plane_radius_m;
+  return {yaw_error(op), without};
+}
+
+TEST(modeling_Fitting, BoxYawWeightedByTheMinimalRadiusIgnoresCurvedClutter) {
+  double with = 0, without = 0;
+  constexpr int kSeeds = 5;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const auto [w, wo] = BoxYawErrorWithCurvedClutter(seed);
+    std::cout << "seed " << seed << ": yaw error " << w << " deg with the RSD, " << wo << " deg without\n";
+    with += w / kSeeds, without += wo / kSeeds;
+  }
+  std::cout << "mean yaw error " << with << " deg with the RSD, " << without << " deg without\n";
+  // Measured: 1.50 deg with the RSD (1.23-1.59), 3.38 without (3.33-3.43).
+  EXPECT_LT(with, 1.7);
+  EXPECT_GT(without, 3.0);
+  EXPECT_LT(with, 0.5 * without);
+}
+
 // industrial/corner_pipes at 2.2-2.5 m, where the Kinect's depth steps are 14-18 mm: Euclidean
 // clustering breaks the pipes into dozens of pieces (43-44 model objects for 5 before the join);
 // joined where one primitive explains them, each pipe is one cylinder. Up is detected (walls and
@@ -333,8 +394,8 @@ TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
 // the MLS's. The paper's boxes start from "enough points with a capped minimal radius"; on the
 // Kinect's noise neither gives that: the minimal radius comes from the largest angle per distance
 // interval, which the noise sets. Measured: the box's faces 30 mm median (PCA) and 39 mm (MLS), capped
-// at 0.5% and 0.9% of the points; the can (r 33 mm) 24 and 29 mm. So the RSD is not used in the fits
-// yet (issue 6 note).
+// at 0.5% and 0.9% of the points; the can (r 33 mm) 24 and 29 mm. So the fits use it softly, as
+// weights and one more start rather than hard thresholds (README, "The RSD in the fits").
 TEST(modeling_Rsd, OnKinectPointsWithPcaAndMlsNormals) {
   const auto scene = testing::BuiltInScene("tabletop/box_can");
   const core::PointCloud scan = testing::KinectScan(scene, 1);

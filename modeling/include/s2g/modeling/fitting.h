@@ -12,7 +12,7 @@
 namespace s2g::modeling {
 
 /// Points (3 x N) and unit normals (3 x N) of one segment, world frame, and optionally each point's
-/// minimal surface radius (the RSD's r_min, rsd.h), for the fitters to use as the paper does
+/// minimal surface radius (the RSD's r_min, rsd.h), which the fitters then use as the paper does
 /// (Sec. III-B: "incorporated ... in the random sampling step for each model fitting algorithm").
 struct OrientedPoints {
   Eigen::Matrix3Xd p;
@@ -95,7 +95,9 @@ struct BoxFit {
 };
 /// An oriented box standing on `support` (one box axis along the support normal): the yaw comes from
 /// sample consensus on side-face normals, the faces from the median of the points that see them, and
-/// unseen faces from the extent of the other points (the back side a single view cannot see).
+/// unseen faces from the extent of the other points (the back side a single view cannot see). With
+/// the points' RSD (r_min), the yaw's samples are drawn, and its inliers and refinement weighted, by
+/// r_min / r_cap_m (the paper, Sec. IV-C); without it, uniformly.
 BoxFit FitBoxOnPlane(const OrientedPoints& points, const core::Plane& support, const BoxFitOptions& options,
                      core::Rng& rng);
 
