@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "least_squares.h"
 #include "robust_stats.h"
@@ -22,6 +23,13 @@ constexpr double kMinLineSine = 0.3;
 // inward (a cavity's wall) when it is below minus this: within 72.5 deg of the radial direction
 // (assumed; a bowl's wall at 45 deg has 0.71).
 constexpr double kRadialCos = 0.3;
+
+// Minimal radii below this are "very small" for the rotational fit (PreferredLines). Assumed, from
+// what the RSD (3 cm neighbourhood, PCA normals) reads on simulated Kinect views of tabletop/teapot
+// (seeds 1-3): it reads no radius below about 11 mm (a 90 deg turn across the neighbourhood); the
+// handles' and the spout's points (off the body's contour) have a median of 12-15 mm, 46-95% of
+// them below 15 mm, the bodies' contour inliers (r 41-68 mm) a median of 23-25 mm, 2-14% below.
+constexpr double kMinSampleRadiusM = 0.015;
 
 // Unit vectors e1, e2 orthogonal to u (and to each other).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Basis(const Eigen::Vector3d& u) {
@@ -131,6 +139,22 @@ Walls FitWalls(const HalfPlane& hp, const RotationalFitOptions& o) {
     if (in.Radius(h) >= out.Radius(h)) w.inner.reset();
   }
   return w;
+}
+
+// The lines of the points the paper prefers for rotational models (Sec. III-B: for them, points with
+// very high estimated minimal radius "are avoided along with points having a very small radius"):
+// with the RSD, those whose minimal radius is neither capped (planes: the support's edge, a flat
+// top) nor below kMinSampleRadiusM (noise, handles, stems: the paper's footnote 1). All lines without
+// the RSD, or when fewer than `min_lines` would remain.
+std::vector<Eigen::Index> PreferredLines(const OrientedPoints& lines, std::size_t min_lines) {
+  std::vector<Eigen::Index> all(lines.size()), preferred;
+  std::iota(all.begin(), all.end(), Eigen::Index{0});
+  if (!lines.has_rsd()) return all;
+  for (Eigen::Index i : all) {
+    const double r = lines.r_min[i];
+    if (r >= kMinSampleRadiusM && r < lines.r_cap_m) preferred.push_back(i);
+  }
+  return preferred.size() >= min_lines ? preferred : all;
 }
 
 double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -256,6 +280,11 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   // Several starts (the paper: the optimisation gets stuck in local optima on noisy data): all lines
   // from the first direction, then random samples of lines.
   consider(solve(lines, {centroid, u0}));
+  // With the RSD, one more start: all the lines of the points the paper prefers for rotational models
+  // (PreferredLines). The random samples stay uniform: drawn from the preferred lines instead, the
+  // fit measured better on average but not everywhere (README, "The RSD in the fits").
+  const std::vector<Eigen::Index> preferred = PreferredLines(lines, static_cast<std::size_t>(o.sample_lines));
+  if (preferred.size() < lines.size()) consider(solve(lines.Select(preferred), {centroid, u0}));
   for (int s = 0; s < o.samples; ++s) {
     std::vector<Eigen::Index> pick(static_cast<std::size_t>(o.sample_lines));
     for (auto& k : pick) k = static_cast<Eigen::Index>(rng.UniformInt(static_cast<std::uint64_t>(lines.size())));

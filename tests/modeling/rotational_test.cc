@@ -3,13 +3,16 @@
 // rejection of a cylinder that would fill observed free space (step 6).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <filesystem>
 
 #include "s2g/core/mesh.h"
 #include "s2g/eval/scene_eval.h"
 #include "s2g/modeling/autonomous.h"
 #include "s2g/modeling/rotational_fit.h"
+#include "s2g/modeling/rsd.h"
 #include "concave_panel.h"
 #include "kinect_scan.h"
 
@@ -73,6 +76,73 @@ TEST(modeling_Rotational, FitRecoversTheContourOfExactData) {
   for (double h = 0.01; h < 0.14; h += 0.005) worst = std::max(worst, std::abs(f.contour.Radius(h_base + h) - Vase::R(h)));
   EXPECT_LT(worst, 0.001);  // a cubic through one period's share of a sine: 0.6 mm measured
   EXPECT_FALSE(f.inner_contour.has_value());
+}
+
+// An upright mug body (r 40 mm, 10 cm high, the front half seen) with a handle: a tube of 6 mm radius
+// bent round a 3 cm circle in a plane through the axis, beside the body. The handle's normal lines
+// miss the body's axis; the RSD reads its small radius, and with it the rotational fit starts once more
+// from the lines of the points that are neither capped nor of a small radius (the paper, Sec. III-B). Points with 0.5 mm noise, normals with 2 deg. Returns the
+// axis position error (mm) with and without the RSD.
+std::pair<double, double> MugAxisErrorWithHandle(std::uint64_t seed) {
+  core::Rng rng(seed, 11);
+  const Eigen::Vector3d base(0.2, 0.1, 0.0), z = Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> p, n;
+  auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+    p.push_back(point + rng.Normal(0, 0.0005) * normal);
+    n.push_back((normal + Eigen::Vector3d(rng.Normal(0, 0.035), rng.Normal(0, 0.035), rng.Normal(0, 0.035))).normalized());
+  };
+  for (int i = 0; i < 3000; ++i) {  // the body, seen from -y
+    const double phi = -M_PI * rng.Uniform(), h = 0.1 * rng.Uniform();
+    const Eigen::Vector3d radial(std::cos(phi), std::sin(phi), 0);
+    add(base + h * z + 0.04 * radial, radial);
+  }
+  const Eigen::Vector3d handle_centre = base + Eigen::Vector3d(0.04 + 0.01, 0, 0.05);
+  for (int i = 0; i < 1500; ++i) {  // the handle's outer half, off the body's side (x > 0)
+    const double u = M_PI * (rng.Uniform() - 0.5), v = 2 * M_PI * rng.Uniform();
+    const Eigen::Vector3d centre_line = handle_centre + 0.03 * Eigen::Vector3d(std::cos(u), 0, std::sin(u));
+    const Eigen::Vector3d out = std::cos(v) * Eigen::Vector3d(std::cos(u), 0, std::sin(u)) + std::sin(v) * Eigen::Vector3d::UnitY();
+    if (out.y() > 0.3) continue;  // its back, hidden
+    add(centre_line + 0.006 * out, out);
+  }
+  OrientedPoints op;
+  op.p.resize(3, static_cast<Eigen::Index>(p.size()));
+  op.n.resize(3, static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) op.p.col(static_cast<Eigen::Index>(i)) = p[i], op.n.col(static_cast<Eigen::Index>(i)) = n[i];
+  RotationalFitOptions o;
+  o.inlier_threshold_m = 0.0015;
+  o.axis_prior = z;
+  o.upright = true;
+  auto axis_error = [&](const OrientedPoints& points) {
+    core::Rng fit_rng(seed, 12);
+    const RotationalFit f = FitRotational(points, o, fit_rng);
+    EXPECT_TRUE(f.status.ok()) << f.status.message();
+    const Eigen::Vector3d d = f.base - base;
+    return (d - d.dot(z) * z).norm() * 1000;
+  };
+  const double without = axis_error(op);
+  std::vector<int> all(p.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const RsdOptions rsd;
+  op.r_min = EstimateRsd(op.p, all, op.n, rsd).r_min;
+  op.r_cap_m = rsd.plane_radius_m;
+  return {axis_error(op), without};
+}
+
+TEST(modeling_Rotational, SamplesAvoidTheHandlesSmallRadius) {
+  std::vector<double> with, without;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto [w, wo] = MugAxisErrorWithHandle(seed);
+    std::cout << "seed " << seed << ": axis " << w << " mm off with the RSD, " << wo << " mm without\n";
+    with.push_back(w), without.push_back(wo);
+  }
+  std::sort(with.begin(), with.end());
+  std::sort(without.begin(), without.end());
+  std::cout << "axis error median " << with[2] << " mm with the RSD, " << without[2] << " mm without; worst "
+            << with.back() << " and " << without.back() << " mm\n";
+  // Measured: medians 0.069 and 1.0 mm, worst 0.12 and 29.6 mm (there a start on the handle's lines won).
+  EXPECT_LT(with[2], 0.15);
+  EXPECT_LT(with[2], 0.3 * without[2]);
+  EXPECT_LT(with.back(), 0.25);
 }
 
 TEST(modeling_Rotational, DistanceIsTheCylindersForAStraightProfile) {

@@ -64,6 +64,9 @@ struct RotationalFit {
   double rms_m = 0.0;
   core::Status status;
 };
+/// With the points' RSD (OrientedPoints::r_min), one more start is made from the normal lines of the
+/// points whose minimal radius is neither capped nor very small (the paper's preference for rotational
+/// models, Sec. III-B); without it, the fit is as it was.
 RotationalFit FitRotational(const OrientedPoints& points, const RotationalFitOptions& options, core::Rng& rng);
 
 /// One start of the axis optimisation of equation (4): the axis through a point and along a direction,
