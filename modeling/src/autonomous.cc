@@ -449,7 +449,7 @@ constexpr double kFreeformMaxEdge = 5.0;
 // seeds 1-3) a can's surface of revolution scores between 0.3% below and 1.6% above its cylinder (the
 // plausibility's sampling noise), a mug's 13% above.
 constexpr double kRicherModelGain = 0.05;
-double Score(const Candidate& c) { return static_cast<double>(c.inliers) * c.plausibility; }
+double Score(const Candidate& c) { return c.weighted_inliers * c.plausibility; }
 bool Explains(const Candidate& c, std::size_t cluster_points) {
   return static_cast<double>(c.inliers) >= kMinExplainedShare * static_cast<double>(cluster_points);
 }
@@ -492,16 +492,38 @@ struct Fits {
   }
 };
 
+// How well a point's measured minimal radius r_min fits the model's minimal surface radius there
+// (both capped at the RSD's plane cap): kRadiusFitFloor + (1 - kRadiusFitFloor) min(1, model / r_min).
+// One-sided, because range noise only turns normals more, so that the RSD reads radii below the
+// surface's (measured on simulated Kinect scans, tabletop/box_can: box faces 30 mm median, not the
+// 0.2 m cap; a 33 mm can 24 mm, modeling_Rsd.OnKinectPointsWithPcaAndMlsNormals): a point reading a
+// smaller radius than the model's tells little, one reading a larger radius (flatter than the model
+// says) contradicts it. A box (flat) is never contradicted; a cylinder or surface of revolution is
+// where its points read flatter than its radius. The floor keeps the weighting soft, as the Kinect's
+// r_min is noise-limited. Assumed: floors 0, 0.25 and 0.5 measured the same on the modeling tests'
+// figures (it changed one refit: the teapot scene's mug, seed 2, axis 2.5 -> 1.6 mm off), 0.8 lost
+// that; 0.5 is the softer of the equal ones.
+constexpr double kRadiusFitFloor = 0.5;
+double RadiusFit(double r_min, double model_radius, double cap) {
+  if (!std::isfinite(r_min) || !(r_min > 0)) return 1.0;
+  return kRadiusFitFloor + (1 - kRadiusFitFloor) * std::min(1.0, std::min(model_radius, cap) / std::min(r_min, cap));
+}
+
 // Every registered fitter's candidate (closed, completed on the unseen side), scored by the cluster
 // points on its surface.
 // A candidate's inliers (cluster points within t of its surface) and their rms distance.
+// With the RSD, each inlier is also weighted by how well its radius fits the model (the paper, Sec.
+// III-B: "The inliers are also weighted by how well their radius fits the model"): RadiusFit.
 void CountInliers(Candidate& c, const OrientedPoints& op, double t) {
   double ss = 0;
   c.inliers = 0;
+  c.weighted_inliers = 0;
+  const bool rsd = op.has_rsd() && c.surface_radius;
   for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
     const double d = c.distance(op.p.col(i));
     if (d < t) {
       ++c.inliers;
+      c.weighted_inliers += rsd ? RadiusFit(op.r_min[i], c.surface_radius(op.p.col(i)), op.r_cap_m) : 1.0;
       ss += d * d;
     }
   }

@@ -3,6 +3,7 @@
 // file under candidates/, registered once in CandidateFitters(); the pipeline scores every candidate
 // the same way (points within the inlier threshold of its surface) and chooses among them.
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -27,11 +28,20 @@ struct Candidate {
   ObjectParams params;
   core::TriangleMesh mesh;
   std::function<double(const Eigen::Vector3d&)> distance;  ///< unsigned distance to the model's surface
+  /// The model's minimal surface radius (1 / the largest principal curvature) at the surface point
+  /// nearest to p, what the RSD's r_min measures there; +infinity on flat faces. Unset: flat everywhere.
+  std::function<double(const Eigen::Vector3d&)> surface_radius;
   int parameters = 0;         ///< its free parameters: a richer model must explain clearly more
   std::size_t inliers = 0;    ///< cluster points within the threshold of the surface
+  /// The inliers, each weighted by how well its minimal radius fits the model (the choice's; equal to
+  /// inliers without the RSD).
+  double weighted_inliers = 0.0;
   double rms = 0.0;           ///< of the inliers' distances
   double plausibility = 1.0;  ///< 1 - its share of surface in observed free space
 };
+
+/// Candidate::surface_radius of a flat face.
+inline constexpr double kFlat = std::numeric_limits<double>::infinity();
 
 /// A fitter proposes at most one candidate.
 struct CandidateFitter {

@@ -196,6 +196,19 @@ double Contour::Slope(double h) const {
   return d / h_half;
 }
 
+// r'' by central differences of the slope over kCurvatureStepM (assumed: a tenth of the lowest
+// lathes' height, the scenes' 5 cm bowls; the contour is a polynomial of degree <= 5, smooth at that step).
+constexpr double kCurvatureStepM = 0.005;
+double Contour::SmallerPrincipalRadius(double h) const {
+  const double s = Slope(h), q = 1 + s * s;
+  const double lo = h_lo + kCurvatureStepM, hi = std::max(lo, h_hi - kCurvatureStepM);
+  const double hc = std::clamp(h, lo, hi);
+  const double s2 = (Slope(hc + kCurvatureStepM) - Slope(hc - kCurvatureStepM)) / (2 * kCurvatureStepM);
+  const double parallel = std::abs(Radius(h)) * std::sqrt(q);
+  const double meridian = s2 != 0 ? std::pow(q, 1.5) / std::abs(s2) : std::numeric_limits<double>::infinity();
+  return std::min(parallel, meridian);
+}
+
 Eigen::Vector3d NearestAxisPoint(const OrientedPoints& lines, const Eigen::Vector3d& direction,
                                  const Eigen::Vector3d& near) {
   const Eigen::Vector3d u = direction.normalized();

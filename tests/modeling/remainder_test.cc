@@ -42,7 +42,8 @@ Modeled ModelTeapots(std::uint64_t seed, int mesh_segments) {
 // Measured over seeds 1-3 at 16 segments (the paper's teapots took "roughly 600 faces"): the teapot
 // comes out in 450-460 faces, its handle and spout as 2 parts, mirrored about a plane 2-4 deg from
 // its own, F@5mm 0.869-0.886 against 0.842-0.871 for its body alone (+0.016 to +0.027); the mug's
-// handle 1 part, mirrored, the plane 2.0-5.5 deg off, F@5mm 0.966-0.982 (body alone 0.956-0.973).
+// handle 1 part, mirrored, the plane 2.0-5.5 deg off, F@5mm 0.980-0.983 (body alone 0.972-0.973; seed
+// 2's was 0.966 before the RSD-weighted choice kept the mug's refit without its handle).
 // The teapot's body axis is 0.71-1.90 mm off, its profile 3.23-4.16 mm RMS (the unseen underside).
 class modeling_Remainder : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjectsPlane) {
@@ -81,7 +82,7 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
       EXPECT_GT(om.distances->fscore, 0.85);
       EXPECT_GT(om.distances->fscore, body_f + 0.012);
     } else {
-      EXPECT_GT(om.distances->fscore, 0.96);
+      EXPECT_GT(om.distances->fscore, 0.975);
       EXPECT_GT(om.distances->fscore, body_f + 0.005);
     }
   }

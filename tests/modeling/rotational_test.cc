@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 #include <filesystem>
+#include <functional>
 
 #include "s2g/core/mesh.h"
 #include "s2g/eval/scene_eval.h"
@@ -143,6 +144,46 @@ TEST(modeling_Rotational, SamplesAvoidTheHandlesSmallRadius) {
   EXPECT_LT(with[2], 0.15);
   EXPECT_LT(with[2], 0.3 * without[2]);
   EXPECT_LT(with.back(), 0.25);
+}
+
+// The model's minimal radius that the choice compares with the RSD's (Contour::SmallerPrincipalRadius),
+// on contours fitted to exact points: a sphere's zone (both principal radii are the sphere's), a
+// cylinder's (its radius) and a cone's (the parallel's normal section, r sqrt(1 + r'^2)).
+TEST(modeling_Rotational, SmallerPrincipalRadiusOfFittedContours) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  auto fit = [&](const std::function<double(double)>& r, const std::function<double(double)>& dr, double h0, double h1) {
+    OrientedPoints op;
+    op.p.resize(3, 3000);
+    op.n.resize(3, 3000);
+    core::Rng rng(5, 0);
+    for (Eigen::Index i = 0; i < 3000; ++i) {
+      const double h = rng.Uniform(h0, h1), phi = M_PI * (rng.Uniform() - 0.5);
+      const Eigen::Vector3d radial(std::cos(phi), std::sin(phi), 0);
+      op.p.col(i) = h * z + r(h) * radial;
+      op.n.col(i) = (radial - dr(h) * z).normalized();
+    }
+    RotationalFitOptions o;
+    o.inlier_threshold_m = 0.001;
+    o.axis_prior = z;
+    o.upright = true;
+    core::Rng fit_rng(6, 0);
+    const RotationalFit f = FitRotational(op, o, fit_rng);
+    EXPECT_TRUE(f.status.ok()) << f.status.message();
+    return f;
+  };
+  constexpr double kR = 0.05;
+  const RotationalFit sphere = fit([](double h) { return std::sqrt(kR * kR - h * h); },
+                                   [](double h) { return -h / std::sqrt(kR * kR - h * h); }, -0.03, 0.03);
+  const RotationalFit cylinder = fit([](double) { return 0.04; }, [](double) { return 0.0; }, 0.0, 0.1);
+  const RotationalFit cone = fit([](double h) { return 0.05 - 0.2 * h; }, [](double) { return -0.2; }, 0.0, 0.1);
+  for (double t : {0.2, 0.5, 0.8}) {  // heights inside each contour, as shares of its span
+    auto at = [&](const RotationalFit& f) { return f.contour.h_lo + t * (f.contour.h_hi - f.contour.h_lo); };
+    const double hs = at(sphere), hc = at(cone);
+    EXPECT_NEAR(sphere.contour.SmallerPrincipalRadius(hs), kR, 0.002) << t;  // the meridian's and the parallel's
+    EXPECT_NEAR(cylinder.contour.SmallerPrincipalRadius(at(cylinder)), 0.04, 1e-4) << t;
+    const double h_cone = cone.base.dot(z) + hc;  // contour heights are measured from the fit's base
+    EXPECT_NEAR(cone.contour.SmallerPrincipalRadius(hc), (0.05 - 0.2 * h_cone) * std::sqrt(1 + 0.04), 5e-4) << t;
+  }
 }
 
 TEST(modeling_Rotational, DistanceIsTheCylindersForAStraightProfile) {

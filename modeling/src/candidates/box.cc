@@ -12,6 +12,7 @@ std::optional<Candidate> FitBoxCandidate(const CandidateInput& in, core::Rng& rn
   c.params = bf.box;
   c.mesh = core::MakeBoxMesh(bf.box);
   c.distance = [box = bf.box](const Eigen::Vector3d& p) { return DistanceToBox(box, p); };
+  c.surface_radius = [](const Eigen::Vector3d&) { return kFlat; };  // flat faces (the edges are not weighed)
   c.parameters = 6; // on the support: position 2, yaw 1, size 3
   return c;
 }

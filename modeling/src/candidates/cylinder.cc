@@ -27,6 +27,12 @@ std::optional<Candidate> FitCylinderCandidate(const CandidateInput& in, core::Rn
   out.params = c;
   out.mesh = core::MakeCylinderMesh(c, in.mesh_segments);
   out.distance = [c](const Eigen::Vector3d& p) { return DistanceToCylinder(c, p); };
+  // The side's radius, or flat where the nearest surface is a cap.
+  out.surface_radius = [c](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d v = p - c.center;
+    const double h = v.dot(c.axis), r = (v - h * c.axis).norm();
+    return std::abs(r - c.radius) <= std::abs(std::abs(h) - 0.5 * c.height) ? c.radius : kFlat;
+  };
   out.parameters = 6; // axis 4, radius, height
   return out;
 }

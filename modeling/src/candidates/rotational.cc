@@ -16,6 +16,7 @@ constexpr std::size_t kCavityMinPoints = 30;
 constexpr double kCavityMinShare = 0.03;
 constexpr double kMinWallM = 0.002;
 constexpr double kFloorNormalDeg = 20.0;
+
 }  // namespace
 
 std::optional<Candidate> FitRotationalCandidate(const CandidateInput& in, core::Rng& rng) {
@@ -80,6 +81,19 @@ std::optional<Candidate> FitRotationalCandidate(const CandidateInput& in, core::
   // Axis position 2, height 1, and the coefficients of each wall's contour.
   c.parameters = 3 + static_cast<int>(ct.c.size()) + (cavity ? static_cast<int>(rf.inner_contour->c.size()) + 1 : 0);
   c.distance = [shape](const Eigen::Vector3d& p) { return DistanceToRotational(shape, p); };
+  // The wall nearest to p (the outer one, or a cavity's), or flat where the top or the bottom is nearer.
+  const Contour inner_wall = cavity ? *rf.inner_contour : Contour{};
+  const double bottom_h = shape.profile.back().y();  // the cavity's floor, or the top when closed
+  c.surface_radius = [shape, ct, cavity, inner_wall, h0, top, bottom_h](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - shape.base;
+    const double h = d.dot(shape.axis), r = (d - h * shape.axis).norm();
+    double to_flat = std::min(std::abs(h), std::abs(h - top));
+    if (cavity) to_flat = std::min(to_flat, std::abs(h - bottom_h));
+    const double to_outer = std::abs(r - ct.Radius(h + h0));
+    const double to_inner = cavity ? std::abs(r - inner_wall.Radius(h + h0)) : kFlat;
+    if (to_flat < std::min(to_outer, to_inner)) return kFlat;
+    return (to_outer <= to_inner ? ct : inner_wall).SmallerPrincipalRadius(h + h0);
+  };
   return c;
 }
 

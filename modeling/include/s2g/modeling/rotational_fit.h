@@ -50,6 +50,12 @@ struct Contour {
   double h_mid = 0.0, h_half = 1.0, h_lo = 0.0, h_hi = 0.0;
   double Radius(double h) const;
   double Slope(double h) const;  ///< dr/dh
+  /// The smaller principal radius (1 / the larger principal curvature, in absolute value) of the
+  /// surface the contour sweeps, at height h: the smaller of the parallel's normal section,
+  /// r sqrt(1 + r'^2), and the meridian's, (1 + r'^2)^1.5 / |r''| (infinite where r'' = 0); what the
+  /// RSD's minimal radius measures there. r'' is taken inside [h_lo, h_hi] (the extrapolation's kinks
+  /// at the ends are not the surface's).
+  double SmallerPrincipalRadius(double h) const;
 };
 
 struct RotationalFit {
