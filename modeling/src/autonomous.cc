@@ -443,7 +443,8 @@ constexpr double kMinExplainedShare = 0.5;
 constexpr double kFreeformMaxEdge = 5.0;
 
 // The choice (the paper: by inliers, residual and verification): the score of a candidate is its
-// inliers weighted by its plausibility; a candidate with more parameters replaces a simpler one only
+// inliers, each weighted by how well its minimal radius fits the model (RadiusFit, with the RSD),
+// times its plausibility; a candidate with more parameters replaces a simpler one only
 // when it scores kRicherModelGain more (a surface of revolution also fits a can, by a few points);
 // equal scores go to the smaller residual. The gain is assumed: on simulated Kinect scans (mixed,
 // seeds 1-3) a can's surface of revolution scores between 0.3% below and 1.6% above its cylinder (the
