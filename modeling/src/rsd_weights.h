@@ -1,8 +1,7 @@
 #pragma once
-// How the fits use the RSD's minimal radius (internal to modeling): the paper's Sec. III-B, "for
-// fitting boxes points with very high estimated minimal radius are preferred, while for rotational
-// models they are avoided along with points having a very small radius. We incorporated this
-// preference in the random sampling step for each model fitting algorithm."
+// The box fit's use of the RSD's minimal radius (internal to modeling): the paper's Sec. III-B, "for
+// fitting boxes points with very high estimated minimal radius are preferred [...]. We incorporated
+// this preference in the random sampling step for each model fitting algorithm."
 #include <algorithm>
 #include <cmath>
 #include <vector>

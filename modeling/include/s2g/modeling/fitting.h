@@ -12,8 +12,8 @@
 namespace s2g::modeling {
 
 /// Points (3 x N) and unit normals (3 x N) of one segment, world frame, and optionally each point's
-/// minimal surface radius (the RSD's r_min, rsd.h), which the fitters then use as the paper does
-/// (Sec. III-B: "incorporated ... in the random sampling step for each model fitting algorithm").
+/// minimal surface radius (the RSD's r_min, rsd.h), which the box and rotational fits use as the
+/// paper's Sec. III-B prefers points for them (FitBoxOnPlane, FitRotational).
 struct OrientedPoints {
   Eigen::Matrix3Xd p;
   Eigen::Matrix3Xd n;
