@@ -221,7 +221,7 @@ Scored ModelAndScore(const std::string& scene_name, std::uint64_t seed) {
 }
 
 // The "Must show": lathes' profiles from one view within 3 mm RMS. Measured over seeds 1-3:
-// tabletop/lathes bowl 0.78-1.29 mm, vase 1.62-2.40, bottle 1.04-2.11; tabletop/mixed mug 0.72-1.16,
+// tabletop/lathes bowl 0.78-1.29 mm, vase 1.62-2.40, bottle 1.04-2.11; tabletop/mixed mug 0.72-1.10,
 // bowl 1.64-2.38 (with the statistical outlier removal; 0.40-2.54 overall before); axes within
 // 0.07 deg; F@5mm >= 0.99 but for seed 1's vase (0.879) and seed 2's bottle (0.918); the box and the
 // can keep their types.
