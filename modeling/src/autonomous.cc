@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 #include <cmath>
 
@@ -21,6 +22,7 @@
 #include "s2g/modeling/free_space.h"
 #include "s2g/modeling/normals.h"
 #include "s2g/modeling/preprocess.h"
+#include "s2g/modeling/rsd.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -493,8 +495,7 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
     for (std::size_t k = 0; k < clean.kept.size(); ++k)
       if (std::isfinite(clean.points.n(0, static_cast<Eigen::Index>(k)))) with_normal.push_back(static_cast<int>(k));
     if (with_normal.size() < static_cast<std::size_t>(o.min_cluster_points)) continue;
-    c.points.p = Columns(clean.points.p, with_normal);
-    c.points.n = Columns(clean.points.n, with_normal);
+    c.points = clean.points.Select(with_normal);
     std::vector<int> kept;
     for (int k : with_normal) kept.push_back(clean.kept[static_cast<std::size_t>(k)]);
     auto valid_of = [&](int k) { return rest[static_cast<std::size_t>(cl[static_cast<std::size_t>(k)])]; };
@@ -507,6 +508,20 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
     out.push_back(std::move(c));
   }
   return out;
+}
+
+// Stage "rsd": each cluster's per-point minimal surface radius, after its normals (the paper, Sec. IV:
+// "at each point the surface normal and the minimal curve radius are estimated"), with the default
+// RsdOptions (3 cm, capped at 0.2 m). It goes with the points into every part, union and refit of
+// the cluster (OrientedPoints::Select, Append), for the fits.
+void EstimateClusterRsd(std::vector<Cluster>& clusters) {
+  const RsdOptions rsd_options;
+  for (Cluster& c : clusters) {
+    std::vector<int> all(c.points.size());
+    std::iota(all.begin(), all.end(), 0);
+    c.points.r_min = EstimateRsd(c.points.p, all, c.points.n, rsd_options).r_min;
+    c.points.r_cap_m = rsd_options.plane_radius_m;
+  }
 }
 
 // The faces of a box (bit k for face k: -x, +x, -y, +y, -z, +z of the box frame) on which at least
@@ -566,13 +581,14 @@ constexpr double kMinExplainedShare = 0.5;
 constexpr double kFreeformMaxEdge = 5.0;
 
 // The choice (the paper: by inliers, residual and verification): the score of a candidate is its
-// inliers weighted by its plausibility; a candidate with more parameters replaces a simpler one only
+// inliers, each weighted by how well its minimal radius fits the model (RadiusFit, with the RSD),
+// times its plausibility; a candidate with more parameters replaces a simpler one only
 // when it scores kRicherModelGain more (a surface of revolution also fits a can, by a few points);
 // equal scores go to the smaller residual. The gain is assumed: on simulated Kinect scans (mixed,
 // seeds 1-3) a can's surface of revolution scores between 0.3% below and 1.6% above its cylinder (the
 // plausibility's sampling noise), a mug's 13% above.
 constexpr double kRicherModelGain = 0.05;
-double Score(const Candidate& c) { return static_cast<double>(c.inliers) * c.plausibility; }
+double Score(const Candidate& c) { return c.weighted_inliers * c.plausibility; }
 bool Explains(const Candidate& c, std::size_t cluster_points) {
   return static_cast<double>(c.inliers) >= kMinExplainedShare * static_cast<double>(cluster_points);
 }
@@ -615,16 +631,38 @@ struct Fits {
   }
 };
 
+// How well a point's measured minimal radius r_min fits the model's minimal surface radius there
+// (both capped at the RSD's plane cap): kRadiusFitFloor + (1 - kRadiusFitFloor) min(1, model / r_min).
+// One-sided, because range noise only turns normals more, so that the RSD reads radii below the
+// surface's (measured on simulated Kinect scans, tabletop/box_can: box faces 30 mm median, not the
+// 0.2 m cap; a 33 mm can 24 mm, modeling_Rsd.OnKinectPointsWithPcaAndMlsNormals): a point reading a
+// smaller radius than the model's tells little, one reading a larger radius (flatter than the model
+// says) contradicts it. A box (flat) is never contradicted; a cylinder or surface of revolution is
+// where its points read flatter than its radius. The floor keeps the weighting soft, as the Kinect's
+// r_min is noise-limited. Assumed: floors 0, 0.25 and 0.5 measured the same on the modeling tests'
+// figures (it changed one refit: the teapot scene's mug, seed 2, axis 2.5 -> 1.6 mm off), 0.8 lost
+// that; 0.5 is the softer of the equal ones.
+constexpr double kRadiusFitFloor = 0.5;
+double RadiusFit(double r_min, double model_radius, double cap) {
+  if (!std::isfinite(r_min) || !(r_min > 0)) return 1.0;
+  return kRadiusFitFloor + (1 - kRadiusFitFloor) * std::min(1.0, std::min(model_radius, cap) / std::min(r_min, cap));
+}
+
 // Every registered fitter's candidate (closed, completed on the unseen side), scored by the cluster
 // points on its surface.
 // A candidate's inliers (cluster points within t of its surface) and their rms distance.
+// With the RSD, each inlier is also weighted by how well its radius fits the model (the paper, Sec.
+// III-B: "The inliers are also weighted by how well their radius fits the model"): RadiusFit.
 void CountInliers(Candidate& c, const OrientedPoints& op, double t) {
   double ss = 0;
   c.inliers = 0;
+  c.weighted_inliers = 0;
+  const bool rsd = op.has_rsd() && c.surface_radius;
   for (Eigen::Index i = 0; i < op.p.cols(); ++i) {
     const double d = c.distance(op.p.col(i));
     if (d < t) {
       ++c.inliers;
+      c.weighted_inliers += rsd ? RadiusFit(op.r_min[i], c.surface_radius(op.p.col(i)), op.r_cap_m) : 1.0;
       ss += d * d;
     }
   }
@@ -678,7 +716,7 @@ std::optional<Candidate> RefitWithout(const Candidate& best, const OrientedPoint
   std::vector<int> keep;
   for (std::size_t k = 0; k < op.size(); ++k)
     if (!dropped[k]) keep.push_back(static_cast<int>(k));
-  const OrientedPoints rest{Columns(op.p, keep), Columns(op.n, keep)};
+  const OrientedPoints rest = op.Select(keep);
   const std::string type = ObjectType(best.params);
   for (const auto& fitter : internal::CandidateFitters()) {
     if (fitter.name != type) continue;
@@ -767,10 +805,7 @@ bool Near(const Cluster& a, const Cluster& b, double gap) {
 }
 Cluster Union(const Cluster& a, const Cluster& b) {
   Cluster u;
-  u.points.p.resize(3, a.points.p.cols() + b.points.p.cols());
-  u.points.n.resize(3, a.points.n.cols() + b.points.n.cols());
-  u.points.p << a.points.p, b.points.p;
-  u.points.n << a.points.n, b.points.n;
+  u.points = a.points.Append(b.points);
   u.index = a.index;
   u.index.insert(u.index.end(), b.index.begin(), b.index.end());
   u.lo = a.lo.cwiseMin(b.lo);
@@ -819,8 +854,7 @@ constexpr std::size_t kSplitMaxCuts = 3;
 
 Cluster Part(const Cluster& c, const std::vector<int>& idx) {
   Cluster out;
-  out.points.p = Columns(c.points.p, idx);
-  out.points.n = Columns(c.points.n, idx);
+  out.points = c.points.Select(idx);
   for (int k : idx) out.index.push_back(c.index[static_cast<std::size_t>(k)]);
   out.lo = out.points.p.rowwise().minCoeff();
   out.hi = out.points.p.rowwise().maxCoeff();
@@ -1104,8 +1138,10 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   std::vector<int> board_of;
   rest = OverSupports(P, rest, support, board_of);
   if (rest.empty()) return done(Status::Ok());
-  const std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
+  std::vector<Cluster> clusters = ClusterObjects(scan, valid, rest, o);
   clock.Stage("normals and clusters");
+  EstimateClusterRsd(clusters);
+  clock.Stage("rsd");
 
   // The fits decide which clusters are one object; then each object's model is chosen with the
   // free-space verification. A cluster stands on the board under most of its points.

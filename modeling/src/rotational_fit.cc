@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "least_squares.h"
 #include "robust_stats.h"
@@ -22,6 +23,13 @@ constexpr double kMinLineSine = 0.3;
 // inward (a cavity's wall) when it is below minus this: within 72.5 deg of the radial direction
 // (assumed; a bowl's wall at 45 deg has 0.71).
 constexpr double kRadialCos = 0.3;
+
+// Minimal radii below this are "very small" for the rotational fit (PreferredLines). Assumed, from
+// what the RSD (3 cm neighbourhood, PCA normals) reads on simulated Kinect views of tabletop/teapot
+// (seeds 1-3): it reads no radius below about 11 mm (a 90 deg turn across the neighbourhood); the
+// handles' and the spout's points (off the body's contour) have a median of 12-15 mm, 46-95% of
+// them below 15 mm, the bodies' contour inliers (r 41-68 mm) a median of 23-25 mm, 2-14% below.
+constexpr double kMinSampleRadiusM = 0.015;
 
 // Unit vectors e1, e2 orthogonal to u (and to each other).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Basis(const Eigen::Vector3d& u) {
@@ -133,19 +141,24 @@ Walls FitWalls(const HalfPlane& hp, const RotationalFitOptions& o) {
   return w;
 }
 
-double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) / kDeg;
+// The lines of the points the paper prefers for rotational models (Sec. III-B: for them, points with
+// very high estimated minimal radius "are avoided along with points having a very small radius"):
+// with the RSD, those whose minimal radius is neither capped (planes: the support's edge, a flat
+// top) nor below kMinSampleRadiusM (noise, handles, stems: the paper's footnote 1). All lines without
+// the RSD, or when fewer than `min_lines` would remain.
+std::vector<Eigen::Index> PreferredLines(const OrientedPoints& lines, std::size_t min_lines) {
+  std::vector<Eigen::Index> all(lines.size()), preferred;
+  std::iota(all.begin(), all.end(), Eigen::Index{0});
+  if (!lines.has_rsd()) return all;
+  for (Eigen::Index i : all) {
+    const double r = lines.r_min[i];
+    if (r >= kMinSampleRadiusM && r < lines.r_cap_m) preferred.push_back(i);
+  }
+  return preferred.size() >= min_lines ? preferred : all;
 }
 
-OrientedPoints Subset(const OrientedPoints& op, const std::vector<Eigen::Index>& idx) {
-  OrientedPoints s;
-  s.p.resize(3, static_cast<Eigen::Index>(idx.size()));
-  s.n.resize(3, static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    s.p.col(static_cast<Eigen::Index>(k)) = op.p.col(idx[k]);
-    s.n.col(static_cast<Eigen::Index>(k)) = op.n.col(idx[k]);
-  }
-  return s;
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) / kDeg;
 }
 }  // namespace
 
@@ -181,6 +194,19 @@ double Contour::Slope(double h) const {
   double d = 0.0;
   for (Eigen::Index k = c.size() - 1; k >= 1; --k) d = d * t + static_cast<double>(k) * c[k];
   return d / h_half;
+}
+
+// r'' by central differences of the slope over kCurvatureStepM (assumed: a tenth of the lowest
+// lathes' height, the scenes' 5 cm bowls; the contour is a polynomial of degree <= 5, smooth at that step).
+constexpr double kCurvatureStepM = 0.005;
+double Contour::SmallerPrincipalRadius(double h) const {
+  const double s = Slope(h), q = 1 + s * s;
+  const double lo = h_lo + kCurvatureStepM, hi = std::max(lo, h_hi - kCurvatureStepM);
+  const double hc = std::clamp(h, lo, hi);
+  const double s2 = (Slope(hc + kCurvatureStepM) - Slope(hc - kCurvatureStepM)) / (2 * kCurvatureStepM);
+  const double parallel = std::abs(Radius(h)) * std::sqrt(q);
+  const double meridian = s2 != 0 ? std::pow(q, 1.5) / std::abs(s2) : std::numeric_limits<double>::infinity();
+  return std::min(parallel, meridian);
 }
 
 Eigen::Vector3d NearestAxisPoint(const OrientedPoints& lines, const Eigen::Vector3d& direction,
@@ -236,7 +262,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
                               std::to_string(o.sample_lines) + " needed)");
     return fit;
   }
-  const OrientedPoints lines = Subset(op, side);
+  const OrientedPoints lines = op.Select(side);
   // The first start's direction: the prior, or the direction the normals vary least along (a
   // cylinder's normals are orthogonal to its axis).
   Eigen::Vector3d u0;
@@ -251,7 +277,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   std::vector<Eigen::Index> even;
   const Eigen::Index stride = std::max<Eigen::Index>(1, op.p.cols() / o.score_points);
   for (Eigen::Index i = 0; i < op.p.cols(); i += stride) even.push_back(i);
-  const OrientedPoints scored = Subset(op, even);
+  const OrientedPoints scored = op.Select(even);
   std::optional<Walls> best;
   Axis best_axis;
   // Each start: the axis through the sample's lines, upright (its position in closed form) or free.
@@ -267,10 +293,15 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   // Several starts (the paper: the optimisation gets stuck in local optima on noisy data): all lines
   // from the first direction, then random samples of lines.
   consider(solve(lines, {centroid, u0}));
+  // With the RSD, one more start: all the lines of the points the paper prefers for rotational models
+  // (PreferredLines). The random samples stay uniform: drawn from the preferred lines instead, the
+  // fit measured better on average but not everywhere (README, "The RSD in the fits").
+  const std::vector<Eigen::Index> preferred = PreferredLines(lines, static_cast<std::size_t>(o.sample_lines));
+  if (preferred.size() < lines.size()) consider(solve(lines.Select(preferred), {centroid, u0}));
   for (int s = 0; s < o.samples; ++s) {
     std::vector<Eigen::Index> pick(static_cast<std::size_t>(o.sample_lines));
     for (auto& k : pick) k = static_cast<Eigen::Index>(rng.UniformInt(static_cast<std::uint64_t>(lines.size())));
-    const OrientedPoints sample = Subset(lines, pick);
+    const OrientedPoints sample = lines.Select(pick);
     consider(solve(sample, {centroid, u0}));
   }
   if (!best) {
@@ -283,7 +314,7 @@ RotationalFit FitRotational(const OrientedPoints& op, const RotationalFitOptions
   {
     std::vector<Eigen::Index> in(best->outer->inliers.begin(), best->outer->inliers.end());
     if (best->inner) in.insert(in.end(), best->inner->inliers.begin(), best->inner->inliers.end());
-    consider(solve(Subset(scored, in), best_axis));
+    consider(solve(scored.Select(in), best_axis));
   }
   Axis axis = best_axis;
   if (prior && axis.direction.dot(*prior) < 0) axis.direction = -axis.direction;

@@ -199,7 +199,7 @@ TEST(modeling_GeneratedTabletops, IssueSixGoals) {
   CheckGoal("share of lathes with profile RMS <= 3 mm", a.profile_rms_m.ShareAtMost(0.003), 1.0, 0.88, false, 1, "");
   CheckGoal("share of objects with F@5mm >= 0.9", a.fscore.ShareAtLeast(0.9), 1.0, 0.92, false, 1, "");
   // The tails, so that a regression of the worst objects shows: measured 0.800, 0.956, 0.852 of the
-  // objects within the median goals' limits; 90th percentiles 1.747 mm, 3.430 mm, 2.464 mm.
+  // objects within the median goals' limits; 90th percentiles 1.747 mm, 3.500 mm, 2.464 mm.
   CheckTail("share |cylinder radius error| <= 1.5 mm", a.cylinder_radius_abs_m.ShareAtMost(0.0015), 0.75, false, 1, "");
   CheckTail("share cylinder axis error <= 2 deg", a.cylinder_axis_deg.ShareAtMost(2.0), 0.93, false, 1, "");
   CheckTail("share box max |size error| <= 3 mm", a.box_max_size_m.ShareAtMost(0.003), 0.80, false, 1, "");

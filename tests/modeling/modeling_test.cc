@@ -186,16 +186,16 @@ TEST_P(modeling_Shelves, ObjectsOnEachBoardStandOnIt) {
     EXPECT_EQ(o.model_type, o.gt_type) << o.name;
     EXPECT_NEAR(-mo->stands_on.d / mo->stands_on.normal.z(), -gt->stands_on.d, 0.003) << o.name;
     ASSERT_TRUE(o.distances.has_value()) << o.name;
-    EXPECT_GT(o.distances->fscore, 0.82) << o.name;  // 0.837 (high_can, seed 1: radius +2.4 mm) to 1.000 measured
+    EXPECT_GT(o.distances->fscore, 0.82) << o.name;  // 0.834 (high_can, seed 1: radius +2.4 mm) to 1.000 measured
   }
-  // The boards' tops are the support's (their front edges, 10% of their points, are not: a table's
+  // The boards' tops are the support's (their front edges, 6-7% of their points, are not: a table's
   // aren't either).
   std::size_t n = 0, right = 0;
   for (std::size_t i = 0; i < gt_labels.size(); ++i)
     if (gt_labels[i] == core::kLabelSupport) ++n, right += r.segments.label[i] == core::kLabelSupport;
   ASSERT_GT(n, 10000u);
   std::cout << "seed " << GetParam() << ": " << static_cast<double>(right) / static_cast<double>(n) << " of the boards' points on a support\n";
-  EXPECT_GT(static_cast<double>(right) / static_cast<double>(n), 0.89);  // 0.90-0.91 measured
+  EXPECT_GT(static_cast<double>(right) / static_cast<double>(n), 0.92);  // 0.934-0.936 measured
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Shelves, ::testing::Values(1, 2, 3));
 
@@ -263,6 +263,67 @@ TEST(modeling_Fitting, PlaneRansacWithNormalsTakesNoStripForAPlane) {
   o.normals = &n;
   const PlaneFit with_normals = FitPlane(p, o, rng);
   EXPECT_FALSE(with_normals.status.ok());
+}
+
+// A box standing on z = 0 (yaw 20 deg; two sides seen) whose cluster also holds a curved part, an arc of
+// a 6 cm cylinder whose normals turn from 5 to 35 deg past the box's yaw (clutter leaning on it). Normals
+// with 1 deg noise, the RSD from them (rsd.h defaults). The yaw's sample consensus counts the arc's
+// normals near the box's as inliers; weighted by their minimal radius (the paper, Sec. IV-C), they
+// count less. Returns the yaw error (deg) with and without the RSD.
+std::pair<double, double> BoxYawErrorWithCurvedClutter(std::uint64_t seed) {
+  core::Rng rng(seed, 7);
+  const double yaw = 20 * M_PI / 180;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> p, n;
+  auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+    p.push_back(point);
+    n.push_back((normal + Eigen::Vector3d(rng.Normal(0, 0.0175), rng.Normal(0, 0.0175), rng.Normal(0, 0.0175))).normalized());
+  };
+  // Faces +x (8 x 15 cm) and +y (12 x 15 cm) of a 12 x 8 x 15 cm box at the origin, 3 mm apart.
+  for (int i = 0; i < 1333; ++i) add(R * Eigen::Vector3d(0.06, rng.Uniform(-0.04, 0.04), rng.Uniform(0, 0.15)), R.col(0));
+  for (int i = 0; i < 2000; ++i) add(R * Eigen::Vector3d(rng.Uniform(-0.06, 0.06), 0.04, rng.Uniform(0, 0.15)), R.col(1));
+  // The arc, beside the +x face, denser (nearer the sensor).
+  const Eigen::Vector3d axis_at = R * Eigen::Vector3d(0.06, -0.1, 0);
+  for (int i = 0; i < 1500; ++i) {
+    const double a = yaw + rng.Uniform(5, 35) * M_PI / 180;
+    const Eigen::Vector3d radial(std::cos(a), std::sin(a), 0);
+    add(axis_at + 0.06 * radial + Eigen::Vector3d(0, 0, rng.Uniform(0, 0.15)), radial);
+  }
+  OrientedPoints op;
+  op.p.resize(3, static_cast<Eigen::Index>(p.size()));
+  op.n.resize(3, static_cast<Eigen::Index>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) op.p.col(static_cast<Eigen::Index>(i)) = p[i], op.n.col(static_cast<Eigen::Index>(i)) = n[i];
+  std::vector<int> all(p.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const core::Plane table{Eigen::Vector3d::UnitZ(), 0.0};
+  auto yaw_error = [&](const OrientedPoints& points) {
+    core::Rng fit_rng(seed, 8);
+    const BoxFit fit = FitBoxOnPlane(points, table, BoxFitOptions{}, fit_rng);
+    EXPECT_TRUE(fit.status.ok()) << fit.status.message();
+    const double a = std::atan2(fit.box.rotation(1, 0), fit.box.rotation(0, 0)) - yaw;
+    const double m = std::fmod(std::abs(a), M_PI / 2);
+    return std::min(m, M_PI / 2 - m) * 180 / M_PI;
+  };
+  const double without = yaw_error(op);
+  const RsdOptions rsd;
+  op.r_min = EstimateRsd(op.p, all, op.n, rsd).r_min;
+  op.r_cap_m = rsd.plane_radius_m;
+  return {yaw_error(op), without};
+}
+
+TEST(modeling_Fitting, BoxYawWeightedByTheMinimalRadiusIgnoresCurvedClutter) {
+  double with = 0, without = 0;
+  constexpr int kSeeds = 5;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const auto [w, wo] = BoxYawErrorWithCurvedClutter(seed);
+    std::cout << "seed " << seed << ": yaw error " << w << " deg with the RSD, " << wo << " deg without\n";
+    with += w / kSeeds, without += wo / kSeeds;
+  }
+  std::cout << "mean yaw error " << with << " deg with the RSD, " << without << " deg without\n";
+  // Measured: 1.50 deg with the RSD (1.23-1.59), 3.38 without (3.33-3.43).
+  EXPECT_LT(with, 1.7);
+  EXPECT_GT(without, 3.0);
+  EXPECT_LT(with, 0.5 * without);
 }
 
 // industrial/corner_pipes at 2.2-2.5 m, where the Kinect's depth steps are 14-18 mm: Euclidean
@@ -398,8 +459,8 @@ TEST(modeling_Pipeline, DerivedThresholdsAreRecordedInWorldJson) {
 // the MLS's. The paper's boxes start from "enough points with a capped minimal radius"; on the
 // Kinect's noise neither gives that: the minimal radius comes from the largest angle per distance
 // interval, which the noise sets. Measured: the box's faces 30 mm median (PCA) and 39 mm (MLS), capped
-// at 0.5% and 0.9% of the points; the can (r 33 mm) 24 and 29 mm. So the RSD is not used in the fits
-// yet (issue 6 note).
+// at 0.5% and 0.9% of the points; the can (r 33 mm) 24 and 29 mm. So the fits use it softly, as
+// weights and one more start rather than hard thresholds (README, "The RSD in the fits").
 TEST(modeling_Rsd, OnKinectPointsWithPcaAndMlsNormals) {
   const auto scene = testing::BuiltInScene("tabletop/box_can");
   const core::PointCloud scan = testing::KinectScan(scene, 1);

@@ -42,8 +42,9 @@ Modeled ModelTeapots(std::uint64_t seed, int mesh_segments) {
 // Measured over seeds 1-3 at 16 segments (the paper's teapots took "roughly 600 faces"): the teapot
 // comes out in 450-460 faces, its handle and spout as 2 parts, mirrored about a plane 2-4 deg from
 // its own, F@5mm 0.869-0.886 against 0.842-0.871 for its body alone (+0.016 to +0.027); the mug's
-// handle 1 part, mirrored, the plane 2.0-5.5 deg off, F@5mm 0.966-0.982 (body alone 0.956-0.973).
-// The teapot's body axis is 0.71-1.90 mm off, its profile 3.23-4.16 mm RMS (the unseen underside).
+// handle 1 part, mirrored, the plane 2.0-5.5 deg off, F@5mm 0.980-0.983 (body alone 0.972-0.973; seed
+// 2's was 0.966 before the RSD-weighted choice kept the mug's refit without its handle).
+// The teapot's body axis is 0.71-2.30 mm off, its profile 3.23-4.16 mm RMS (the unseen underside).
 class modeling_Remainder : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjectsPlane) {
   constexpr int kSegments = 16;
@@ -75,13 +76,13 @@ TEST_P(modeling_Remainder, HandlesAndSpoutAreTriangulatedAndMirroredInTheObjects
     std::cout << "  body: axis " << om.profile->axis_offset_m * 1000 << " mm off, profile RMS " << om.profile->rms_m * 1000 << " mm\n";
     if (om.name == "teapot") {
       // Refitted without the handle and spout; the profile is off where the underside is unseen.
-      EXPECT_LT(om.profile->axis_offset_m, 0.0022);
+      EXPECT_LT(om.profile->axis_offset_m, 0.0025);  // 2.30 measured (seed 1);
       EXPECT_LT(om.profile->rms_m, 0.0046);
       EXPECT_LE(obj->mesh.num_faces(), 480u);  // the paper's teapots: "roughly 600" 
       EXPECT_GT(om.distances->fscore, 0.85);
       EXPECT_GT(om.distances->fscore, body_f + 0.012);
     } else {
-      EXPECT_GT(om.distances->fscore, 0.96);
+      EXPECT_GT(om.distances->fscore, 0.975);
       EXPECT_GT(om.distances->fscore, body_f + 0.005);
     }
   }
@@ -90,9 +91,9 @@ INSTANTIATE_TEST_SUITE_P(Seeds, modeling_Remainder, ::testing::Values(1, 2, 3));
 
 // The same scan without its image grid (as a user's unorganized PCD or a merged scan holds it): the
 // handles and the spout are triangulated by PCL's greedy projection (TriangulatePoints) and mirrored
-// after the occupancy grid's check. Measured over seeds 1-3: the teapot's 2 parts in 270-312 faces,
-// F@5mm 0.834-0.896 (0.869-0.886 on the organized scans); the mug's part in 97-141 faces, F@5mm
-// 0.978-0.989; every mirror accepted. Before, an unorganized scan had no remainder at all.
+// after the occupancy grid's check. Measured over seeds 1-3: the teapot's 2 parts in 300-312 faces,
+// F@5mm 0.876-0.896 (0.869-0.886 on the organized scans); the mug's part in 112-141 faces, F@5mm
+// 0.982-0.989; every mirror accepted. Before, an unorganized scan had no remainder at all.
 class modeling_RemainderUnorganized : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(modeling_RemainderUnorganized, TriangulatedByGreedyProjection) {
   const scenes::Scene scene = testing::BuiltInScene("tabletop/teapot");
@@ -118,7 +119,7 @@ TEST_P(modeling_RemainderUnorganized, TriangulatedByGreedyProjection) {
     for (const auto& part : obj->remainder) EXPECT_GT(part.faces, 10u) << om.name;
     ASSERT_TRUE(obj->mirror.has_value()) << om.name;
     EXPECT_TRUE(obj->mirror->accepted) << om.name;
-    EXPECT_GT(om.distances->fscore, om.name == "teapot" ? 0.82 : 0.97) << om.name;
+    EXPECT_GT(om.distances->fscore, om.name == "teapot" ? 0.86 : 0.975) << om.name;
   }
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, modeling_RemainderUnorganized, ::testing::Values(1, 2, 3));

@@ -5,11 +5,12 @@
 /// (each standing on the nearest below it), each cluster's statistical outliers
 /// removed (preprocess.h; its MLS and the veiling-point filter are options, off by default), per
 /// cluster the registered candidates (box and cylinder standing on the support, surface of
-/// revolution) verified against the free space the sensor saw, pieces joined where one model explains
-/// them, stacks split at inner faces, touching objects cut at the folds between them, and the choice (or the triangulated points when nothing
-/// explains them), with what the chosen primitive does not explain (a handle, a spout) triangulated
-/// beside it and mirrored about the object's plane of symmetry when the mirror passes the free-space
-/// check (remainder.h). Not yet: the RSD (rsd.h) in the fits.
+/// revolution; their sampling and inliers weighted by each point's minimal radius, the RSD of rsd.h)
+/// verified against the free space the sensor saw, pieces joined where one model explains them,
+/// stacks split at inner faces, touching objects cut at the folds between them, and the choice (or the
+/// triangulated points when nothing explains them), with what the chosen primitive does not explain
+/// (a handle, a spout) triangulated beside it and mirrored about the object's plane of symmetry when
+/// the mirror passes the free-space check (remainder.h).
 #include <optional>
 #include <string>
 #include <utility>

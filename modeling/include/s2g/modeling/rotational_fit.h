@@ -50,6 +50,12 @@ struct Contour {
   double h_mid = 0.0, h_half = 1.0, h_lo = 0.0, h_hi = 0.0;
   double Radius(double h) const;
   double Slope(double h) const;  ///< dr/dh
+  /// The smaller principal radius (1 / the larger principal curvature, in absolute value) of the
+  /// surface the contour sweeps, at height h: the smaller of the parallel's normal section,
+  /// r sqrt(1 + r'^2), and the meridian's, (1 + r'^2)^1.5 / |r''| (infinite where r'' = 0); what the
+  /// RSD's minimal radius measures there. r'' is taken inside [h_lo, h_hi] (the extrapolation's kinks
+  /// at the ends are not the surface's).
+  double SmallerPrincipalRadius(double h) const;
 };
 
 struct RotationalFit {
@@ -64,6 +70,9 @@ struct RotationalFit {
   double rms_m = 0.0;
   core::Status status;
 };
+/// With the points' RSD (OrientedPoints::r_min), one more start is made from the normal lines of the
+/// points whose minimal radius is neither capped nor very small (the paper's preference for rotational
+/// models, Sec. III-B); without it, the fit is as it was.
 RotationalFit FitRotational(const OrientedPoints& points, const RotationalFitOptions& options, core::Rng& rng);
 
 /// One start of the axis optimisation of equation (4): the axis through a point and along a direction,
