@@ -55,6 +55,13 @@ using internal::MadSigma;
 using internal::RobustExtreme;
 using internal::Candidate;
 
+// 0, 1, ..., n - 1: every point of a set.
+std::vector<int> AllOf(std::size_t n) {
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
 Eigen::Matrix3Xd Columns(const Eigen::Matrix3Xd& p, const std::vector<int>& idx) {
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(idx.size()));
   for (std::size_t k = 0; k < idx.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = p.col(idx[k]);
@@ -337,6 +344,11 @@ Eigen::Vector2d Extents(const Eigen::Matrix3Xd& R, const std::vector<int>& idx, 
   return (12.0 * ev.cwiseMax(0.0)).cwiseSqrt();
 }
 
+// A plane's points are one surface (a wall, a shelf) when connected within this many cluster
+// tolerances, wider than an object's (assumed: the Kinect's depth steps at 2-2.5 m break a wall's
+// points into rows 1-2 cm apart).
+constexpr double kPlaneConnectFactor = 3.0;
+
 // Stage "shelves": more support surfaces in the scan (issue 6, step 4: "tables, shelves, several per
 // scan"). Among the points on no board yet, the largest plane within kShelfMaxTiltDeg of the first
 // board's normal (at the support's threshold) is a shelf when the sensor is above it and its largest
@@ -347,7 +359,6 @@ Eigen::Vector2d Extents(const Eigen::Matrix3Xd& R, const std::vector<int>& idx, 
 constexpr int kShelfTries = 4;
 constexpr double kShelfMaxTiltDeg = 5.0;
 constexpr double kShelfMinDepthM = 0.1;
-constexpr double kBoardConnectFactor = 3.0;  // x cluster_tolerance_m, as for walls (assumed)
 void FindShelves(const Eigen::Matrix3Xd& P, const NormalSample& sample, const Eigen::Vector3d& viewpoint, Support& s,
                  const AutonomousOptions& o, core::Rng& rng) {
   std::vector<char> taken(static_cast<std::size_t>(P.cols()), 0);
@@ -369,10 +380,9 @@ void FindShelves(const Eigen::Matrix3Xd& P, const NormalSample& sample, const Ei
     const std::vector<int>& near = fit.inliers;  // into pool
     for (int k : near) taken[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])] = 1;
     Board b;
-    b.plane = fit.plane;
-    if (b.plane.normal.dot(s.boards.front().plane.normal) < 0) b.plane = {-b.plane.normal, -b.plane.d};
+    b.plane = fit.plane;  // its normal towards the first board's (the prior)
     if (b.plane.SignedDistance(viewpoint) <= 0) continue;  // seen from below: no support
-    const auto parts = EuclideanClusters(R, near, kBoardConnectFactor * o.cluster_tolerance_m, 1, near.size());
+    const auto parts = EuclideanClusters(R, near, kPlaneConnectFactor * o.cluster_tolerance_m, 1, near.size());
     if (parts.empty() || parts.front().size() < min_points) continue;
     const Eigen::Vector2d extent = Extents(R, parts.front(), b.plane);
     if (extent.y() < o.shelf_min_length_m || extent.x() < kShelfMinDepthM) continue;
@@ -420,7 +430,7 @@ std::vector<Segment> ExtractStructure(const Eigen::Matrix3Xd& P, std::vector<int
     if (!wall.status.ok() || wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
     // A wall is one connected region: keep the largest connected part of the inliers, so that a
     // plane through several separate objects (two pipes) does not pass as one.
-    const auto parts = EuclideanClusters(R, wall.inliers, 3.0 * o.cluster_tolerance_m, 1, wall.inliers.size());
+    const auto parts = EuclideanClusters(R, wall.inliers, kPlaneConnectFactor * o.cluster_tolerance_m, 1, wall.inliers.size());
     if (parts.empty()) break;
     wall.inliers = parts.front();
     if (wall.inliers.size() < static_cast<std::size_t>(o.structure_plane_min_points)) break;
@@ -477,9 +487,7 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
   const Eigen::Vector3d viewpoint = scan.X_WS.translation();
   const Eigen::Matrix3Xd Q = Columns(P, rest);
   const Eigen::Matrix3Xd normals = o.clean.mls ? Eigen::Matrix3Xd() : EstimateNormals(P, rest, o.normal_neighbours, viewpoint);
-  std::vector<int> all(rest.size());
-  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-  const auto clusters = EuclideanClusters(Q, all, o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points),
+  const auto clusters = EuclideanClusters(Q, AllOf(rest.size()), o.cluster_tolerance_m, static_cast<std::size_t>(o.min_cluster_points),
                                           static_cast<std::size_t>(o.max_cluster_points));
   std::vector<Cluster> out;
   for (const auto& cl : clusters) {
@@ -517,9 +525,7 @@ std::vector<Cluster> ClusterObjects(const core::PointCloud& scan, const ValidPoi
 void EstimateClusterRsd(std::vector<Cluster>& clusters) {
   const RsdOptions rsd_options;
   for (Cluster& c : clusters) {
-    std::vector<int> all(c.points.size());
-    std::iota(all.begin(), all.end(), 0);
-    c.points.r_min = EstimateRsd(c.points.p, all, c.points.n, rsd_options).r_min;
+    c.points.r_min = EstimateRsd(c.points.p, AllOf(c.points.size()), c.points.n, rsd_options).r_min;
     c.points.r_cap_m = rsd_options.plane_radius_m;
   }
 }
@@ -570,8 +576,8 @@ bool OneSideOnly(const core::Box& box, int seen, const Eigen::Vector3d& up) {
 // of free space; the cylinders over a bowl's cavity (tabletop/mixed) and in front of a concave panel
 // have 42-50% of theirs in it.
 constexpr double kMaxFreeFraction = 0.4;
-constexpr double kPlausibleFreeFraction = 0.25;
-constexpr double kFreeMargin = 2.0;
+using internal::kFreeMargin;
+using internal::kPlausibleFreeFraction;
 constexpr std::size_t kFreeSamples = 1500;
 // A candidate explains its cluster when at least this share of the points are its inliers (assumed).
 // When none explains it plausibly, the paper falls back to triangulating the points (Sec. IV, iii):
@@ -747,9 +753,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   for (int i : cluster.index) scan_index.push_back(valid.index[static_cast<std::size_t>(i)]);
   const double max_edge = kFreeformMaxEdge * fits.threshold_m;
   if (!Explains(best, op.size()) || best.plausibility < 1.0 - kMaxFreeFraction) {
-    std::vector<int> all(op.size());
-    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-    core::TriangleMesh surface = internal::TriangulateSurface(scan, scan_index, op, all, ctx.freeform_stride, max_edge);
+    core::TriangleMesh surface = internal::TriangulateSurface(scan, scan_index, op, AllOf(op.size()), ctx.freeform_stride, max_edge);
     if (!surface.empty()) {
       for (const auto& c : fits.cands) obj.rejected.push_back({ObjectType(c.params), c.plausibility, c.inliers});
       obj.params = Freeform{};
@@ -936,9 +940,7 @@ constexpr double kTouchConcaveDeg = 10.0;
 constexpr int kTouchNeighbours = 8;
 
 std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tolerance, std::size_t min_points) {
-  std::vector<int> all(op.size());
-  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-  const internal::KNearest nn = internal::FindKNearest(op.p, all, kTouchNeighbours, false);
+  const internal::KNearest nn = internal::FindKNearest(op.p, AllOf(op.size()), kTouchNeighbours, false);
   internal::UnionFind sets(op.size());
   const double cos_concave = std::cos(kTouchConcaveDeg * M_PI / 180), tol2 = tolerance * tolerance;
   const std::size_t n = op.size();

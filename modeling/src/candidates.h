@@ -62,6 +62,14 @@ std::optional<Candidate> FitRotationalCandidate(const CandidateInput& input, cor
 /// from `base`.
 std::optional<double> TopCapHeight(const OrientedPoints& points, const Eigen::Vector3d& base,
                                    const Eigen::Vector3d& axis, double threshold_m);
+/// The free-space verification's bounds (autonomous.cc and the remainder's mirror, remainder.cc): a
+/// model is plausible with at most kPlausibleFreeFraction of its surface in observed free space, a
+/// sample being in it when it lies more than kFreeMargin inlier thresholds in front of the measured
+/// depth. Assumed: correct models of the real mOSD objects keep 80-99% of their surface out of free
+/// space.
+constexpr double kPlausibleFreeFraction = 0.25;
+constexpr double kFreeMargin = 2.0;
+
 /// The highest of `heights`, ignoring a few stray values (RobustExtreme).
 double TopHeight(std::vector<double> heights);
 /// Where an axis through `point` meets the support plane.

@@ -71,6 +71,24 @@ Status BoxFitOptions::Validate() const {
 }
 
 // ------------------------------------------------------------------------------------------ plane
+namespace {
+// A plane's inlier test of the options: within the threshold, and with its normal (if given) within
+// normal_threshold_deg of the plane's (a NaN normal never is).
+struct PlaneInlier {
+  const Eigen::Matrix3Xd& pts;
+  const PlaneFitOptions& o;
+  double cos_normal;
+  PlaneInlier(const Eigen::Matrix3Xd& points, const PlaneFitOptions& options)
+      : pts(points), o(options), cos_normal(std::cos(options.normal_threshold_deg * kDeg)) {
+    if (o.normals && o.normals->cols() != pts.cols()) throw core::Error("plane fit: normals must be 3 x the points' count");
+  }
+  bool operator()(const core::Plane& pl, Eigen::Index i) const {
+    return std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m &&
+           (!o.normals || std::abs(o.normals->col(i).dot(pl.normal)) >= cos_normal);
+  }
+};
+}  // namespace
+
 PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::Rng& rng) {
   if (Status s = o.Validate(); !s) throw core::Error(s.message());
   PlaneFit fit;
@@ -79,12 +97,8 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
     fit.status = Status::Fail("plane fit: fewer than 3 points");
     return fit;
   }
-  if (o.normals && o.normals->cols() != pts.cols()) throw core::Error("FitPlane: normals must be 3 x the points' count");
-  const double cos_max = std::cos(o.max_angle_deg * kDeg), cos_normal = std::cos(o.normal_threshold_deg * kDeg);
-  auto inlier = [&](const core::Plane& pl, Eigen::Index i) {
-    return std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m &&
-           (!o.normals || std::abs(o.normals->col(i).dot(pl.normal)) >= cos_normal);  // NaN: false
-  };
+  const double cos_max = std::cos(o.max_angle_deg * kDeg);
+  const PlaneInlier inlier(pts, o);
   auto count = [&](const core::Plane& pl) {
     int c = 0;
     for (Eigen::Index i = 0; i < pts.cols(); ++i) c += inlier(pl, i);
@@ -114,16 +128,14 @@ PlaneFit FitPlane(const Eigen::Matrix3Xd& pts, const PlaneFitOptions& o, core::R
 }
 
 PlaneFit RefinePlane(const Eigen::Matrix3Xd& pts, const core::Plane& start, const PlaneFitOptions& o) {
-  if (o.normals && o.normals->cols() != pts.cols()) throw core::Error("RefinePlane: normals must be 3 x the points' count");
-  const double cos_normal = std::cos(o.normal_threshold_deg * kDeg);
+  if (Status s = o.Validate(); !s) throw core::Error(s.message());
+  const PlaneInlier inlier(pts, o);
   PlaneFit fit;
   core::Plane pl = start;
   for (int round = 0; round < 2; ++round) {
     fit.inliers.clear();
     for (Eigen::Index i = 0; i < pts.cols(); ++i)
-      if (std::abs(pl.SignedDistance(pts.col(i))) < o.inlier_threshold_m &&
-          (!o.normals || std::abs(o.normals->col(i).dot(pl.normal)) >= cos_normal))
-        fit.inliers.push_back(static_cast<int>(i));
+      if (inlier(pl, i)) fit.inliers.push_back(static_cast<int>(i));
     if (fit.inliers.size() < 3) {
       fit.status = Status::Fail("plane fit: fewer than 3 inliers");
       return fit;

@@ -23,9 +23,6 @@ constexpr double kReachMargin = 1e-9;
 // (fit-cylinder bench's half-views, CPU time of the normals: 1.1 and 1.2 the fastest of 1.05-1.3, and
 // 20% faster than no first try).
 constexpr double kGuessMargin = 1.2;
-// Occupied cells holding more than this many times the points they should are made smaller (the
-// support's normal sample, 8000 points over a room, held 10-20 times too many; assumed).
-constexpr double kMaxCrowding = 3.0;
 
 // The members of some cells with their coordinates side by side (structure of arrays), so that one
 // query's squared distances to all of them are one vectorizable loop.
@@ -81,14 +78,7 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
   std::sort(ext.data(), ext.data() + 3);
   const double spacing = std::sqrt(ext[1] * ext[2] / static_cast<double>(n));
-  const double cell = std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI));
-  // Such cells hold about kCellFactor^2 k / pi points on a surface. Points spread unevenly over their
-  // box (a sample of a whole room, dense on the table) crowd far more into the occupied cells, which
-  // then shrink as a surface's would to hold that many again.
-  const double per_cell = kCellFactor * kCellFactor * static_cast<double>(kk) / M_PI;
-  PointGrid first(P, idx, cell);
-  const double crowd = static_cast<double>(n) / static_cast<double>(first.keys.size()) / per_cell;
-  const PointGrid grid = crowd > kMaxCrowding ? PointGrid(P, idx, cell / std::sqrt(crowd)) : std::move(first);
+  const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
   // The cells are shared out between two threads; each point's neighbours depend on it alone.
   auto run = [&](std::size_t first_cell, std::size_t last_cell) {
     // Only the members within the distance a searched cube is known to hold are candidates: if k of

@@ -21,17 +21,14 @@ constexpr std::size_t kRemainderMinPoints = 30;
 // The mirror (all assumed): planes through the axis every kMirrorStepDeg, refined to kMirrorFineDeg,
 // scored by the median distance from the mirrored points to the observed ones (searched up to
 // kSymmetryCapM: a plane whose median reaches it is no symmetry of the parts). The most symmetric
-// plane, of those within kMirrorMaxSymmetryRatio of the best, whose mirror image has at most
-// kMirrorMaxFree of its surface in observed free space (the verification's bound for a plausible
-// candidate, kPlausibleFreeFraction in autonomous.cc; kMirrorSamples samples, kMirrorMargin inlier
-// thresholds in front of the measured depth) is taken.
+// plane, of those within kMirrorMaxSymmetryRatio of the best, whose mirror image is plausible (the
+// verification's bounds, kPlausibleFreeFraction and kFreeMargin in candidates.h; kMirrorSamples
+// samples) is taken.
 constexpr double kMirrorStepDeg = 5.0;
 constexpr double kMirrorFineDeg = 1.0;
 constexpr double kSymmetryCapM = 0.02;
 constexpr double kMirrorMaxSymmetryRatio = 2.0;
-constexpr double kMirrorMaxFree = 0.25;
 constexpr std::size_t kMirrorSamples = 1000;
-constexpr double kMirrorMargin = 2.0;
 
 Eigen::Vector3d Reflect(const core::Plane& plane, const Eigen::Vector3d& p) {
   return p - 2.0 * plane.SignedDistance(p) * plane.normal;
@@ -161,10 +158,10 @@ Remainder ModelRemainder(const RemainderInput& in, core::Rng& rng) {
   for (const Mirror& m : planes) {
     if (m.symmetry_m > kMirrorMaxSymmetryRatio * planes[0].symmetry_m || m.symmetry_m >= kSymmetryCapM) break;
     mirror = Mirrored(out.mesh, m.plane);
-    const auto check = in.free_space->Test(mirror, kMirrorMargin * in.threshold_m, kMirrorSamples, rng);
+    const auto check = in.free_space->Test(mirror, kFreeMargin * in.threshold_m, kMirrorSamples, rng);
     const double plausibility = 1.0 - check.free_fraction();
     if (!best || plausibility > best->plausibility) best = Mirror{m.plane, m.symmetry_m, plausibility, false};
-    if (plausibility >= 1.0 - kMirrorMaxFree) {
+    if (plausibility >= 1.0 - kPlausibleFreeFraction) {
       best->accepted = true;
       break;
     }

@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 #include "freeform.h"
 #include "nearest.h"
+#include "point_grid.h"
 #include "robust_stats.h"
 
 namespace s2g::modeling::internal {
@@ -23,18 +23,11 @@ constexpr double kGp3MaxSurfaceAngle = M_PI / 4;
 constexpr double kGp3MinAngle = M_PI / 18;
 constexpr double kGp3MaxAngle = 2 * M_PI / 3;
 
-// One point per cube of side `leaf` (the first in idx's order, so the result is deterministic).
+// One point per cube of side `leaf`: each occupied cell's first in idx's order (deterministic).
 std::vector<int> Thinned(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, double leaf) {
-  struct KeyHash {
-    std::size_t operator()(const Eigen::Vector3i& k) const {
-      return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349663u ^
-             static_cast<std::size_t>(k.z()) * 83492791u;
-    }
-  };
-  std::unordered_set<Eigen::Vector3i, KeyHash> seen;
+  const PointGrid grid(P, idx, leaf);
   std::vector<int> out;
-  for (int i : idx)
-    if (seen.insert((P.col(i) / leaf).array().floor().cast<int>().matrix()).second) out.push_back(i);
+  for (const auto& members : grid.members) out.push_back(idx[static_cast<std::size_t>(members.front())]);
   return out;
 }
 }  // namespace

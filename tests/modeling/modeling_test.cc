@@ -169,12 +169,12 @@ TEST_P(modeling_Shelves, ObjectsOnEachBoardStandOnIt) {
   std::vector<double> heights;
   for (const auto& sp : r.world.support_planes) heights.push_back(-sp.plane.plane.d / sp.plane.plane.normal.z());
   std::sort(heights.begin(), heights.end());
-  EXPECT_NEAR(heights[0], 0.45, 0.003);
-  EXPECT_NEAR(heights[1], 0.95, 0.003);
+  EXPECT_NEAR(heights[0], 0.45, 0.0006);  // 0.24-0.29 mm off measured
+  EXPECT_NEAR(heights[1], 0.95, 0.0006);
   const eval::SceneMetrics m = eval::EvaluateWorld(scene, r.world, nullptr, nullptr, eval::SceneEvalOptions{});
   EXPECT_EQ(r.world.objects.size(), 4u);
   ASSERT_TRUE(m.support_height_error_m.has_value());
-  EXPECT_LT(std::abs(*m.support_height_error_m), 0.003);
+  EXPECT_LT(std::abs(*m.support_height_error_m), 0.0006);
   for (const auto& o : m.objects) {
     ASSERT_TRUE(o.model_label.has_value()) << o.name;
     const ModeledObject* mo = r.world.FindObject(*o.model_label);
@@ -184,7 +184,7 @@ TEST_P(modeling_Shelves, ObjectsOnEachBoardStandOnIt) {
     std::cout << "seed " << GetParam() << " " << o.name << ": " << o.model_type << ", stands at "
               << -mo->stands_on.d << " m, F@5mm " << (o.distances ? o.distances->fscore : 0.0) << "\n";
     EXPECT_EQ(o.model_type, o.gt_type) << o.name;
-    EXPECT_NEAR(-mo->stands_on.d / mo->stands_on.normal.z(), -gt->stands_on.d, 0.003) << o.name;
+    EXPECT_NEAR(-mo->stands_on.d / mo->stands_on.normal.z(), -gt->stands_on.d, 0.0006) << o.name;
     ASSERT_TRUE(o.distances.has_value()) << o.name;
     EXPECT_GT(o.distances->fscore, 0.82) << o.name;  // 0.834 (high_can, seed 1: radius +2.4 mm) to 1.000 measured
   }

@@ -25,6 +25,21 @@ namespace fs = std::filesystem;
 
 const fs::path kReal = fs::path(S2G_SHARED_DIR) / "data" / "real";
 
+// Calls f(path, cloud) for every real scan; returns how many there were.
+template <class F>
+int ForEachRealScan(F&& f) {
+  int scans = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kReal)) {
+    if (e.path().extension() != ".pcd") continue;
+    auto cloud = core::ReadPcd(e.path());
+    EXPECT_TRUE(cloud.ok()) << cloud.status().message();
+    if (!cloud.ok()) continue;
+    f(e.path(), cloud.value());
+    ++scans;
+  }
+  return scans;
+}
+
 double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
 }
@@ -40,24 +55,42 @@ std::vector<std::uint32_t> MosdTruth(const std::vector<std::uint32_t>& label) {
 
 TEST(modeling_RealScans, EveryRealScanIsModeledWithoutUp) {
   if (!fs::is_directory(kReal)) GTEST_SKIP() << "no real scans at " << kReal << " (../shared/data absent)";
-  int scans = 0;
-  for (const auto& e : fs::recursive_directory_iterator(kReal)) {
-    if (e.path().extension() != ".pcd") continue;
-    auto cloud = core::ReadPcd(e.path());
-    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
-    const ModelingResult r = ModelScan(cloud.value(), AutonomousOptions{});
-    ASSERT_TRUE(r.status.ok()) << e.path() << ": " << r.status.message();
+  const int scans = ForEachRealScan([](const fs::path& path, const core::PointCloud& cloud) {
+    const ModelingResult r = ModelScan(cloud, AutonomousOptions{});
+    ASSERT_TRUE(r.status.ok()) << path << ": " << r.status.message();
     EXPECT_EQ(r.world.derived.up_source, "detected");
-    EXPECT_FALSE(r.world.support_planes.empty());
+    EXPECT_EQ(r.world.support_planes.size(), 1u) << path;  // a tabletop each: no shelf found
     // The support's normal is the detected up to within the support fit's tilt.
     const double off = Degrees(r.world.support_planes[0].plane.plane.normal, r.world.derived.up);
-    EXPECT_LT(off, 1.0) << e.path();  // at most 0.67 deg measured (the stereo mug)
-    std::cout << e.path().filename().string() << ": support " << off << " deg from the detected up, up "
+    EXPECT_LT(off, 1.0) << path;  // at most 0.67 deg measured (the stereo mug)
+    std::cout << path.filename().string() << ": support " << off << " deg from the detected up, up "
               << r.world.derived.up_from_image_up_deg
               << " deg from the image's up, " << r.world.objects.size() << " objects, " << r.seconds << " s\n";
-    ++scans;
-  }
+  });
   EXPECT_EQ(scans, 12);  // 11 mOSD learn scans and the PCL stereo mug
+}
+
+// The same scans without their image grid (as an unorganized PCD holds them): verified in the
+// occupancy grid, and what no primitive explains triangulated by greedy projection. Measured: as many
+// objects as from the organized scans on all 12, small remainders triangulated on learn22 and learn36.
+TEST(modeling_RealScans, UnorganizedCopiesAreModeledToo) {
+  if (!fs::is_directory(kReal)) GTEST_SKIP() << "no real scans at " << kReal << " (../shared/data absent)";
+  const int scans = ForEachRealScan([](const fs::path& path, const core::PointCloud& cloud) {
+    const ModelingResult organized = ModelScan(cloud, AutonomousOptions{});
+    const ModelingResult r = ModelScan(testing::Unorganized(cloud), AutonomousOptions{});
+    ASSERT_TRUE(r.status.ok()) << path << ": " << r.status.message();
+    std::size_t faces = 0, remainder_faces = 0;
+    for (const auto& o : r.world.objects) {
+      faces += o.mesh.num_faces();
+      for (const auto& part : o.remainder) remainder_faces += part.faces;
+    }
+    std::cout << path.filename().string() << " unorganized: " << r.world.objects.size() << " objects ("
+              << organized.world.objects.size() << " organized), " << faces << " faces, " << remainder_faces
+              << " of them remainders, " << r.seconds << " s\n";
+    EXPECT_GT(faces, 0u) << path;
+    EXPECT_EQ(r.world.objects.size(), organized.world.objects.size()) << path;  // equal on all 12 measured
+  });
+  EXPECT_EQ(scans, 12);
 }
 
 // Our segments, and beside them issue 6's two PCL peers on the same scans, each after a RANSAC

@@ -117,6 +117,9 @@ TEST_P(modeling_RemainderUnorganized, TriangulatedByGreedyProjection) {
     EXPECT_EQ(obj->type(), "rotational") << om.name;
     ASSERT_EQ(obj->remainder.size(), om.name == "teapot" ? 2u : 1u) << om.name;
     for (const auto& part : obj->remainder) EXPECT_GT(part.faces, 10u) << om.name;
+    // 300-312 faces (teapot), 112-141 (mug) measured.
+    EXPECT_GE(faces, om.name == "teapot" ? 280u : 100u) << om.name;
+    EXPECT_LE(faces, om.name == "teapot" ? 340u : 160u) << om.name;
     ASSERT_TRUE(obj->mirror.has_value()) << om.name;
     EXPECT_TRUE(obj->mirror->accepted) << om.name;
     EXPECT_GT(om.distances->fscore, om.name == "teapot" ? 0.86 : 0.975) << om.name;
