@@ -7,13 +7,38 @@
 #include "s2g/core/io.h"
 #include "s2g/eval/scene_eval.h"
 #include "s2g/modeling/autonomous.h"
+#include "s2g/modeling/supervised.h"
 
 namespace s2g::cli {
 
+namespace {
+// s2g model --seeds: the supervised method.
+void ModelSupervised(const core::PointCloud& cloud, const std::string& scan, const std::string& seeds_path,
+                     const std::string& out, int mesh_segments) {
+  const auto seeds = Take(modeling::ReadSeedFile(seeds_path));
+  modeling::SupervisedOptions o;
+  o.mesh_segments = mesh_segments;
+  const auto r = modeling::ModelSupervised(cloud, seeds, o);
+  core::PointCloud segments = cloud;
+  segments.label = r.segment;
+  Check(modeling::WriteWorldModel(out, r.world, segments));
+  std::size_t failed = 0;
+  std::cout << "model " << scan << " (supervised, " << seeds_path << "): " << r.world.objects.size() << " objects\n";
+  for (const auto& st : r.steps) {
+    if (st.status.ok())
+      std::cout << "  " << st.op << " '" << st.id << "': " << st.summary << ", " << st.points << " points, rms "
+                << st.rms_m * 1000 << " mm\n";
+    else
+      std::cerr << "  failed: " << st.status.message() << "\n", ++failed;
+  }
+  std::cout << "-> " << out << (failed ? " (" + std::to_string(failed) + " operation(s) failed)" : "") << "\n";
+}
+}  // namespace
+
 void AddModelCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("model", "Model a scan (autonomous method): writes world.json, model.ply, objects/, segments.pcd");
+  auto* cmd = app.add_subcommand("model", "Model a scan (autonomous method, or supervised with --seeds): writes world.json, model.ply, objects/, segments.pcd");
   struct Args {
-    std::string scan, out;
+    std::string scan, out, seeds;
     std::uint64_t seed = 0;
     std::vector<double> up;
     bool timings = false, mls = false;
@@ -27,6 +52,9 @@ void AddModelCommand(CLI::App& app) {
       ->expected(3);
   cmd->add_option("-o,--output", a.out, "output model folder (replaced if it exists)")->required();
   cmd->add_option("--seed", a.seed, "seed of the sample-consensus fits")->default_val(0);
+  cmd->add_option("--seeds", a.seeds,
+                  "supervised modeling (the Sandia method): a seed file (YAML, s2g-seeds/1) of operations plane, cylinder, "
+                  "random_surface, intersect, corner, cylinder_on_plane, box_from_planes; see the README");
   cmd->add_flag("--timings", a.timings, "print the time of each stage of the pipeline");
   cmd->add_flag("--mls", a.mls,
                 "smooth each cluster by moving least squares (3rd-order polynomial, normals from its quadratic) "
@@ -45,6 +73,7 @@ void AddModelCommand(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   cmd->callback([] {
     const auto cloud = Take(core::ReadPcd(a.scan));
+    if (!a.seeds.empty()) return ModelSupervised(cloud, a.scan, a.seeds, a.out, a.mesh_segments);
     modeling::AutonomousOptions o;
     o.mesh_segments = a.mesh_segments;
     o.freeform_stride = a.freeform_stride;

@@ -1,5 +1,6 @@
 #include "s2g/modeling/world_model.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <system_error>
 #include <unistd.h>
@@ -221,6 +222,17 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
                                      {"threshold_m", o.fit_threshold_m},
                                      {"outlier_distance_m", o.outlier_distance_m}}}});
   }
+  for (std::size_t k = 0; k < model.objects.size(); ++k) {
+    const ModeledObject& o = model.objects[k];
+    json& jo = j["objects"][k];
+    if (!o.id.empty()) jo["id"] = o.id;
+    if (!o.height_boundary.empty()) {
+      json h = json::array();
+      for (const auto& lh : o.height_boundary)
+        h.push_back(std::isnan(lh[0]) ? json(nullptr) : json::array({lh[0], lh[1]}));
+      jo["height_boundary"] = {{"sector_deg", o.height_sector_deg}, {"heights", h}};
+    }
+  }
   if (Status s = core::WriteTextFile(tmp / "world.json", j.dump(2) + "\n"); !s) return fail(s);
   if (Status s = core::WriteMesh(tmp / "model.ply", model.SceneMesh()); !s) return fail(s);
   if (Status s = core::WritePcd(tmp / "segments.pcd", segments); !s) return fail(s);
@@ -310,6 +322,18 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
         const std::string mw = where + ".mirror";
         m.mirror = Mirror{{V3(mj, "normal", mw).normalized(), Num(mj, "d", mw)}, Num(mj, "symmetry_m", mw),
                           Num(mj, "plausibility", mw), At(mj, "accepted", mw).get<bool>()};
+      }
+      if (o.contains("id")) m.id = At(o, "id", where).get<std::string>();
+      if (o.contains("height_boundary")) {
+        const json& hb = o["height_boundary"];
+        const std::string hw = where + ".height_boundary";
+        m.height_sector_deg = Num(hb, "sector_deg", hw);
+        for (const json& h : At(hb, "heights", hw)) {
+          if (h.is_null()) m.height_boundary.emplace_back(NAN, NAN);
+          else if (h.is_array() && h.size() == 2 && h[0].is_number() && h[1].is_number())
+            m.height_boundary.emplace_back(h[0].get<double>(), h[1].get<double>());
+          else throw FieldError{hw + ".heights: expected [min, max] pairs or null"};
+        }
       }
       const json& fit = At(o, "fit", where);
       m.fit_inliers = static_cast<std::size_t>(Num(fit, "inliers", where + ".fit"));

@@ -58,6 +58,8 @@ struct Mirror {
 
 struct ModeledObject {
   std::uint32_t label = core::kFirstObjectLabel;
+  /// The supervised operation that made it (world.json "id"; supervised.h); empty for the autonomous method.
+  std::string id;
   ObjectParams params;
   core::TriangleMesh mesh;        ///< closed for completed primitives, world frame
   /// The plane it stands on (world.json "stands_on" {normal, d}): one of the support planes, or the
@@ -92,6 +94,11 @@ struct ModeledObject {
   double fit_threshold_m = 0.0;
   double outlier_distance_m = 0.0;
   std::size_t segment_points = 0;  ///< points assigned to this object in segments.pcd
+  /// A supervised cylinder's height boundary (world.json "height_boundary" {sector_deg, heights}): per
+  /// sector of `height_sector_deg` about the axis (from core::AnyOrthogonal(axis), counter-clockwise),
+  /// [min, max] along the axis from the centre, NaN (null) where no point was; empty otherwise.
+  std::vector<Eigen::Vector2d> height_boundary;
+  double height_sector_deg = 0.0;
   /// "box", "cylinder", "sphere", "rotational", "plane", "freeform".
   std::string type() const;
 };

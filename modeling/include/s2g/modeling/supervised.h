@@ -1,0 +1,184 @@
+#pragma once
+/// Human-supervised world modeling with geometric primitives (the Sandia method,
+/// ../shared/papers/supervised-world-modeling-with-primitives.md; "the paper" below). A supervisor
+/// gives seed points and operations (a seed file); each primitive is segmented and modeled from the
+/// unfiltered, unsegmented x-y-z data, then the model is completed with well-defined intersections.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "s2g/core/status.h"
+#include "s2g/core/types.h"
+#include "s2g/modeling/world_model.h"
+
+namespace s2g::modeling {
+
+// ---------------------------------------------------------------------------------------------
+// The seed file (YAML, format "s2g-seeds/1").
+
+enum class SeedOpKind { kPlane, kCylinder, kRandomSurface, kIntersect, kCorner, kCylinderOnPlane, kBoxFromPlanes };
+/// "plane", "cylinder", "random_surface", "intersect", "corner", "cylinder_on_plane", "box_from_planes".
+std::string SeedOpName(SeedOpKind kind);
+
+/// One operation of a seed file.
+struct SeedOp {
+  SeedOpKind kind = SeedOpKind::kPlane;
+  std::string id;
+  /// plane: one seed or at least three; cylinder: one, or four (the first two roughly along the axis).
+  /// World frame, metres; each snaps to the nearest scan point.
+  std::vector<Eigen::Vector3d> seeds;
+  /// The ids this operation works on: intersect 2 planes, corner 3 planes, box_from_planes 3 adjacent
+  /// planes, cylinder_on_plane {cylinder, plane}, random_surface {its viewing plane} or none.
+  std::vector<std::string> refs;
+  /// random_surface: the viewing plane's normal when no plane id is given.
+  std::optional<Eigen::Vector3d> view_normal;
+  /// random_surface: the points to triangulate lie in this world-frame box.
+  Eigen::AlignedBox3d region;
+  std::string where;  ///< "file:line" of the operation, for messages
+};
+
+struct SeedFile {
+  std::vector<SeedOp> ops;
+  std::string source;  ///< the file it was read from
+};
+
+/// Parses a seed file. Errors name the source, line, operation and field: unknown operations or
+/// keys, missing or repeated ids, references to unknown, later or wrongly typed operations, wrong
+/// numbers of seeds, and coincident or collinear seeds.
+core::Result<SeedFile> ParseSeedFile(const std::string& yaml_text, const std::string& source);
+core::Result<SeedFile> ReadSeedFile(const std::filesystem::path& path);
+/// The seed file as YAML text (ParseSeedFile reads it back to the same operations).
+std::string SeedFileYaml(const SeedFile& seeds);
+/// Writes it atomically (temporary file, then rename).
+core::Status WriteSeedFile(const std::filesystem::path& path, const SeedFile& seeds);
+
+// ---------------------------------------------------------------------------------------------
+// The operations.
+
+struct SupervisedOptions {
+  /// The 1-D segmentation keeps points within band_sigmas x sigma_z of the plane ("a factor of the
+  /// standard deviation", section 3.1; the factor is not given: 3, assumed).
+  double band_sigmas = 3.0;
+  /// The seeds' bounding box is expanded to this many times its size before the 2-D segmentation
+  /// (section 3.1: "twice the original size").
+  double seed_box_growth = 2.0;
+  /// The 2-D segmentation's bins along each axis and the fraction of the fullest bin under which a
+  /// bin and everything outward of it is discarded (section 3.1: ten regions, 15%).
+  int bins = 10;
+  double sparse_bin_fraction = 0.15;
+  /// Wing-point removal (section 3.1, figure 1).
+  bool remove_wings = true;
+  /// One-seed plane: its nearest points give the initial plane (section 3.1: 50).
+  int plane_neighbours = 50;
+  /// One-seed plane: directions in the plane in which the farthest point near the mean elevation
+  /// angle is taken ("in each direction", section 3.1; how many is not given: 8, assumed).
+  int plane_directions = 8;
+  /// Cylinder arc sweep: the step towards the arc's end (section 3.2: 7.5 degrees) and the factor of
+  /// sigma_r bounding each neighbourhood and the segmentation by radius (not given: 3, assumed).
+  double arc_step_deg = 7.5;
+  double radius_sigmas = 3.0;
+  /// Cylinder height boundary: min/max along the axis in sectors of this angle (section 3.2: 10).
+  double sector_deg = 10.0;
+  /// One-seed cylinder: the box around the seed grows until it holds this many points (section 3.2:
+  /// 100).
+  int cylinder_neighbours = 100;
+  /// One-seed operations succeed only when at least this fraction of the seed's 50 (plane) or 100
+  /// (cylinder) neighbours lie on the surface found: the paper's caveat ("it is important to choose
+  /// the seed point so that the closest 50 points are all within the plane") made a check (ours).
+  double neighbours_on_surface = 0.9;
+  int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
+  core::Status Validate() const;
+};
+
+/// A bounded plane found from seeds (section 3.1).
+struct SeedPlane {
+  BoundedPlane plane;         ///< normal towards the sensor side of the seeds (see SegmentPlane)
+  std::vector<int> inliers;   ///< columns of the data
+  double sigma_z_m = 0.0;     ///< the spread the 1-D segmentation used
+  double rms_m = 0.0;         ///< of the inliers about the plane
+  core::Status status;
+};
+/// A plane from one seed or from several (>= 3), on 3 x N finite points. `view_point` orients the
+/// normal towards the side it lies on (the sensor).
+SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds,
+                       const Eigen::Vector3d& view_point, const SupervisedOptions& options);
+
+/// A bounded cylinder (section 3.2): radius, axis, centre and the height boundary h: per sector of
+/// `sector_deg` about the axis, the min and max position along the axis (from `cylinder.center`).
+struct SeedCylinder {
+  core::Cylinder cylinder;  ///< centre and height span the boundary's extremes
+  double sector_deg = 10.0;
+  /// Per sector (angle k * sector_deg from the axis frame's u = AnyOrthogonal(axis)): [min, max]
+  /// along the axis from the centre; NaN for sectors without points.
+  std::vector<Eigen::Vector2d> heights;
+  std::vector<int> inliers;
+  double sigma_r_m = 0.0;  ///< the radius spread of the arc sweep
+  double rms_m = 0.0;      ///< of the inliers' radial distances about the surface
+  core::Status status;
+};
+SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds,
+                             const SupervisedOptions& options);
+
+/// A random surface (section 3.3): the points in `region`, rotated so that `view_normal` is z',
+/// triangulated by a 2-D Delaunay triangulation of (x', y') (the dual of the paper's Voronoi
+/// tessellation), z' restored.
+struct SeedSurface {
+  core::TriangleMesh mesh;  ///< world frame, vertices = the selected points
+  std::vector<int> points;  ///< columns of the data, one per vertex
+  core::Status status;
+};
+SeedSurface TriangulateRegion(const Eigen::Matrix3Xd& data, const std::vector<int>& candidates,
+                              const Eigen::AlignedBox3d& region, const Eigen::Vector3d& view_normal);
+
+// Model building (section 4).
+
+/// The line where two planes meet: a point on it and its unit direction; nullopt when (nearly)
+/// parallel.
+struct Line3 {
+  Eigen::Vector3d point, direction;
+};
+std::optional<Line3> IntersectPlanes(const core::Plane& a, const core::Plane& b);
+/// The point where three planes meet; nullopt when two are (nearly) parallel.
+std::optional<Eigen::Vector3d> IntersectPlanes(const core::Plane& a, const core::Plane& b, const core::Plane& c);
+/// Cuts the bounded plane at the line where it meets `other` (keeping the side that holds most of its
+/// boundary) and extends it to the line: the boundary's projections onto the line join it, and the
+/// convex hull is taken again. Fails when the planes are parallel.
+core::Status ExtendToIntersection(BoundedPlane& plane, const core::Plane& other);
+/// Extends or trims each sector's end nearer the plane so that it lies in the plane (section 4: "the
+/// height points around the outside of the cylinder can be either extended or drawn back until they
+/// lay in the plane"). Fails when the axis is (nearly) parallel to the plane.
+core::Status StandOnPlane(SeedCylinder& cylinder, const core::Plane& plane);
+/// A box from three adjacent planes (section 4): origin at their intersection, axes along the
+/// intersection lines (made orthonormal), each dimension the largest extent of the planes'
+/// boundaries along its axis.
+core::Result<core::Box> BoxFromPlanes(const BoundedPlane& a, const BoundedPlane& b, const BoundedPlane& c);
+
+/// A closed mesh of the cylinder with its height boundary.
+core::TriangleMesh SeedCylinderMesh(const SeedCylinder& cylinder, int segments);
+
+// ---------------------------------------------------------------------------------------------
+// A whole seed file.
+
+/// What one operation did, for the command line, world.json ("supervised") and the web view.
+struct SupervisedStep {
+  std::string id, op;
+  core::Status status;
+  std::size_t points = 0;  ///< inliers or vertices
+  double rms_m = 0.0;
+  std::string summary;     ///< e.g. "cylinder r 100.3 mm, axis (0.00, 0.00, 1.00), 12034 points"
+};
+
+struct SupervisedResult {
+  WorldModel world;                     ///< objects labelled 2.. in operation order, each with its id
+  std::vector<std::uint32_t> segment;   ///< per cloud point: the label of the object it went to, or 0
+  std::vector<SupervisedStep> steps;    ///< one per operation, in order
+};
+
+/// Runs the seed file's operations in order on the cloud's finite points. A failed operation is
+/// reported in its step (and operations that need it fail too); the others still make the model.
+/// Throws core::Error on invalid options.
+SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& seeds,
+                                 const SupervisedOptions& options);
+
+}  // namespace s2g::modeling
