@@ -22,7 +22,8 @@ std::string GroundTruthType(const scenes::SceneObject& o) {
     case scenes::Shape::kSphere: return "sphere";
     case scenes::Shape::kCone:
     case scenes::Shape::kLathe: return "rotational";
-    case scenes::Shape::kMesh: return "freeform";
+    case scenes::Shape::kMesh:
+    case scenes::Shape::kTerrain: return "freeform";
   }
   return "freeform";
 }

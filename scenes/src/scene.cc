@@ -28,6 +28,7 @@ std::string ShapeName(Shape s) {
     case Shape::kCone: return "cone";
     case Shape::kLathe: return "lathe";
     case Shape::kMesh: return "mesh";
+    case Shape::kTerrain: return "terrain";
   }
   return "?";
 }
@@ -205,8 +206,28 @@ class Parser {
       const fs::path f = String(Required(node, "file", where), where + ".file");
       o.file = f.is_absolute() ? f : base_dir_ / f;
       if (!fs::exists(o.file)) Fail(node["file"], where + ".file", "mesh file '" + o.file.string() + "' does not exist");
+    } else if (shape == "terrain") {
+      o.shape = Shape::kTerrain;
+      keys.insert({"size", "amplitude", "grain", "seed"});
+      CheckKeys(node, where, keys);
+      const Eigen::Vector2d xy = Vector(Required(node, "size", where), where + ".size", 2);
+      if (xy.minCoeff() <= 0) Fail(node["size"], where + ".size", "sizes must be positive");
+      o.size << xy, 0.0;
+      o.amplitude = Positive(Required(node, "amplitude", where), where + ".amplitude");
+      o.grain = Positive(Required(node, "grain", where), where + ".grain");
+      const double points = 1.0 * TerrainGridPoints(xy.x(), o.grain) * TerrainGridPoints(xy.y(), o.grain);
+      if (points > kMaxTerrainPoints)
+        Fail(node["grain"], where + ".grain", "too fine for the size: " + std::to_string(static_cast<long long>(points)) +
+                                                 " grid points, at most " +
+                                                 std::to_string(static_cast<long long>(kMaxTerrainPoints)));
+      const YAML::Node seed = Required(node, "seed", where);
+      const double sd = Number(seed, where + ".seed");
+      if (sd < 0 || sd != std::floor(sd) || sd > 9007199254740992.0)  // 2^53: exact in a double
+        Fail(seed, where + ".seed", "expected a whole number >= 0, got " + seed.Scalar());
+      o.seed = static_cast<std::uint64_t>(sd);
     } else {
-      Fail(node["shape"], where + ".shape", "unknown shape '" + shape + "' (expected box, cylinder, sphere, cone, lathe or mesh)");
+      Fail(node["shape"], where + ".shape",
+           "unknown shape '" + shape + "' (expected box, cylinder, sphere, cone, lathe, mesh or terrain)");
     }
     if (node["mass"]) o.mass_kg = Positive(node["mass"], where + ".mass");
     if (node["material"]) o.material = ParseMaterial(node["material"], where + ".material");
@@ -448,6 +469,7 @@ Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec
       for (const TubeSpec& t : o.tubes) mesh.Append(core::MakeTubeMesh(t.path, t.radius, kTubeSegments));
       return std::make_pair(std::move(mesh), Primitive(r));
     }
+    case Shape::kTerrain: return std::make_pair(TerrainMesh(TerrainHeights(o)), Primitive());
     case Shape::kMesh: {
       auto m = core::ReadMesh(o.file);
       if (!m.ok()) return m.status();
@@ -531,6 +553,7 @@ Result<Scene> CompileScene(const SceneSpec& spec) {
     so.mass_kg = o.mass_kg ? *o.mass_kg : std::abs(mesh.Volume()) * kDefaultDensityKgM3;
     so.material = o.material;
     so.face_part = FaceParts(mesh, o.shape);
+    if (o.shape == Shape::kTerrain) so.terrain = TerrainHeights(o);
     // A lathe's tubes follow its body in the mesh (2 x kTubeSegments faces per path point): parts 1, 2, ...
     auto end = so.face_part.end();
     for (std::size_t k = o.tubes.size(); k-- > 0;) {

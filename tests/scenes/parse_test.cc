@@ -116,6 +116,7 @@ objects:
   EXPECT_EQ(ShapeName(Shape::kLathe), "lathe");
   EXPECT_EQ(ShapeName(Shape::kCone), "cone");
   EXPECT_EQ(ShapeName(Shape::kMesh), "mesh");
+  EXPECT_EQ(ShapeName(Shape::kTerrain), "terrain");
 }
 
 // A failed parse whose message names the source, the line (":<line>:") and each of `words`.
@@ -208,6 +209,24 @@ TEST(scenes_ParseErrors, UnknownShape) {
                        "  - {name: can, shape: cylinder, radius: 0.03, height: 0.1, position: [0, 0]}\n"
                        "  - {name: p, shape: pyramid, size: [1, 1, 1], position: [0, 0]}\n",
                    5, {"shape", "unknown shape 'pyramid'"});
+}
+
+TEST(scenes_ParseErrors, BadTerrains) {
+  const std::string pit = "  - {name: pit, shape: terrain, pose: {position: [0, 0, 0]},\n";  // line 4
+  auto terrain = [&](const std::string& keys) { return std::string(kHead) + pit + "     " + keys + "}\n"; };  // keys: line 5
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0.04, seed: 7, roughness: 1"), 5,
+                   {"objects[0] 'pit'", "unknown key 'roughness'", "amplitude", "grain", "seed"});
+  ExpectParseError(terrain("size: [2, 1.6, 0.1], amplitude: 0.02, grain: 0.04, seed: 7"), 5, {"size", "2 numbers"});
+  ExpectParseError(terrain("size: [2, 0], amplitude: 0.02, grain: 0.04, seed: 7"), 5, {"size", "positive"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: -0.02, grain: 0.04, seed: 7"), 5, {"amplitude", "positive"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0, seed: 7"), 5, {"grain", "positive"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0.001, seed: 7"), 5,
+                   {"grain", "too fine", "51214401 grid points", "at most 1000000"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0.04, seed: 1.5"), 5, {"seed", "whole number", "1.5"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0.04, seed: -3"), 5, {"seed", "whole number"});
+  ExpectParseError(terrain("size: [2, 1.6], amplitude: 0.02, grain: 0.04"), 4, {"missing required key 'seed'"});
+  ExpectParseError(std::string(kHead) + "  - {name: pit, shape: terrain, size: [2, 1.6], amplitude: 0.02, grain: 0.04, seed: 7, radius: 1,\n"
+                   "     pose: {position: [0, 0, 0]}}\n", 4, {"unknown key 'radius'"});
 }
 
 TEST(scenes_ParseErrors, PositionWithoutSupport) {

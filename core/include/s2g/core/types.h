@@ -23,7 +23,7 @@ struct PointCloud {
   std::vector<std::uint32_t> view;    ///< N view indices (multi-view scans), or empty
   /// N part indices (which face or part of its object a return hit: box faces 0-5 in the order
   /// -x, +x, -y, +y, -z, +z of the box frame; cylinder side 0, bottom 1, top 2; cone side 0, base 1;
-  /// lathe, sphere and mesh 0), or empty (DESIGN.md scan contract).
+  /// lathe, sphere, mesh and terrain 0), or empty (DESIGN.md scan contract).
   std::vector<std::uint32_t> part;
   Eigen::Matrix3Xf normals;           ///< 3 x N unit normals, or empty (0 columns)
   int width = 0;                      ///< columns (organized) or N (unorganized)

@@ -13,7 +13,7 @@
 
 namespace s2g::scenes {
 
-enum class Shape { kBox, kCylinder, kSphere, kCone, kLathe, kMesh };
+enum class Shape { kBox, kCylinder, kSphere, kCone, kLathe, kMesh, kTerrain };
 /// "box", "cylinder", ... (the names used in scene files and in world.json `type`).
 std::string ShapeName(Shape shape);
 
@@ -34,17 +34,21 @@ struct TubeSpec {
 };
 
 /// One object of a scene file, as written (object frame: z up, origin at the centre of its base for
-/// cylinders, cones and lathes, at the centre for boxes and spheres, as in the mesh file for meshes).
+/// cylinders, cones and lathes, at the centre for boxes and spheres, as in the mesh file for meshes;
+/// a terrain's at the centre of its extent, z = 0 its mean height).
 struct ObjectSpec {
   std::string name;
   Shape shape = Shape::kBox;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full edge lengths, metres
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full edge lengths; terrain: x, y extent (z 0), metres
   double radius = 0.0;                             ///< cylinder, sphere, cone (base radius)
   double height = 0.0;                             ///< cylinder, cone
   std::vector<Eigen::Vector2d> profile;            ///< lathe: [radius, height] pairs
   double thickness = 0.0;                          ///< lathe: wall thickness (0 = solid)
   std::vector<TubeSpec> tubes;                     ///< lathe: handles and spouts (`tubes:`)
   std::filesystem::path file;                      ///< mesh: absolute path (resolved against the scene file)
+  double amplitude = 0.0;                          ///< terrain: RMS height about its mean over its footprint, metres
+  double grain = 0.0;  ///< terrain: correlation length (the heights' correlation falls to 1/e), metres
+  std::uint64_t seed = 0;                          ///< terrain: seed of its heights
   /// Standing on the support at (x, y) with the given yaw, or placed freely.
   bool on_support = true;
   /// Which support it stands on (`on:` in a scene file): 0 the table, k the scene's k-th shelf.
@@ -112,6 +116,34 @@ std::vector<std::string> BuiltinSceneNames();
 /// The folder holding the built-in scenes.
 std::filesystem::path BuiltinSceneDir();
 
+/// A terrain's heights (`shape: terrain`): Gaussian-filtered white noise on a regular grid over its
+/// extent, scaled so that its surface (as TerrainMesh triangulates it) has mean height 0 and RMS height
+/// `amplitude` over its footprint, exactly. Object frame, metres.
+struct HeightField {
+  Eigen::MatrixXd z;  ///< z(i, j) is the height at x = x0 + i dx, y = y0 + j dy
+  double x0 = 0.0, y0 = 0.0, dx = 0.0, dy = 0.0;
+  /// The height of the compiled terrain's top surface at (x, y) (its triangles, interpolated
+  /// linearly: exactly the mesh). Throws core::Error outside the extent.
+  double At(double x, double y) const;
+};
+/// Grid spacing of a terrain: kTerrainSamplesPerGrain points per correlation length (assumed: 4
+/// resolve the filtered noise's bumps to a small fraction of `amplitude`).
+constexpr int kTerrainSamplesPerGrain = 4;
+/// Most grid points a terrain may have (assumed: a 1000 x 1000 grid, 2 M triangles, keeps a scene's
+/// meshes within a few hundred MB).
+constexpr double kMaxTerrainPoints = 1e6;
+/// Grid points along one axis of a terrain of this extent and grain.
+int TerrainGridPoints(double extent_m, double grain_m);
+/// The heights of a terrain spec (deterministic in its seed). Throws core::Error unless it is a
+/// terrain with positive size, amplitude and grain.
+HeightField TerrainHeights(const ObjectSpec& terrain);
+/// The terrain as a closed mesh in its own frame: the height field's top, vertical skirts along its
+/// edges and a flat bottom kTerrainDepthM below its lowest point.
+core::TriangleMesh TerrainMesh(const HeightField& heights);
+/// Depth of a terrain's flat bottom below its lowest point, metres (assumed: a bed of loose material
+/// deep enough for objects sunk into it).
+constexpr double kTerrainDepthM = 0.1;
+
 /// Ground-truth parameters of an object, in the world frame.
 using Primitive = std::variant<std::monostate, core::Box, core::Cylinder, core::Sphere, core::Rotational>;
 
@@ -129,8 +161,10 @@ struct SceneObject {
   Material material;
   /// Part index of each mesh face (PointCloud::part: box faces 0-5 as -x, +x, -y, +y, -z, +z of the
   /// box frame; cylinder side 0, bottom 1, top 2; cone side 0, base 1; lathe 0 and its tubes 1, 2, ...;
-  /// sphere, mesh 0). A lathe's `primitive` is its body alone, without the tubes.
+  /// sphere, mesh, terrain 0). A lathe's `primitive` is its body alone, without the tubes.
   std::vector<std::uint32_t> face_part;
+  /// A terrain's heights, object frame (world: X_WO); empty for other shapes.
+  std::optional<HeightField> terrain;
 };
 
 struct Scene {
