@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <string>
 
 #include "s2g/core/mesh.h"
@@ -372,6 +373,38 @@ TEST(scenes_Builtin, ShapesOfTheLibraryScenes) {
   int thin = 0;
   for (const auto& o : mixed.value().objects) thin += o.shape == Shape::kLathe && o.thickness > 0;
   EXPECT_GE(thin, 1);
+}
+
+// industrial/vermiculite_pit: each object rests in the terrain without a gap, the terrain's highest
+// point beneath it reaching 1 cm (the boards) or 2 cm (the drum) into it, as its file says.
+TEST(scenes_Builtin, VermiculitePitObjectsRestInTheTerrain) {
+  auto spec = LoadSceneSpec("industrial/vermiculite_pit");
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  const Scene s = CompileScene(spec.value()).value();
+  ASSERT_EQ(s.objects.size(), 4u);
+  const SceneObject& pit = s.objects[0];
+  ASSERT_TRUE(pit.terrain.has_value());
+  const HeightField& h = *pit.terrain;
+  for (std::size_t k = 1; k < s.objects.size(); ++k) {
+    const SceneObject& o = s.objects[k];
+    const core::AabbTree tree(o.mesh);
+    double reach = -1;  // how far the terrain reaches above the object's underside, over the grid points under it
+    int under = 0;
+    double depth_sum = 0;
+    for (Eigen::Index j = 0; j < h.z.cols(); ++j)
+      for (Eigen::Index i = 0; i < h.z.rows(); ++i) {
+        const Eigen::Vector3d p = pit.X_WO * Eigen::Vector3d(h.x0 + i * h.dx, h.y0 + j * h.dy, h.z(i, j));
+        const auto hit = tree.Raycast(Eigen::Vector3d(p.x(), p.y(), -10.0), Eigen::Vector3d::UnitZ());
+        if (!hit) continue;
+        ++under;
+        reach = std::max(reach, p.z() - hit->point.z());
+        depth_sum += p.z() - hit->point.z();
+      }
+    std::cout << o.name << ": " << under << " grid points under it, the terrain reaches " << reach * 1000
+              << " mm into it, " << depth_sum / under * 1000 << " mm on average\n";
+    EXPECT_GT(under, 500) << o.name;
+    EXPECT_NEAR(reach, o.shape == Shape::kCylinder ? 0.02 : 0.01, 0.0005) << o.name;  // within 0.05 mm measured
+  }
 }
 
 TEST(scenes_Builtin, UnknownNameListsTheBuiltins) {
