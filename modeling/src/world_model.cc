@@ -162,7 +162,8 @@ ObjectParams ParseParams(const std::string& type, const json& p, const std::stri
 }
 }  // namespace
 
-Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core::PointCloud& segments) {
+Status WriteWorldModel(const fs::path& dir_given, const WorldModel& model, const core::PointCloud& segments) {
+  const fs::path dir = dir_given.has_filename() ? dir_given : dir_given.parent_path();  // "model/" is the folder model
   std::error_code ec;
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, ec)) return Status::Fail(dir.string() + ": folder " + parent.string() + " does not exist");
