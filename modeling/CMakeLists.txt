@@ -1,5 +1,5 @@
 s2g_module(modeling
-  SOURCES src/fitting.cc src/rotational_fit.cc src/world_model.cc src/autonomous.cc src/free_space.cc src/occupancy.cc src/clusters.cc src/normals.cc src/nearest.cc src/preprocess.cc src/candidates.cc src/candidates/box.cc src/candidates/cylinder.cc src/candidates/rotational.cc src/freeform.cc src/triangulate_points.cc src/remainder.cc src/rsd.cc
+  SOURCES src/fitting.cc src/rotational_fit.cc src/world_model.cc src/export.cc src/autonomous.cc src/free_space.cc src/occupancy.cc src/clusters.cc src/normals.cc src/nearest.cc src/preprocess.cc src/candidates.cc src/candidates/box.cc src/candidates/cylinder.cc src/candidates/rotational.cc src/freeform.cc src/triangulate_points.cc src/remainder.cc src/rsd.cc
   PUBLIC_DEPS s2g::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json pcl_common pcl_search pcl_kdtree pcl_surface)
 # PCL only in the greedy projection triangulation (src/triangulate_points.cc).

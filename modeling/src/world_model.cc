@@ -6,6 +6,7 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/modeling/export.h"
 
 namespace s2g::modeling {
 namespace fs = std::filesystem;
@@ -225,6 +226,7 @@ Status WriteWorldModel(const fs::path& dir_given, const WorldModel& model, const
   if (Status s = core::WriteTextFile(tmp / "world.json", j.dump(2) + "\n"); !s) return fail(s);
   if (Status s = core::WriteMesh(tmp / "model.ply", model.SceneMesh()); !s) return fail(s);
   if (Status s = core::WritePcd(tmp / "segments.pcd", segments); !s) return fail(s);
+  if (Status s = WriteWorldExports(tmp, model, dir.filename().string(), segments.X_WS); !s) return fail(s);
   fs::remove_all(dir, ec);
   fs::rename(tmp, dir, ec);
   if (ec) return fail(Status::Fail(dir.string() + ": cannot move the model into place: " + ec.message()));

@@ -123,7 +123,8 @@ struct WorldModel {
 core::TriangleMesh PlaneMesh(const BoundedPlane& plane);
 
 /// Writes world.json, model.ply, objects/<label>.ply and segments.pcd (the input cloud with `label`
-/// = segment) into `dir`. Everything is written into a temporary folder beside `dir` first and renamed
+/// = segment) into `dir`, and the exports of export.h (world.obj, world.stl, world.urdf, world.sdf,
+/// scene.yaml, objects/<label>.stl). Everything is written into a temporary folder beside `dir` first and renamed
 /// into place, so a failed write leaves no partial model behind. An existing `dir` is replaced.
 core::Status WriteWorldModel(const std::filesystem::path& dir, const WorldModel& model,
                              const core::PointCloud& segments);
