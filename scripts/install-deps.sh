@@ -10,6 +10,7 @@ PACKAGES=(
   libbullet-dev libbullet-extras-dev libosmesa6-dev libqhull-dev libcgal-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev
   libtbb-dev libsqlite3-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  liburdfdom-tools libsdformat-dev
 )
 
 missing=()

@@ -5,3 +5,14 @@ s2g_test(s2g_eval_tests
     primitive_errors_test.cc
     results_store_test.cc
   LIBS s2g::eval TBB::tbb)
+# World export (issue 7), validated with the real tools that scripts/install-deps.sh installs:
+# check_urdf (liburdfdom-tools) and SDFormat's parser (libsdformat-dev). The tests fail, not skip,
+# when either is missing.
+find_program(S2G_CHECK_URDF check_urdf)
+find_package(sdformat12 QUIET)
+s2g_test(s2g_eval_export_test SOURCES export_test.cc LIBS s2g::eval)
+target_compile_definitions(s2g_eval_export_test PRIVATE S2G_CHECK_URDF="${S2G_CHECK_URDF}")
+if(sdformat12_FOUND)
+  target_link_libraries(s2g_eval_export_test PRIVATE sdformat12::sdformat12)
+  target_compile_definitions(s2g_eval_export_test PRIVATE S2G_HAVE_SDFORMAT)
+endif()
