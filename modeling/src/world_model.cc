@@ -7,6 +7,7 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/modeling/export.h"
 
 namespace s2g::modeling {
 namespace fs = std::filesystem;
@@ -163,7 +164,8 @@ ObjectParams ParseParams(const std::string& type, const json& p, const std::stri
 }
 }  // namespace
 
-Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core::PointCloud& segments) {
+Status WriteWorldModel(const fs::path& dir_given, const WorldModel& model, const core::PointCloud& segments) {
+  const fs::path dir = dir_given.has_filename() ? dir_given : dir_given.parent_path();  // "model/" is the folder model
   std::error_code ec;
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, ec)) return Status::Fail(dir.string() + ": folder " + parent.string() + " does not exist");
@@ -236,6 +238,7 @@ Status WriteWorldModel(const fs::path& dir, const WorldModel& model, const core:
   if (Status s = core::WriteTextFile(tmp / "world.json", j.dump(2) + "\n"); !s) return fail(s);
   if (Status s = core::WriteMesh(tmp / "model.ply", model.SceneMesh()); !s) return fail(s);
   if (Status s = core::WritePcd(tmp / "segments.pcd", segments); !s) return fail(s);
+  if (Status s = WriteWorldExports(tmp, model, dir.filename().string(), segments.X_WS); !s) return fail(s);
   fs::remove_all(dir, ec);
   fs::rename(tmp, dir, ec);
   if (ec) return fail(Status::Fail(dir.string() + ": cannot move the model into place: " + ec.message()));
