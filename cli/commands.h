@@ -32,6 +32,7 @@ void AddModelCommand(CLI::App& app);
 void AddGraspCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
+void AddSuperviseCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 
 }  // namespace s2g::cli

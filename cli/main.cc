@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   s2g::cli::AddScenesCommand(app);
   s2g::cli::AddScanCommand(app);
   s2g::cli::AddModelCommand(app);
+  s2g::cli::AddSuperviseCommand(app);
   s2g::cli::AddGraspCommand(app);
   s2g::cli::AddEvalCommand(app);
   s2g::cli::AddRunCommand(app);

@@ -16,3 +16,5 @@ if(sdformat12_FOUND)
   target_link_libraries(s2g_eval_export_test PRIVATE sdformat12::sdformat12)
   target_compile_definitions(s2g_eval_export_test PRIVATE S2G_HAVE_SDFORMAT)
 endif()
+# Supervised modeling on the industrial scenes, seeds from the simulated supervisor (issue 7).
+s2g_test(s2g_eval_supervised_test SOURCES supervised_test.cc LIBS s2g::eval s2g::sim)

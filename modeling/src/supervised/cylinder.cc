@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -37,6 +38,8 @@ constexpr double kMaxAxialGapM = 0.05;
 /// the segmented points no longer change (at most this many; measured: 3-6 on the corner_pipes scans).
 constexpr int kMaxRefineRounds = 10;
 constexpr int kLmIterations = 30;
+/// A view's own radius counts with at least this many inliers (assumed: a few scan lines of an arc).
+constexpr std::size_t kMinViewPoints = 200;
 
 double Wrap(double a) {  // to (-pi, pi]
   while (a > M_PI) a -= 2 * M_PI;
@@ -198,6 +201,8 @@ std::optional<Eigen::Vector3d> AxisFromOneSeed(const Eigen::Matrix3Xd& data, con
 struct Arc {
   Eigen::Vector2d centre;
   double radius = 0, sigma = 0;
+  Eigen::Vector2d middle = Eigen::Vector2d::UnitX();  // unit direction from the centre to the arc's middle
+  double half_span = M_PI;                            // the arc spans middle +- half_span
 };
 
 // The least-squares circle through 2-D points (the algebraic fit x^2 + y^2 + D x + E y + F = 0).
@@ -283,17 +288,30 @@ std::optional<Arc> SweepArc(const std::vector<Eigen::Vector3d>& q, const Eigen::
     // The arc has closed on itself: stop.
     if (std::abs(span3) + std::abs(span4) >= 2 * M_PI - 2 * step) break;
   }
+  // The arc swept: from end3 through the middle seed to end4.
+  const double am_end = angle(mid);
+  const double s3 = Wrap(angle(end3) - am_end), s4 = Wrap(angle(end4) - am_end);
+  const double a_mid = am_end + 0.5 * (s3 + s4);
+  arc.middle = Eigen::Vector2d(std::cos(a_mid), std::sin(a_mid));
+  arc.half_span = std::min(M_PI, 0.5 * std::abs(s4 - s3) + step);
   return arc;
 }
 
 // The points within `band` of the cylinder's surface whose positions along the axis form one piece
 // (no gap wider than kMaxAxialGapM) with the interval [t_lo, t_hi].
-std::vector<int> SegmentByRadius(const Eigen::Matrix3Xd& data, const core::Cylinder& c, double band, double t_lo, double t_hi) {
+std::vector<int> SegmentByRadius(const Eigen::Matrix3Xd& data, const core::Cylinder& c, double band, double t_lo, double t_hi,
+                                 const Eigen::Vector3d& middle, double half_span) {
+  const double min_cos = std::cos(half_span);
   std::vector<std::pair<double, int>> near;
   for (Eigen::Index i = 0; i < data.cols(); ++i) {
     const Eigen::Vector3d w = data.col(i) - c.center;
     const double t = w.dot(c.axis);
-    if (std::abs((w - t * c.axis).norm() - c.radius) <= band) near.emplace_back(t, static_cast<int>(i));
+    const Eigen::Vector3d radial = w - t * c.axis;
+    const double rho = radial.norm();
+    // Within the band and within the arc the sweep found (the infinite cylinder also meets the
+    // surfaces the object rests on or against, outside its visible arc).
+    if (std::abs(rho - c.radius) <= band && (half_span >= M_PI || radial.dot(middle) >= min_cos * rho))
+      near.emplace_back(t, static_cast<int>(i));
   }
   std::sort(near.begin(), near.end());
   std::vector<int> out;
@@ -326,7 +344,7 @@ std::string Mm(double m) {
 }  // namespace
 
 SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds_in,
-                             const SupervisedOptions& o) {
+                             const SupervisedOptions& o, const std::vector<std::uint32_t>& views) {
   SeedCylinder out;
   out.sector_deg = o.sector_deg;
   if ((seeds_in.size() != 1 && seeds_in.size() != 4) || data.cols() < o.cylinder_neighbours) {
@@ -417,6 +435,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   cyl.center = f.From(Eigen::Vector3d(arc->centre.x(), arc->centre.y(), 0.5 * (z_lo + z_hi)));
   cyl.radius = arc->radius;
   double sigma = arc->sigma;
+  const Eigen::Vector3d arc_middle = f.R.transpose() * Eigen::Vector3d(arc->middle.x(), arc->middle.y(), 0.0);
   std::vector<int> T;
   for (int round = 0; round < kMaxRefineRounds; ++round) {
     double t_lo = INFINITY, t_hi = -INFINITY;
@@ -424,7 +443,8 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
       const double t = (data.col(i) - cyl.center).dot(cyl.axis);
       t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t);
     }
-    std::vector<int> next = SegmentByRadius(data, cyl, o.radius_sigmas * sigma, t_lo, t_hi);
+    const Eigen::Vector3d middle = (arc_middle - arc_middle.dot(cyl.axis) * cyl.axis).normalized();
+    std::vector<int> next = SegmentByRadius(data, cyl, o.radius_sigmas * sigma, t_lo, t_hi, middle, arc->half_span);
     if (next == T) break;
     T = std::move(next);
     if (T.size() < 5) {
@@ -444,6 +464,20 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     return out;
   }
 
+  if (views.size() == static_cast<std::size_t>(data.cols())) {
+    // Each view's own radius, weighted by its inliers.
+    std::map<std::uint32_t, std::vector<int>> by_view;
+    for (int i : T) by_view[views[static_cast<std::size_t>(i)]].push_back(i);
+    if (by_view.size() > 1) {
+      double sum = 0, n = 0;
+      for (const auto& [v, pts] : by_view) {
+        if (pts.size() < kMinViewPoints) continue;
+        sum += RefineCylinder(internal::Columns(data, pts), cyl, kLmIterations).radius * static_cast<double>(pts.size());
+        n += static_cast<double>(pts.size());
+      }
+      if (n > 0) cyl.radius = sum / n;
+    }
+  }
   if (cyl.axis.z() < 0) cyl.axis = -cyl.axis;  // up where it can be, for a stable sector frame
   // The height boundary: min and max along the axis in each sector.
   const Eigen::Vector3d ux = core::AnyOrthogonal(cyl.axis), uy = cyl.axis.cross(ux);
@@ -470,20 +504,22 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
 
   if (one_seed) {
     // The paper's caveat: the one-seed method needs the seed's 100 nearest points on the cylinder.
-    // They are when their distances from it are the scan's noise, measured on small patches among them.
+    // They are when they lie about as close to it as to their own best cylinder.
     const std::vector<int> near = internal::NearestColumns(data, u[0], o.cylinder_neighbours);
-    std::vector<double> r;
-    for (int i : near) {
-      const Eigen::Vector3d w = data.col(i) - cyl.center;
-      r.push_back((w - w.dot(cyl.axis) * cyl.axis).norm() - cyl.radius);
-    }
-    const double noise = std::max(kMinSigmaM, internal::LocalNoiseSigma(data, near));
-    const double frac = internal::FractionWithin(r, o.radius_sigmas * noise);
-    if (frac < o.neighbours_on_surface) {
+    const Eigen::Matrix3Xd N = internal::Columns(data, near);
+    const core::Cylinder own = RefineCylinder(N, cyl, kLmIterations);
+    std::vector<double> found, theirs;
+    auto radial = [](const core::Cylinder& c, const Eigen::Vector3d& p) {
+      const Eigen::Vector3d w = p - c.center;
+      return (w - w.dot(c.axis) * c.axis).norm() - c.radius;
+    };
+    for (Eigen::Index i = 0; i < N.cols(); ++i) found.push_back(radial(cyl, N.col(i))), theirs.push_back(radial(own, N.col(i)));
+    const double rms_found = internal::Rms(found), rms_own = std::max(kMinSigmaM, internal::Rms(theirs));
+    if (rms_found > o.max_neighbour_residual_ratio * rms_own) {
       std::ostringstream m;
-      m << "cylinder: only " << std::lround(frac * 100) << "% of the seed's " << near.size()
-        << " nearest points lie on the cylinder found (within " << o.radius_sigmas << " x their noise " << Mm(noise)
-        << "); the one-seed method needs them all on the cylinder: choose a seed away from its edges";
+      m << "cylinder: the seed's " << near.size() << " nearest points lie " << Mm(rms_found)
+        << " RMS from the cylinder found, against " << Mm(rms_own)
+        << " from their own: they are not all on it, which the one-seed method needs (choose a seed away from its edges)";
       out.status = Status::Fail(m.str());
     }
   }

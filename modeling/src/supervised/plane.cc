@@ -1,6 +1,7 @@
 // Bounded planes from seed points (../shared/papers/supervised-world-modeling-with-primitives.md,
 // section 3.1): the seeds' least-squares plane, the 1-D segmentation within k sigma_z, the 2-D
 // segmentation by ten bins and the 15% rule, wing-point removal and the convex hull.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -224,7 +225,14 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
   // The data rotated so that the plane is z' = 0 (x' horizontal where the plane is not), then the
   // 1-D segmentation.
   const Eigen::Vector3d on_plane = centre - init.plane.SignedDistance(centre) * init.plane.normal;
-  const Primed f = Primed::Along(init.plane.normal, on_plane, Eigen::Vector3d::UnitX());
+  // A level plane has no horizontal direction: x' then follows the seeds' longest spread, so that the
+  // bins run along the sides of a rectangle the seeds were spread over.
+  Eigen::Vector3d x_hint = Eigen::Vector3d::UnitX();
+  if (!one_seed) {
+    const Eigen::Matrix3Xd c = Matrix(seeds).colwise() - centre;
+    x_hint = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c * c.transpose()).eigenvectors().col(2);
+  }
+  const Primed f = Primed::Along(init.plane.normal, on_plane, x_hint);
   const std::vector<Eigen::Vector3d> q = ToPrimed(f, data);
   std::vector<int> T = Band(q, o.band_sigmas * init.sigma_z);
 
@@ -280,16 +288,19 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
 
   if (one_seed) {
     // The paper's caveat: the one-seed method needs the seed's nearest points on the plane. They are
-    // when their distances from it are the scan's noise, measured on small patches among them.
-    std::vector<double> r;
-    for (int i : init.neighbours) r.push_back(out.plane.plane.SignedDistance(data.col(i)));
-    const double noise = std::max(kMinSigmaM, internal::LocalNoiseSigma(data, init.neighbours));
-    const double frac = internal::FractionWithin(r, o.band_sigmas * noise);
-    if (frac < o.neighbours_on_surface) {
+    // when they lie about as close to it as to their own least-squares plane.
+    std::vector<double> found, own;
+    const auto own_plane = internal::LeastSquaresPlane(internal::Columns(data, init.neighbours), out.plane.plane.normal);
+    for (int i : init.neighbours) {
+      found.push_back(out.plane.plane.SignedDistance(data.col(i)));
+      own.push_back(own_plane ? own_plane->SignedDistance(data.col(i)) : 0.0);
+    }
+    const double rms_found = internal::Rms(found), rms_own = std::max(kMinSigmaM, internal::Rms(own));
+    if (rms_found > o.max_neighbour_residual_ratio * rms_own) {
       std::ostringstream m;
-      m << "plane: only " << std::lround(frac * 100) << "% of the seed's " << init.neighbours.size()
-        << " nearest points lie on the plane found (within " << o.band_sigmas << " x their noise " << Mm(noise)
-        << "); the one-seed method needs them all on one plane: choose a seed away from edges";
+      m << "plane: the seed's " << init.neighbours.size() << " nearest points lie " << Mm(rms_found)
+        << " RMS from the plane found, against " << Mm(rms_own)
+        << " from their own plane: they are not all on one plane, which the one-seed method needs (choose a seed away from edges)";
       out.status = Status::Fail(m.str());
     }
   }

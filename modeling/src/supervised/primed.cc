@@ -11,8 +11,9 @@
 namespace s2g::modeling::internal {
 
 namespace {
-/// z' counts as vertical within this angle of the world z, where "horizontal x'" is undefined (assumed).
-constexpr double kVerticalCos = 0.999;
+/// Within 30 degrees of the world z, "horizontal x'" is ill-defined and x' follows the hint instead
+/// (assumed; the same bound as the z = f(x, y) form's below).
+const double kVerticalCos = std::cos(M_PI / 6);
 /// The z = f(x, y) form is used for planes within this angle of horizontal: its residual is along z,
 /// which for steeper planes grows as 1 / cos(tilt) and is undefined for vertical ones (assumed: 30°).
 const double kMinNormalZ = std::cos(M_PI / 6);
@@ -92,11 +93,10 @@ double LocalNoiseSigma(const Eigen::Matrix3Xd& data, const std::vector<int>& pts
   return Median(std::move(sigmas));
 }
 
-double FractionWithin(const std::vector<double>& residuals, double band) {
-  if (residuals.empty()) return 0.0;
-  std::size_t n = 0;
-  for (double r : residuals) n += std::abs(r) <= band;
-  return static_cast<double>(n) / static_cast<double>(residuals.size());
+double Rms(const std::vector<double>& v) {
+  double ss = 0;
+  for (double x : v) ss += x * x;
+  return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
 }
 
 double RobustSigma(std::vector<double> r) {

@@ -14,8 +14,8 @@ namespace s2g::modeling::internal {
 struct Primed {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  /// z' along `z` (unit), x' horizontal (orthogonal to the world z) unless z is (nearly) vertical,
-  /// when x' is `fallback_x` made orthogonal to z.
+  /// z' along `z` (unit), x' horizontal (orthogonal to the world z) unless z lies within 30 degrees
+  /// of vertical, when x' is `fallback_x` made orthogonal to z.
   static Primed Along(const Eigen::Vector3d& z, const Eigen::Vector3d& origin, const Eigen::Vector3d& fallback_x);
   Eigen::Vector3d To(const Eigen::Vector3d& p) const { return R * (p - origin); }
   Eigen::Vector3d From(const Eigen::Vector3d& q) const { return R.transpose() * q + origin; }
@@ -40,8 +40,8 @@ std::optional<core::Plane> LeastSquaresPlane(const Eigen::Matrix3Xd& points, con
 /// are flat, so this is the noise alone, whatever the surface's shape at a larger scale.
 double LocalNoiseSigma(const Eigen::Matrix3Xd& data, const std::vector<int>& pts, int k = 10);
 
-/// The fraction of `residuals` (distances from a surface) within band_sigmas x sigma.
-double FractionWithin(const std::vector<double>& residuals, double band);
+/// The root mean square of the values.
+double Rms(const std::vector<double>& v);
 
 /// 1.4826 x the median absolute value: a robust standard deviation of residuals about zero.
 double RobustSigma(std::vector<double> residuals);

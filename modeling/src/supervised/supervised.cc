@@ -20,8 +20,7 @@ Status SupervisedOptions::Validate() const {
     return Status::Fail("SupervisedOptions: need plane_neighbours >= 3, cylinder_neighbours >= 5, plane_directions >= 3");
   if (!(arc_step_deg > 0 && arc_step_deg < 90) || !(sector_deg > 0 && sector_deg <= 180))
     return Status::Fail("SupervisedOptions: need arc_step_deg in (0, 90) and sector_deg in (0, 180]");
-  if (!(neighbours_on_surface >= 0 && neighbours_on_surface <= 1))
-    return Status::Fail("SupervisedOptions: neighbours_on_surface must lie in [0, 1]");
+  if (!(max_neighbour_residual_ratio >= 1)) return Status::Fail("SupervisedOptions: max_neighbour_residual_ratio must be at least 1");
   if (mesh_segments < 3) return Status::Fail("SupervisedOptions: mesh_segments must be at least 3");
   return Status::Ok();
 }
@@ -49,6 +48,33 @@ struct Item {
   bool consumed = false;    // a box from planes replaced it
 };
 
+/// Points this close to a modeled primitive belong to it, not to a random surface: its edges, which
+/// its own segmentation leaves (assumed: 3 cm, a board's thickness and a few noise widths).
+constexpr double kNearModelM = 0.03;
+
+bool NearModel(const Item& it, const Eigen::Vector3d& p) {
+  if (it.consumed) return false;
+  if (it.plane) {
+    const BoundedPlane& bp = it.plane->plane;
+    if (std::abs(bp.plane.SignedDistance(p)) > kNearModelM) return false;
+    const internal::PlaneFrame f(bp.plane);
+    std::vector<Eigen::Vector2d> poly;
+    for (const auto& b : bp.boundary) poly.push_back(f.To2d(b));
+    return internal::InsidePolygon(poly, f.To2d(p), kNearModelM);
+  }
+  if (it.cylinder) {
+    const core::Cylinder& c = it.cylinder->cylinder;
+    const Eigen::Vector3d w = p - c.center;
+    const double t = w.dot(c.axis);
+    return std::abs(t) <= 0.5 * c.height + kNearModelM && (w - t * c.axis).norm() <= c.radius + kNearModelM;
+  }
+  if (it.box) {
+    const Eigen::Vector3d q = it.box->rotation.transpose() * (p - it.box->center);
+    return ((q.cwiseAbs() - 0.5 * it.box->size).array() <= kNearModelM).all();
+  }
+  return false;
+}
+
 }  // namespace
 
 SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& seeds, const SupervisedOptions& o) {
@@ -61,6 +87,9 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
   for (std::size_t k = 0; k < point_of_column.size(); ++k)
     data.col(static_cast<Eigen::Index>(k)) = cloud.xyz.col(point_of_column[k]).cast<double>();
   const Eigen::Vector3d view_point = cloud.X_WS.translation();
+  std::vector<std::uint32_t> views;
+  if (cloud.view.size() == cloud.size())
+    for (int i : point_of_column) views.push_back(cloud.view[static_cast<std::size_t>(i)]);
 
   std::map<std::string, Item> items;
   std::vector<std::string> order;  // ids of the items, in operation order
@@ -95,7 +124,7 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
         break;
       }
       case SeedOpKind::kCylinder: {
-        item.cylinder = SegmentCylinder(data, op.seeds, o);
+        item.cylinder = SegmentCylinder(data, op.seeds, o, views);
         status = item.cylinder->status;
         item.points = item.cylinder->inliers;
         step.rms_m = item.cylinder->rms_m;
@@ -105,9 +134,13 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
       }
       case SeedOpKind::kRandomSurface: {
         const Eigen::Vector3d n = op.view_normal ? *op.view_normal : items.at(op.refs.at(0)).plane->plane.plane.normal;
+        // The points no primitive claimed and none lies next to (its edges and ends, which its
+        // segmentation left): the surface then runs under the primitives, which stand on it.
         std::vector<int> free;
         for (Eigen::Index i = 0; i < data.cols(); ++i)
-          if (!claimed[static_cast<std::size_t>(i)]) free.push_back(static_cast<int>(i));
+          if (!claimed[static_cast<std::size_t>(i)] &&
+              std::none_of(order.begin(), order.end(), [&](const std::string& id) { return NearModel(items.at(id), data.col(i)); }))
+            free.push_back(static_cast<int>(i));
         item.surface = TriangulateRegion(data, free, op.region, n);
         status = item.surface->status;
         item.points = item.surface->points;

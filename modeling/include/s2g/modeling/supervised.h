@@ -83,10 +83,13 @@ struct SupervisedOptions {
   /// One-seed cylinder: the box around the seed grows until it holds this many points (section 3.2:
   /// 100).
   int cylinder_neighbours = 100;
-  /// One-seed operations succeed only when at least this fraction of the seed's 50 (plane) or 100
-  /// (cylinder) neighbours lie on the surface found: the paper's caveat ("it is important to choose
-  /// the seed point so that the closest 50 points are all within the plane") made a check (ours).
-  double neighbours_on_surface = 0.9;
+  /// One-seed operations succeed only when the seed's 50 (plane) or 100 (cylinder) nearest points lie
+  /// on the surface found as well as on their own best plane or cylinder: the RMS of their distances
+  /// from it at most this many times that of their own fit. The paper's caveat ("it is important to
+  /// choose the seed point so that the closest 50 points are all within the plane") made a check
+  /// (ours; assumed 2: two overlaid views misregistered by millimetres make the ratio 1.5-2.2 on
+  /// the corner_pipes scans). Straddling an edge, they lie far from the one surface found.
+  double max_neighbour_residual_ratio = 2.0;
   int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
   core::Status Validate() const;
 };
@@ -117,8 +120,12 @@ struct SeedCylinder {
   double rms_m = 0.0;      ///< of the inliers' radial distances about the surface
   core::Status status;
 };
+/// `views` (empty, or one per column of data): which view of an overlaid multi-view scan each point
+/// came from. The radius is then the inlier-weighted mean of each view's own fit (from the joint
+/// one), since one view's registration error moves its whole arc against the others' and bends the
+/// joint circle (ours; the paper names registration errors among its data's difficulties).
 SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds,
-                             const SupervisedOptions& options);
+                             const SupervisedOptions& options, const std::vector<std::uint32_t>& views = {});
 
 /// A random surface (section 3.3): the points in `region`, rotated so that `view_normal` is z',
 /// triangulated by a 2-D Delaunay triangulation of (x', y') (the dual of the paper's Voronoi
