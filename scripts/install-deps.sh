@@ -11,6 +11,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev
   libtbb-dev libsqlite3-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-tools libsdformat-dev
+  libjs-three chromium chromium-driver python3-selenium
 )
 
 missing=()
