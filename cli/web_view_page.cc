@@ -85,11 +85,12 @@ let seeds = [], kept = [];
 const seedGroup = new THREE.Group(), objectGroup = new THREE.Group();
 scene.add(seedGroup, objectGroup);
 const PALETTE = [0xe6194b, 0x3cb44b, 0x4363d8, 0xf58231, 0x911eb4, 0x42d4f4, 0xf032e6, 0xbfef45, 0xfabed4, 0x469990];
+const VIEW_COLOURS = [0xd9d9d9, 0xfdd49e, 0x9ecae1, 0xc7e9c0];  // pale, apart from the models' colours
 
 function colour(by) {
   const c = points.geometry.attributes.color, col = new THREE.Color();
   for (let i = 0; i < xyz.length / 3; ++i) {
-    if (by === 'view') col.setHex(PALETTE[views[i] % PALETTE.length]);
+    if (by === 'view') col.setHex(VIEW_COLOURS[views[i] % VIEW_COLOURS.length]);
     else col.setHSL(0.66 * (1 - Math.min(1, Math.max(0, (xyz[3 * i + 2] - zmin) / (zmax - zmin || 1)))), 0.85, 0.5);
     c.setXYZ(i, col.r, col.g, col.b);
   }
@@ -167,7 +168,8 @@ function setOp() {
     l.textContent = label + ' ';
     if (optional) sel.add(new Option('(the view direction)', ''));
     kept.filter(s => s.op === kind).forEach(s => sel.add(new Option(s.id, s.id)));
-    if (sel.options.length > k && !optional) sel.selectedIndex = k;
+    const nth = spec.refs.slice(0, k).filter(r => r[0] === kind).length;  // the n-th slot of its kind: the n-th id
+    if (sel.options.length > nth && !optional) sel.selectedIndex = nth;
     l.appendChild(sel);
     refs.appendChild(l);
   });
@@ -188,7 +190,7 @@ function showObjects(objects) {
     g.setIndex(new THREE.BufferAttribute(new Uint32Array(o.mesh.faces), 1));
     g.computeVertexNormals();
     objectGroup.add(new THREE.Mesh(g, new THREE.MeshLambertMaterial(
-        {color: PALETTE[k % PALETTE.length], transparent: true, opacity: 0.6, side: THREE.DoubleSide})));
+        {color: PALETTE[k % PALETTE.length], transparent: true, opacity: 0.5, side: THREE.DoubleSide})));
   });
   render();
 }
