@@ -3,9 +3,11 @@
 
 Scans industrial/corner_pipes, starts `s2g supervise scan.pcd --serve PORT`, clicks four seeds on
 pipe_a with real mouse clicks (WebDriver actions), runs the cylinder operation and reads the modelled
-radius off the page; then saves the seed file and checks that `s2g model --seeds` accepts it.
-Usage: web_view_test.py PATH/TO/s2g (S2G_WEB_VIEW_SCREENSHOT=FILE.png saves the page after the cylinder). Needs Debian's chromium, chromium-driver and python3-selenium
-(scripts/install-deps.sh installs them): without them it fails.
+radius off the page; then saves the seed file and checks that `s2g model --seeds` accepts it. Also:
+bad command lines and a busy port exit 2, a failed operation is shown and not kept.
+Usage: web_view_test.py PATH/TO/s2g (S2G_WEB_VIEW_SCREENSHOT=FILE.png saves the page after the
+cylinder). Needs Debian's chromium, chromium-driver and python3-selenium (scripts/install-deps.sh
+installs them): without them it fails.
 """
 import json
 import math
@@ -70,6 +72,12 @@ def main():
     work = tempfile.mkdtemp(prefix="s2g_web_view_")
     scan = os.path.join(work, "scan.pcd")
     subprocess.run([s2g, "scan", "industrial/corner_pipes", "--seed", "1", "-o", scan], check=True, stdout=subprocess.DEVNULL)
+    # Bad command lines: exit 2 with a message that says what supervise takes.
+    for args, says in ((["supervise", scan], "SCAN --serve"), (["supervise", "industrial/corner_pipes", scan, "--serve"], "one input"),
+                       (["supervise", os.path.join(work, "none.pcd"), "--serve"], "none.pcd")):
+        r = subprocess.run([s2g] + args, capture_output=True, text=True)
+        if r.returncode != 2 or says not in r.stderr:
+            fail("s2g %s: expected exit 2 and %r, got %d: %r" % (" ".join(args), says, r.returncode, r.stderr))
     port = free_port()
     url = "http://127.0.0.1:%d/" % port
     server = subprocess.Popen([s2g, "supervise", scan, "--serve", str(port)], stdout=subprocess.PIPE, text=True)
@@ -78,6 +86,9 @@ def main():
         line = server.stdout.readline()
         if url not in line:
             fail("the server did not print its URL %s, it printed: %r" % (url, line))
+        busy = subprocess.run([s2g, "supervise", scan, "--serve", str(port)], capture_output=True, text=True)
+        if busy.returncode != 2 or "cannot listen on 127.0.0.1:%d" % port not in busy.stderr:
+            fail("a second server on the busy port: expected exit 2, got %d: %r" % (busy.returncode, busy.stderr))
         # The scan points the page shows (x, y, z, view as float32): the seeds must be visible in them.
         raw = urllib.request.urlopen(url + "points.bin").read()
         pts = [struct.unpack_from("<3f", raw, 16 * i) for i in range(len(raw) // 16)]
