@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <iostream>
+#include <array>
 #include <map>
+#include <set>
 
 #include "kinect_scan.h"
 #include "s2g/core/rng.h"
@@ -161,26 +163,53 @@ TEST(eval_Supervised, VermiculitePitRandomSurfaceFollowsTheTerrain) {
     if (o.terrain) gt = &o;
   ASSERT_NE(gt, nullptr);
   // Height errors against the true terrain: at the surface's vertices (the scan points it joins) and at
-  // its triangles' centroids, area-weighted (where it interpolates, under the boards and the drum too).
+  // its triangles' centroids, area-weighted (where it interpolates), but for the skirts that join the
+  // primitives' outlines.
   const core::Pose X_OW = gt->X_WO.inverse();
   auto error = [&](const Eigen::Vector3d& p_W) {
     const Eigen::Vector3d p = X_OW * p_W;
     return p.z() - gt->terrain->At(p.x(), p.y());
   };
+  // The first fit_inliers vertices are scan points; the primitives' outlines follow.
   const core::TriangleMesh& m = pit->mesh;
+  const auto scan_vertices = static_cast<int>(pit->fit_inliers);
   std::vector<bool> used(m.num_vertices(), false);
+  std::set<std::pair<int, int>> edges;
   double ss_faces = 0, area = 0;
   for (Eigen::Index f = 0; f < m.faces.cols(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      used[static_cast<std::size_t>(m.faces(k, f))] = true;
+      const int a = m.faces(k, f), b = m.faces((k + 1) % 3, f);
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+    if (m.faces.col(f).maxCoeff() >= scan_vertices) continue;  // a skirt up to a primitive's outline
     const Eigen::Vector3d a = m.vertices.col(m.faces(0, f)), b = m.vertices.col(m.faces(1, f)), c = m.vertices.col(m.faces(2, f));
     const double A = 0.5 * (b - a).cross(c - a).norm();
     ss_faces += A * std::pow(error((a + b + c) / 3), 2);
     area += A;
-    for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(m.faces(k, f))] = true;
   }
   double ss_vertices = 0;
   std::size_t n = 0;
-  for (std::size_t v = 0; v < m.num_vertices(); ++v)
-    if (used[v]) ss_vertices += std::pow(error(m.vertices.col(static_cast<Eigen::Index>(v))), 2), ++n;
+  for (int v = 0; v < scan_vertices; ++v)
+    if (used[static_cast<std::size_t>(v)]) ss_vertices += std::pow(error(m.vertices.col(v)), 2), ++n;
+  // The boards and the drum meet it without gaps: every step along each one's outline (seen from
+  // above) is an edge of the surface's triangles.
+  std::map<std::array<double, 3>, int> vertex_at;
+  for (Eigen::Index v = 0; v < m.vertices.cols(); ++v) vertex_at[{m.vertices(0, v), m.vertices(1, v), m.vertices(2, v)}] = static_cast<int>(v);
+  for (const char* id : {"board_a+z", "board_b+z", "drum"}) {
+    const auto* o = r.Find(id);
+    ASSERT_NE(o, nullptr) << id;
+    const auto outline = modeling::Outline(o->mesh, Eigen::Vector3d::UnitZ(), modeling::kOutlineStepM);
+    std::size_t joined = 0;
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      const auto& p = outline[k];
+      const auto& q = outline[(k + 1) % outline.size()];
+      const auto a = vertex_at.find({p.x(), p.y(), p.z()}), b = vertex_at.find({q.x(), q.y(), q.z()});
+      joined += a != vertex_at.end() && b != vertex_at.end() && edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
+    }
+    std::cout << id << ": " << joined << " of the " << outline.size() << " steps of its outline are edges of the random surface\n";
+    EXPECT_EQ(joined, outline.size()) << id;
+  }
   const double rms_vertices = std::sqrt(ss_vertices / static_cast<double>(n)), rms_faces = std::sqrt(ss_faces / area);
   // Per view and per true label of the points the surface took.
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<double, int>> by;
@@ -194,8 +223,9 @@ TEST(eval_Supervised, VermiculitePitRandomSurfaceFollowsTheTerrain) {
   constexpr double kSensorNoiseM = 0.004;  // sim/sensors/sandia_sl.yaml: axial_a_m
   std::cout << "pit: " << m.num_faces() << " triangles on " << n << " scan points, RMS height error " << rms_vertices * 1e3
             << " mm at the points, " << rms_faces * 1e3 << " mm over the triangles (sensor noise " << kSensorNoiseM * 1e3 << " mm)\n";
-  EXPECT_LT(rms_faces, 1.5 * kSensorNoiseM);     // the bound; measured 5.5 mm
-  EXPECT_LT(rms_vertices, 1.2 * kSensorNoiseM);  // measured 4.3 mm
+  EXPECT_LT(rms_faces, 1.5 * kSensorNoiseM);      // the bound
+  EXPECT_LT(rms_faces, 0.95 * kSensorNoiseM);     // measured 3.3 mm
+  EXPECT_LT(rms_vertices, 1.2 * kSensorNoiseM);   // measured 4.3 mm (view 0: 3.3, view 1 registered 2 mm / 0.2° off: 5.1)
 }
 
 // Whether a primitive op's model is right: planes within 1 degree and 1 cm (at the face's centre) of

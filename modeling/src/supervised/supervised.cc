@@ -75,6 +75,15 @@ bool NearModel(const Item& it, const Eigen::Vector3d& p) {
   return false;
 }
 
+// The mesh of a modeled primitive (empty for random surfaces and used-up planes).
+core::TriangleMesh MeshOf(const Item& it, const SupervisedOptions& o) {
+  if (it.consumed) return {};
+  if (it.plane) return PlaneMesh(it.plane->plane);
+  if (it.cylinder) return SeedCylinderMesh(*it.cylinder, o.mesh_segments);
+  if (it.box) return core::MakeBoxMesh(*it.box);
+  return {};
+}
+
 }  // namespace
 
 SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& seeds, const SupervisedOptions& o) {
@@ -141,9 +150,13 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
           if (!claimed[static_cast<std::size_t>(i)] &&
               std::none_of(order.begin(), order.end(), [&](const std::string& id) { return NearModel(items.at(id), data.col(i)); }))
             free.push_back(static_cast<int>(i));
-        item.surface = TriangulateRegion(data, free, op.region, n);
+        std::vector<core::TriangleMesh> primitives;
+        for (const auto& id : order) primitives.push_back(MeshOf(items.at(id), o));
+        // (the mesh of a box from planes replaces those planes', which are used up)
+        item.surface = TriangulateRegion(data, free, op.region, n, primitives);
         status = item.surface->status;
-        item.points = item.surface->points;
+        for (int c : item.surface->points)
+          if (c >= 0) item.points.push_back(c);  // the outlines' points are of no scan point
         step.summary = "random surface of " + std::to_string(item.surface->mesh.num_faces()) + " triangles";
         break;
       }
@@ -223,13 +236,12 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
     m.label = label++;
     m.id = id;
     m.completion = "primitive";
+    m.mesh = MeshOf(it, o);
     if (it.plane) {
       m.params = it.plane->plane;
-      m.mesh = PlaneMesh(it.plane->plane);
       m.fit_rms_m = it.plane->rms_m;
     } else if (it.cylinder) {
       m.params = it.cylinder->cylinder;
-      m.mesh = SeedCylinderMesh(*it.cylinder, o.mesh_segments);
       m.height_boundary = it.cylinder->heights;
       m.height_sector_deg = it.cylinder->sector_deg;
       m.fit_rms_m = it.cylinder->rms_m;
@@ -239,7 +251,6 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
       m.completion = "none";
     } else if (it.box) {
       m.params = *it.box;
-      m.mesh = core::MakeBoxMesh(*it.box);
     }
     m.stands_on = it.stands_on ? *it.stands_on : lowest_up.value_or(core::Plane{});
     m.fit_inliers = it.points.size();

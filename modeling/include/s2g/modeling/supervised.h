@@ -129,14 +129,25 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
 
 /// A random surface (section 3.3): the points in `region`, rotated so that `view_normal` is z',
 /// triangulated by a 2-D Delaunay triangulation of (x', y') (the dual of the paper's Voronoi
-/// tessellation), z' restored.
+/// tessellation), z' restored. The primitives modeled before it are incorporated (the paper's second
+/// example, step 3): each one's outline seen along the normal (the convex hull of its mesh in x'y',
+/// sampled every few centimetres) joins the triangulation as constrained edges, the points inside it
+/// are dropped and the triangles inside it removed, so that the surface meets every primitive on its
+/// outline, without a gap.
+/// Points along a primitive's outline in a random surface are at most this far apart (assumed: about
+/// the Sandia scanner's point spacing).
+constexpr double kOutlineStepM = 0.02;
 struct SeedSurface {
-  core::TriangleMesh mesh;  ///< world frame, vertices = the selected points
-  std::vector<int> points;  ///< columns of the data, one per vertex
+  core::TriangleMesh mesh;  ///< world frame, vertices = the selected points, then the outlines' points
+  std::vector<int> points;  ///< per vertex: its column of the data, or -1 for a point of an outline
   core::Status status;
 };
 SeedSurface TriangulateRegion(const Eigen::Matrix3Xd& data, const std::vector<int>& candidates,
-                              const Eigen::AlignedBox3d& region, const Eigen::Vector3d& view_normal);
+                              const Eigen::AlignedBox3d& region, const Eigen::Vector3d& view_normal,
+                              const std::vector<core::TriangleMesh>& primitives = {});
+/// The outline of a primitive's mesh seen along `view_normal`: the vertices of its convex hull in
+/// the plane orthogonal to it, in order, with points added along each edge at most `step_m` apart.
+std::vector<Eigen::Vector3d> Outline(const core::TriangleMesh& mesh, const Eigen::Vector3d& view_normal, double step_m);
 
 // Model building (section 4).
 
