@@ -55,6 +55,17 @@ Link BoxLink(std::string name, const core::Box& b) {
   return l;
 }
 
+/// A cylinder's ends are flat when every sector of its height boundary (a supervised cylinder's,
+/// world.json "height_boundary") ends within this of its extremes; otherwise its mesh, which follows
+/// the boundary, is exported in place of the native cylinder (assumed: 1 mm).
+constexpr double kFlatEndsM = 1e-3;
+bool FlatEnds(const ModeledObject& o, const core::Cylinder& c) {
+  for (const Eigen::Vector2d& h : o.height_boundary)
+    if (!std::isnan(h[0]) && (std::abs(h[0] + 0.5 * c.height) > kFlatEndsM || std::abs(h[1] - 0.5 * c.height) > kFlatEndsM))
+      return false;
+  return true;
+}
+
 core::Result<std::vector<Link>> Links(const WorldModel& model) {
   std::vector<Link> links;
   for (std::size_t i = 0; i < model.support_planes.size(); ++i) {
@@ -72,7 +83,7 @@ core::Result<std::vector<Link>> Links(const WorldModel& model) {
       if (proper.rotation.determinant() < 0) proper.rotation.col(2) *= -1.0;
       if (!IsRotation(proper.rotation)) return Status::Fail(where + ": params.rotation is not orthonormal");
       l = BoxLink(name, proper);
-    } else if (const auto* c = std::get_if<core::Cylinder>(&o.params)) {
+    } else if (const auto* c = std::get_if<core::Cylinder>(&o.params); c && FlatEnds(o, *c)) {
       Eigen::Vector3d axis = c->axis.normalized();
       if (!axis.allFinite()) return Status::Fail(where + ": params.axis is zero");
       if (axis.z() < 0) axis = -axis;  // a cylinder is symmetric; keeps the rotation from z small

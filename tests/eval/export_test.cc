@@ -18,6 +18,9 @@
 #include "s2g/modeling/world_model.h"
 #include "s2g/scenes/scene.h"
 #include "kinect_scan.h"
+#include "sandia_scan.h"
+#include "s2g/eval/supervisor.h"
+#include "s2g/modeling/supervised.h"
 #include "temp_dir.h"
 #ifdef S2G_HAVE_SDFORMAT
 #include <sdf/sdf.hh>
@@ -358,6 +361,28 @@ TEST(eval_Export, ModeledBoxCanRoundTripsWithin45Micrometres) {
   // Measured (m): box 7e-10, the support's polygon 5e-10 from its face, cylinder 3.5e-5 (64 sides in the
   // model, 96 in the scene: r (1 - cos(pi / 64)) = 4e-5 at most).
   for (const auto& [name, m] : d) EXPECT_LT(m, name.rfind("cylinder", 0) == 0 ? 4.5e-5 : 1e-7) << name;
+}
+
+// A supervised model (the simulated supervisor's seeds on industrial/corner_pipes, the Sandia scanner
+// from two views): check_urdf accepts it, and its scene.yaml loads back with each pipe on the model
+// (their tops, seen in part, leave uneven height boundaries: exported as their meshes) and each
+// bounded plane (cut at the room's corner: no rectangle) in its slab's top face.
+TEST(eval_Export, SupervisedCornerPipesRoundTrips) {
+  const scenes::Scene scene = testing::BuiltInScene("industrial/corner_pipes");
+  const core::PointCloud cloud = testing::SandiaScan(scene, 1);
+  const auto sup = eval::Supervise(scene, cloud, {});
+  ASSERT_TRUE(sup.ok()) << sup.status().message();
+  const SupervisedResult r = ModelSupervised(cloud, sup.value().seeds, {});
+  ASSERT_EQ(r.world.objects.size(), 5u);
+  core::PointCloud segments = cloud;
+  segments.label = r.segment;
+  testing::TempDir tmp("export_supervised");
+  ASSERT_TRUE(WriteWorldModel(tmp / "model", r.world, segments).ok());
+  ExpectCheckUrdfAccepts(tmp / "model" / "world.urdf", LinkNames(r.world));
+  const std::map<std::string, double> d = RoundTrip(r.world, tmp / "model", false);
+  EXPECT_EQ(d.size(), 5u);
+  // Measured (m): pipes 4.9e-8 and 5.9e-8, planes 9e-12 to 9.4e-10.
+  for (const auto& [name, m] : d) EXPECT_LT(m, 1e-7) << name;
 }
 
 }  // namespace

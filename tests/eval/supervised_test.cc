@@ -1,7 +1,5 @@
 // Supervised modeling (the Sandia method, modeling/supervised.h) on the industrial scenes of its
-// paper, with seeds from the simulated supervisor (eval/supervisor.h): the Sandia structured-light
-// scanner from the scenes' two views, view 1 registered with an error of exactly 2 mm and 0.2 degrees
-// (the "two views with 2 mm / 0.2° registration error").
+// paper, with seeds from the simulated supervisor (eval/supervisor.h), scanned as sandia_scan.h says.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <set>
 
 #include "kinect_scan.h"
+#include "sandia_scan.h"
 #include "s2g/core/rng.h"
 #include "s2g/eval/supervisor.h"
 #include "s2g/modeling/supervised.h"
@@ -20,17 +19,6 @@ namespace s2g::eval {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-core::PointCloud SandiaScan(const scenes::Scene& scene, std::uint64_t seed) {
-  sim::MultiViewOptions mv;
-  for (const auto& v : scene.sensor.views) mv.views.push_back(sim::SensorPose(v));
-  mv.scan.seed = seed;
-  sim::RegistrationError e1;
-  e1.translation_m = Eigen::Vector3d(1, -1, 1).normalized() * 0.002;
-  e1.rotation_rad = Eigen::Vector3d(0.3, 0.5, 0.8).normalized() * 0.2 * kDeg;
-  mv.fixed_errors = {sim::RegistrationError{}, e1};
-  return sim::ScanViews(scene, sim::SceneRaycaster(scene), *sim::MakeSceneSensor(scene, "").value(), mv).cloud;
-}
 
 struct SupervisedRun {
   scenes::Scene scene;
@@ -51,7 +39,7 @@ struct SupervisedRun {
 
 SupervisedRun Supervised(const std::string& name, SupervisorOptions so = {}, modeling::SupervisedOptions mo = {}) {
   SupervisedRun r{testing::BuiltInScene("industrial/" + name), {}, {}, {}};
-  r.scan = SandiaScan(r.scene, 1);
+  r.scan = testing::SandiaScan(r.scene, 1);
   r.sup = Supervise(r.scene, r.scan, so).value();
   r.result = modeling::ModelSupervised(r.scan, r.sup.seeds, mo);
   for (const auto& st : r.result.steps)

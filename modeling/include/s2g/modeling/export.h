@@ -4,7 +4,8 @@
 /// - world.obj (one `o`/`g` group per support plane and object) and world.stl (binary): the scene mesh;
 /// - world.urdf and world.sdf: one static link per support plane and object, boxes and cylinders (and
 ///   spheres) as native primitives, bounded planes as thin boxes (PlaneSlab), everything else as the
-///   mesh objects/<label>.stl;
+///   mesh objects/<label>.stl, and so are cylinders whose height boundary (supervised modeling) has
+///   uneven ends;
 /// - scene.yaml: a scan2grasp scene file of the modeled world (the same shapes), so that a model loads
 ///   back as a scene.
 /// Links and scene objects are named "support_<i>" (i-th support plane) and "<type>_<label>".
