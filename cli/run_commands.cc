@@ -10,7 +10,7 @@ namespace s2g::cli {
 
 void AddRunCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "run", "Run an experiment: scan -> model -> grasp -> eval for every scene x sensor x seed, into a results database and an HTML report");
+      "run", "Run an experiment: scan -> model -> grasp -> eval for every scene x sensor x seed x method, into a results database and an HTML report");
   struct Args {
     std::string experiment, out = "out";
   };
@@ -24,8 +24,9 @@ void AddRunCommand(CLI::App& app) {
     const auto result = eval::RunExperiment(spec, a.out, [](std::size_t i, std::size_t n, const eval::TrialOutcome& t) {
       int ok = 0;
       for (const auto& g : t.grasps.outcomes) ok += g.trial.success;
-      std::printf("[%zu/%zu] %s %s seed %llu: %zu objects, mean chamfer %.2f mm, F@5mm %.3f, grasps %d/%zu, %.1f s%s\n",
+      std::printf("[%zu/%zu] %s %s seed %llu%s: %zu objects, mean chamfer %.2f mm, F@5mm %.3f, grasps %d/%zu, %.1f s%s\n",
                   i + 1, n, t.spec.scene.c_str(), t.scan.sensor.name.c_str(), static_cast<unsigned long long>(t.spec.seed),
+                  t.spec.method == "autonomous" ? "" : (" " + t.spec.method).c_str(),
                   t.model.world.objects.size(), t.metrics.mean_chamfer_m.value_or(NAN) * 1000,
                   t.metrics.mean_fscore.value_or(NAN), ok, t.grasps.outcomes.size(),
                   t.seconds_scan + t.seconds_model + t.seconds_grasp + t.seconds_eval,

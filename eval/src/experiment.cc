@@ -1,5 +1,8 @@
 #include "s2g/eval/experiment.h"
 
+#include "s2g/eval/supervisor.h"
+#include "s2g/modeling/supervised.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -23,7 +26,10 @@ Status ExperimentSpec::Validate() const {
   if (scenes.empty()) return Status::Fail("experiment '" + name + "': no scenes");
   if (sensors.empty()) return Status::Fail("experiment '" + name + "': no sensors");
   if (seeds.empty()) return Status::Fail("experiment '" + name + "': no seeds");
-  if (method != "autonomous") return Status::Fail("experiment '" + name + "': unknown method '" + method + "' (known: autonomous)");
+  if (methods.empty()) return Status::Fail("experiment '" + name + "': no methods");
+  for (const auto& m : methods)
+    if (m != "autonomous" && m != "supervised")
+      return Status::Fail("experiment '" + name + "': unknown method '" + m + "' (known: autonomous, supervised)");
   if (grasps_per_object < 0) return Status::Fail("experiment '" + name + "': grasps_per_object must not be negative");
   if (metric_samples < 100) return Status::Fail("experiment '" + name + "': metric_samples must be at least 100");
   return Status::Ok();
@@ -33,7 +39,8 @@ std::vector<TrialSpec> ExperimentSpec::Trials() const {
   std::vector<TrialSpec> t;
   for (const auto& sc : scenes)
     for (const auto& se : sensors)
-      for (auto seed : seeds) t.push_back({sc, se, seed, method});
+      for (auto seed : seeds)
+        for (const auto& m : methods) t.push_back({sc, se, seed, m});
   return t;
 }
 
@@ -44,7 +51,7 @@ std::string Slug(std::string s) {
   return s;
 }
 std::string SensorSeed(const TrialSpec& t, const std::string& sensor) {
-  return Slug(sensor) + "_seed" + std::to_string(t.seed);
+  return Slug(sensor) + "_seed" + std::to_string(t.seed) + (t.method == "autonomous" ? "" : "_" + t.method);
 }
 }  // namespace
 
@@ -54,6 +61,7 @@ std::string TrialName(const TrialSpec& t, const std::string& sensor) { return Sl
 ExperimentSpec DefaultExperiment() {
   ExperimentSpec e;
   e.scenes = {"tabletop/box_can", "tabletop/mixed", "industrial/corner_pipes"};
+  e.methods = {"autonomous", "supervised"};
   return e;
 }
 
@@ -65,13 +73,13 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
   try {
     const YAML::Node root = YAML::Load(text.value());
     if (!root.IsMap()) return Status::Fail(src + ": expected a mapping of keys");
-    const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "grasps_per_object", "metric_samples",
-                                           "sensor_page_scene"};
+    const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "methods", "grasps_per_object",
+                                        "metric_samples", "sensor_page_scene"};
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k))
         return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k +
-                            "' (expected name, scenes, sensors, seeds, method, grasps_per_object, metric_samples, "
+                            "' (expected name, scenes, sensors, seeds, method, methods, grasps_per_object, metric_samples, "
                             "sensor_page_scene)");
     }
     auto list = [&](const char* key, auto& out) -> Status {
@@ -85,7 +93,9 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     if (Status s = list("scenes", e.scenes); !s) return s;
     if (Status s = list("sensors", e.sensors); !s) return s;
     if (Status s = list("seeds", e.seeds); !s) return s;
-    if (root["method"]) e.method = root["method"].as<std::string>();
+    if (root["method"] && root["methods"]) return Status::Fail(src + ": give method or methods, not both");
+    if (root["method"]) e.methods = {root["method"].as<std::string>()};
+    if (Status s = list("methods", e.methods); !s) return s;
     if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
     if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
     if (root["sensor_page_scene"]) e.sensor_page_scene = root["sensor_page_scene"].as<std::string>();
@@ -198,10 +208,22 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
   }
   out.seconds_scan = Since(t0);
   t0 = std::chrono::steady_clock::now();
-  modeling::AutonomousOptions mo;
-  mo.seed = t.seed;
-  mo.up = Eigen::Vector3d::UnitZ();  // s2g scans are in the world frame, z up
-  out.model = modeling::ModelScan(out.scan.cloud, mo);
+  if (t.method == "supervised") {
+    auto sup = Supervise(out.scene, out.scan.cloud, {});
+    if (!sup.ok()) {
+      out.status = sup.status();
+      return out;
+    }
+    auto r = modeling::ModelSupervised(out.scan.cloud, sup.value().seeds, {});
+    out.model.world = std::move(r.world);
+    out.model.segments = out.scan.cloud;
+    out.model.segments.label = std::move(r.segment);
+  } else {
+    modeling::AutonomousOptions mo;
+    mo.seed = t.seed;
+    mo.up = Eigen::Vector3d::UnitZ();  // s2g scans are in the world frame, z up
+    out.model = modeling::ModelScan(out.scan.cloud, mo);
+  }
   out.seconds_model = Since(t0);
   if (!out.model.status.ok()) {
     out.status = out.model.status;
@@ -341,7 +363,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     res.run_id = stamp + "-" + std::to_string(k);
   }
   nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
-                        {"method", spec.method}, {"grasps_per_object", spec.grasps_per_object},
+                        {"methods", spec.methods}, {"grasps_per_object", spec.grasps_per_object},
                         {"metric_samples", spec.metric_samples}};
   if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, "scan2grasp 0.1.0", cfg.dump()}); !s) {
     res.status = s;

@@ -151,6 +151,7 @@ core::Result<Supervision> Supervise(const scenes::Scene& scene, const core::Poin
     SeedOp op;
     op.kind = SeedOpKind::kPlane;
     op.id = t.id;
+    op.support = label == core::kLabelSupport && face == 5;  // the support's top
     for (const auto& target : Layout(coord, o.plane_seeds, o.layout)) op.seeds.push_back(NearestPick(scan, *pts, coord, target) + pick_error());
     planes.push_back(op);
     plane_target.push_back(static_cast<int>(out.targets.size()));

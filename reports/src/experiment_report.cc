@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include "s2g/reports/html_report.h"
@@ -15,6 +16,12 @@ namespace fs = std::filesystem;
 using core::Status;
 
 namespace {
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "–";
   std::ostringstream ss;
@@ -80,7 +87,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
       grasp_ok += g.trial.success;
     }
   sum << "Run " << r.run_id << ": " << r.trials.size() << " trials (" << spec.scenes.size() << " scenes x "
-      << spec.sensors.size() << " sensors x " << spec.seeds.size() << " seeds), method " << spec.method << ", "
+      << spec.sensors.size() << " sensors x " << spec.seeds.size() << " seeds x " << spec.methods.size() << " methods: " << Join(spec.methods) << "), "
       << Fixed(r.seconds, 1) << " s. Results database: " << r.database.filename().string() << ".\n\n"
       << "Every trial scans the ground-truth scene with the simulated sensor, models the scan, plans Panda grasps on "
          "the model and executes the best " << spec.grasps_per_object << " per object on the ground truth in Bullet. "
@@ -89,10 +96,10 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
       << " per mesh) and the other surface; F-score at 5 mm. A dash means not applicable or not modelled.";
   rep.summary = sum.str();
 
-  ReportTable trials{{"scene", "sensor", "seed", "returns", "objects", "mean Chamfer mm", "mean F@5mm", "segmentation acc.",
+  ReportTable trials{{"scene", "sensor", "seed", "method", "returns", "objects", "mean Chamfer mm", "mean F@5mm", "segmentation acc.",
                       "support height err mm", "grasps ok/run", "scan s", "model s", "grasp s", "eval s", "status"},
                      {}};
-  ReportTable objects{{"scene", "seed", "object", "gt type", "model type", "Chamfer mm", "Hausdorff mm", "F@5mm",
+  ReportTable objects{{"scene", "seed", "method", "object", "gt type", "model type", "Chamfer mm", "Hausdorff mm", "F@5mm",
                        "radius err mm", "axis err deg", "profile RMS mm", "box size err mm", "box rot err deg", "visible", "grasp"},
                       {}};
   // Per scene and object: the mean over seeds.
@@ -101,11 +108,11 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
     int n = 0, modelled = 0, grasped = 0, tried = 0;
     std::string gt_type;
   };
-  std::map<std::pair<std::string, std::string>, Acc> acc;
+  std::map<std::tuple<std::string, std::string, std::string>, Acc> acc;  // (scene, object, method)
   for (const auto& t : r.trials) {
     int ok = 0;
     for (const auto& g : t.grasps.outcomes) ok += g.trial.success;
-    trials.rows.push_back({t.spec.scene, t.scan.sensor.name, std::to_string(t.spec.seed), std::to_string(t.scan.returns),
+    trials.rows.push_back({t.spec.scene, t.scan.sensor.name, std::to_string(t.spec.seed), t.spec.method, std::to_string(t.scan.returns),
                            std::to_string(t.model.world.objects.size()), Opt(t.metrics.mean_chamfer_m, 2, 1000),
                            Opt(t.metrics.mean_fscore, 3), Opt(t.metrics.segmentation_accuracy, 3),
                            Opt(t.metrics.support_height_error_m, 2, 1000),
@@ -120,7 +127,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
           ++tried;
           succeeded += g.trial.success;
         }
-      objects.rows.push_back({t.spec.scene, std::to_string(t.spec.seed), m.name, m.gt_type, m.model_type,
+      objects.rows.push_back({t.spec.scene, std::to_string(t.spec.seed), t.spec.method, m.name, m.gt_type, m.model_type,
                               m.distances ? Fixed(m.distances->chamfer_m * 1000, 2) : "–",
                               m.distances ? Fixed(m.distances->hausdorff_m * 1000, 1) : "–",
                               m.distances ? Fixed(m.distances->fscore, 3) : "0",
@@ -131,7 +138,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
                               m.box ? Fixed(m.box->max_abs_size_m * 1000, 2) : "–",
                               m.box ? Fixed(m.box->rotation_deg, 2) : "–", mo ? Fixed(mo->visible_fraction, 2) : "–",
                               tried ? std::to_string(succeeded) + "/" + std::to_string(tried) : "–"});
-      Acc& a = acc[{t.spec.scene, m.name}];
+      Acc& a = acc[{t.spec.scene, m.name, t.spec.method}];
       a.gt_type = m.gt_type;
       ++a.n;
       if (m.distances) {
@@ -143,12 +150,30 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
       a.grasped += succeeded;
     }
   }
-  ReportTable summary{{"scene", "object", "gt type", "modelled", "mean Chamfer mm", "mean F@5mm", "grasps ok/run"}, {}};
+  ReportTable summary{{"scene", "object", "method", "gt type", "modelled", "mean Chamfer mm", "mean F@5mm", "grasps ok/run"}, {}};
   for (const auto& [key, a] : acc)
-    summary.rows.push_back({key.first, key.second, a.gt_type, std::to_string(a.modelled) + "/" + std::to_string(a.n),
+    summary.rows.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), a.gt_type,
+                            std::to_string(a.modelled) + "/" + std::to_string(a.n),
                             a.modelled ? Fixed(a.chamfer / a.modelled, 2) : "–", Fixed(a.fscore / a.n, 3),
                             std::to_string(a.grasped) + "/" + std::to_string(a.tried)});
-  rep.tables = {{"Per object, mean over seeds", summary}, {"Trials", trials}, {"Objects", objects}};
+  rep.tables = {{"Per object, mean over seeds", summary}};
+  // Both methods on the same scans, per object side by side.
+  if (spec.methods.size() == 2) {
+    const std::string& ma = spec.methods[0];
+    const std::string& mb = spec.methods[1];
+    ReportTable side{{"scene", "object", "gt type", ma + " Chamfer mm", mb + " Chamfer mm", ma + " F@5mm", mb + " F@5mm"}, {}};
+    for (const auto& [key, a] : acc) {
+      if (std::get<2>(key) != ma) continue;
+      const auto other = acc.find({std::get<0>(key), std::get<1>(key), mb});
+      if (other == acc.end()) continue;
+      const Acc& b = other->second;
+      side.rows.push_back({std::get<0>(key), std::get<1>(key), a.gt_type, a.modelled ? Fixed(a.chamfer / a.modelled, 2) : "–",
+                           b.modelled ? Fixed(b.chamfer / b.modelled, 2) : "–", Fixed(a.fscore / a.n, 3), Fixed(b.fscore / b.n, 3)});
+    }
+    rep.tables.push_back({ma + " vs " + mb + ", per object (mean over the same seeds' scans)", side});
+  }
+  rep.tables.push_back({"Trials", trials});
+  rep.tables.push_back({"Objects", objects});
   for (const auto& t : r.trials) {
     const std::string stem = eval::TrialName(t.spec, t.scan.sensor.name);
     if (Status s = RenderTrial(t, dir / "img", stem, o, rep.gallery); !s) return s;

@@ -303,6 +303,26 @@ TEST_F(cli_EndToEnd, ModelOfDegenerateCloudsSaysWhatIsMissing) {
   ExpectOnly({"empty.pcd", "nan.pcd", "one.pcd"});
 }
 
+// Both methods on the same scan, trial by trial, and the report's side-by-side table (issue 7).
+TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
+  Write("exp.yaml",
+        "name: both\nscenes: [tabletop/box_can]\nseeds: [4]\nmethods: [autonomous, supervised]\ngrasps_per_object: 1\n"
+        "metric_samples: 5000\nsensor_page_scene: tabletop/box_can\n");
+  const Ran r = S2g("run exp.yaml -o out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("[1/2] tabletop/box_can kinect_v1 seed 4:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[2/2] tabletop/box_can kinect_v1 seed 4 supervised:"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "trials" / "tabletop_box_can" / "kinect_v1_seed4_supervised" / "model" / "world.json"));
+  const std::string html = Slurp(dir_ / "out" / "report" / "index.html");
+  EXPECT_NE(html.find("autonomous vs supervised, per object"), std::string::npos);
+  EXPECT_NE(html.find("supervised F@5mm"), std::string::npos);
+  Write("bad.yaml", "name: bad\nscenes: [tabletop/box_can]\nmethods: [autonomous, guessing]\n");
+  const Ran b = S2g("run bad.yaml -o out2");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("unknown method 'guessing'"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out2"));
+}
+
 TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
   Write("exp.yaml",
         "name: tiny\nscenes: [tabletop/box_can]\nseeds: [4]\ngrasps_per_object: 1\nmetric_samples: 5000\n"

@@ -243,7 +243,13 @@ Tally Score(const SupervisedRun& r) {
   for (const auto& target : r.sup.targets) {
     if (target.kind == SupervisedTarget::Kind::kTerrain) continue;
     ++t.ops;
-    const auto* o = r.Find(target.id);
+    // The support's top goes to the support planes (label 1), every other surface to the objects.
+    modeling::ModeledObject support;
+    const modeling::ModeledObject* o = r.Find(target.id);
+    if (!o && target.label == core::kLabelSupport && target.part == 5 && !r.result.world.support_planes.empty()) {
+      support.params = r.result.world.support_planes.front().plane;
+      o = &support;
+    }
     if (!o) {
       ++t.failed;
       continue;

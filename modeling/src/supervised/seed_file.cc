@@ -123,8 +123,9 @@ class Parser {
         if (!distinct.insert(op.refs.back()).second) Fail(p[i], where + ".planes", "plane '" + op.refs.back() + "' given twice");
       }
     };
-    auto seeds = [&]() {
-      CheckKeys(node, where, {"op", "id", "seed", "seeds"});
+    auto seeds = [&](std::set<std::string> also = {}) {
+      also.insert({"op", "id", "seed", "seeds"});
+      CheckKeys(node, where, also);
       if (node["seed"] && node["seeds"]) Fail(node, where, "give either 'seed' or 'seeds', not both");
       if (node["seed"]) op.seeds = {Point(node["seed"], where + ".seed")};
       else if (node["seeds"]) op.seeds = Points(node["seeds"], where + ".seeds");
@@ -139,7 +140,12 @@ class Parser {
 
     switch (op.kind) {
       case SeedOpKind::kPlane: {
-        const YAML::Node at = seeds();
+        const YAML::Node at = seeds({"support"});
+        if (const YAML::Node sup = node["support"]) {
+          if (!sup.IsScalar() || (sup.Scalar() != "true" && sup.Scalar() != "false"))
+            Fail(sup, where + ".support", "expected true or false");
+          op.support = sup.Scalar() == "true";
+        }
         if (op.seeds.size() == 2) Fail(at, where + ".seeds", "a plane needs one seed or at least three, got 2");
         if (op.seeds.size() >= 3) {
           Eigen::Matrix3Xd s(3, static_cast<Eigen::Index>(op.seeds.size()));
@@ -152,7 +158,7 @@ class Parser {
         break;
       }
       case SeedOpKind::kCylinder: {
-        const YAML::Node at = seeds();
+        const YAML::Node at = seeds({});
         if (op.seeds.size() != 1 && op.seeds.size() != 4)
           Fail(at, where + ".seeds", "a cylinder needs one seed or four, got " + std::to_string(op.seeds.size()));
         if (op.seeds.size() == 4) {
@@ -263,6 +269,7 @@ std::string SeedFileYaml(const SeedFile& seeds) {
           for (std::size_t i = 0; i < op.seeds.size(); ++i) y << (i ? ", " : "") << Vec(op.seeds[i]);
           y << "]";
         }
+        if (op.support) y << ", support: true";
         break;
       case SeedOpKind::kRandomSurface:
         if (op.view_normal) y << ", normal: " << Vec(*op.view_normal);

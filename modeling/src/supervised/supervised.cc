@@ -45,6 +45,7 @@ struct Item {
   std::optional<core::Box> box;
   std::optional<core::Plane> stands_on;
   std::vector<int> points;  // data columns
+  bool support = false;     // a support plane (SeedOp::support)
   bool consumed = false;    // a box from planes replaced it
 };
 
@@ -121,7 +122,7 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
       result.steps.push_back(step);
       continue;
     }
-    Item item{op.kind, {}, {}, {}, {}, {}, {}, false};
+    Item item{op.kind, {}, {}, {}, {}, {}, {}, op.support, false};
     Status status;
     switch (op.kind) {
       case SeedOpKind::kPlane: {
@@ -221,17 +222,28 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
   // The world model: every primitive not used up, labelled 2.. in operation order.
   result.segment.assign(cloud.size(), core::kLabelNone);
   std::uint32_t label = core::kFirstObjectLabel;
-  std::optional<core::Plane> lowest_up;  // the default support: the lowest plane facing up
+  // Support planes (label 1) first: objects stand on the first, unless one says otherwise.
   for (const auto& id : order) {
     const Item& it = items.at(id);
-    if (it.plane && !it.consumed && it.plane->plane.plane.normal.z() > std::cos(M_PI / 9)) {
-      const core::Plane& p = it.plane->plane.plane;
-      if (!lowest_up || -p.d < -lowest_up->d) lowest_up = p;
+    if (!it.plane || it.consumed || !it.support) continue;
+    result.world.support_planes.push_back({core::kLabelSupport, it.plane->plane});
+    for (int c : it.points) {
+      std::uint32_t& s = result.segment[static_cast<std::size_t>(point_of_column[static_cast<std::size_t>(c)])];
+      if (s == core::kLabelNone) s = core::kLabelSupport;
     }
+  }
+  std::optional<core::Plane> lowest_up;  // the first support, or else the lowest plane facing up
+  if (!result.world.support_planes.empty()) lowest_up = result.world.support_planes.front().plane.plane;
+  for (const auto& id : order) {
+    const Item& it = items.at(id);
+    if (!result.world.support_planes.empty() || !it.plane || it.consumed || it.plane->plane.plane.normal.z() <= std::cos(M_PI / 9))
+      continue;
+    const core::Plane& p = it.plane->plane.plane;
+    if (!lowest_up || -p.d < -lowest_up->d) lowest_up = p;
   }
   for (const auto& id : order) {
     const Item& it = items.at(id);
-    if (it.consumed) continue;
+    if (it.consumed || it.support) continue;
     ModeledObject m;
     m.label = label++;
     m.id = id;

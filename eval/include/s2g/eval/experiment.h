@@ -27,7 +27,9 @@ struct ExperimentSpec {
   std::vector<std::string> scenes;
   std::vector<std::string> sensors = {"kinect_v1"};
   std::vector<std::uint64_t> seeds = {1, 2, 3};
-  std::string method = "autonomous";
+  /// "autonomous" (modeling/autonomous.h) and/or "supervised" (modeling/supervised.h, with the seeds
+  /// of the simulated supervisor, eval/supervisor.h): every trial runs once per method, on the same scan.
+  std::vector<std::string> methods = {"autonomous"};
   int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
   std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances
   /// The scene that the report's sensor page scans with every sensor preset (built-in name or file).
@@ -37,10 +39,11 @@ struct ExperimentSpec {
   std::vector<TrialSpec> Trials() const;
 };
 
-/// The default experiment: the three built-in scenes x seeds 1, 2, 3 with the Kinect v1.
+/// The default experiment: the three built-in scenes x seeds 1, 2, 3 with the Kinect v1, each
+/// modeled by both methods.
 ExperimentSpec DefaultExperiment();
-/// Reads an experiment file (YAML: name, scenes, sensors, seeds, grasps_per_object, metric_samples,
-/// sensor_page_scene).
+/// Reads an experiment file (YAML: name, scenes, sensors, seeds, method or methods, grasps_per_object,
+/// metric_samples, sensor_page_scene).
 core::Result<ExperimentSpec> LoadExperiment(const std::filesystem::path& path);
 
 /// One executed grasp: planned on the model, run on the ground truth.

@@ -35,6 +35,9 @@ struct SeedOp {
   std::optional<Eigen::Vector3d> view_normal;
   /// random_surface: the points to triangulate lie in this world-frame box.
   Eigen::AlignedBox3d region;
+  /// plane: it is a support surface (a table top, a floor objects stand on): world.json lists it
+  /// under support_planes (label 1), and the objects stand on it (`support: true`).
+  bool support = false;
   std::string where;  ///< "file:line" of the operation, for messages
 };
 
