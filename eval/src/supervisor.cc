@@ -60,6 +60,16 @@ SupervisedTarget BoxFace(const core::Box& b, int face) {
   return t;
 }
 
+// A target that is a whole object (a cylinder's side, a terrain: part 0), named as the object.
+SupervisedTarget WholeObject(SupervisedTarget::Kind kind, const scenes::SceneObject& obj, std::size_t points) {
+  SupervisedTarget t;
+  t.kind = kind;
+  t.id = obj.name;
+  t.label = obj.label;
+  t.points = points;
+  return t;
+}
+
 // Distance from p to the face rectangle of t.
 double DistanceToFace(const SupervisedTarget& t, const Eigen::Vector3d& p) {
   const Eigen::Vector3d w = p - t.face_center;
@@ -166,11 +176,7 @@ core::Result<Supervision> Supervise(const scenes::Scene& scene, const core::Poin
     } else if (const auto* cyl = std::get_if<core::Cylinder>(&obj.primitive)) {
       const auto* pts = visible(obj.label, 0);
       if (!pts) continue;
-      SupervisedTarget t;
-      t.kind = SupervisedTarget::Kind::kCylinder;
-      t.id = obj.name;
-      t.label = obj.label;
-      t.points = pts->size();
+      SupervisedTarget t = WholeObject(SupervisedTarget::Kind::kCylinder, obj, pts->size());
       t.cylinder = *cyl;
       // Seeds in (angle x radius, height) about the true axis: the first two along it.
       const Eigen::Vector3d ux = core::AnyOrthogonal(cyl->axis), uy = cyl->axis.cross(ux);
@@ -204,11 +210,7 @@ core::Result<Supervision> Supervise(const scenes::Scene& scene, const core::Poin
     } else if (obj.terrain) {
       const auto* pts = visible(obj.label, 0);
       if (!pts) continue;
-      SupervisedTarget t;
-      t.kind = SupervisedTarget::Kind::kTerrain;
-      t.id = obj.name;
-      t.label = obj.label;
-      t.points = pts->size();
+      const SupervisedTarget t = WholeObject(SupervisedTarget::Kind::kTerrain, obj, pts->size());
       SeedOp op;
       op.kind = SeedOpKind::kRandomSurface;
       op.id = t.id;

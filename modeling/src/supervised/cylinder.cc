@@ -18,13 +18,13 @@
 
 namespace s2g::modeling {
 using core::Status;
+using internal::Mm;
 using internal::Primed;
+using internal::kMinSigmaM;
 
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-/// sigma_r never falls below this (assumed: a tenth of the Sandia scanner's noise).
-constexpr double kMinSigmaM = 4e-4;
 /// The parallel vectors join points in the first and last fifth of the seed region along the seeds'
 /// axis direction (assumed), at most this many points from each end (evenly subsampled).
 constexpr double kEndFraction = 0.2;
@@ -334,13 +334,6 @@ std::vector<int> SegmentByRadius(const Eigen::Matrix3Xd& data, const core::Cylin
   return out;
 }
 
-std::string Mm(double m) {
-  std::ostringstream s;
-  s.precision(4);
-  s << m * 1e3 << " mm";
-  return s.str();
-}
-
 }  // namespace
 
 SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds_in,
@@ -453,10 +446,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     }
     cyl = RefineCylinder(internal::Columns(data, T), cyl, kLmIterations);
     std::vector<double> res;
-    for (int i : T) {
-      const Eigen::Vector3d w = data.col(i) - cyl.center;
-      res.push_back((w - w.dot(cyl.axis) * cyl.axis).norm() - cyl.radius);
-    }
+    for (int i : T) res.push_back(internal::RadialResidual(cyl, data.col(i)));
     sigma = std::max(kMinSigmaM, internal::RobustSigma(res));
   }
   if (!(cyl.radius > 0) || !cyl.axis.allFinite()) {
@@ -509,19 +499,9 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     const Eigen::Matrix3Xd N = internal::Columns(data, near);
     const core::Cylinder own = RefineCylinder(N, cyl, kLmIterations);
     std::vector<double> found, theirs;
-    auto radial = [](const core::Cylinder& c, const Eigen::Vector3d& p) {
-      const Eigen::Vector3d w = p - c.center;
-      return (w - w.dot(c.axis) * c.axis).norm() - c.radius;
-    };
-    for (Eigen::Index i = 0; i < N.cols(); ++i) found.push_back(radial(cyl, N.col(i))), theirs.push_back(radial(own, N.col(i)));
-    const double rms_found = internal::Rms(found), rms_own = std::max(kMinSigmaM, internal::Rms(theirs));
-    if (rms_found > o.max_neighbour_residual_ratio * rms_own) {
-      std::ostringstream m;
-      m << "cylinder: the seed's " << near.size() << " nearest points lie " << Mm(rms_found)
-        << " RMS from the cylinder found, against " << Mm(rms_own)
-        << " from their own: they are not all on it, which the one-seed method needs (choose a seed away from its edges)";
-      out.status = Status::Fail(m.str());
-    }
+    for (Eigen::Index i = 0; i < N.cols(); ++i)
+      found.push_back(internal::RadialResidual(cyl, N.col(i))), theirs.push_back(internal::RadialResidual(own, N.col(i)));
+    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, o.max_neighbour_residual_ratio);
   }
   return out;
 }

@@ -13,13 +13,12 @@
 
 namespace s2g::modeling {
 using core::Status;
+using internal::Mm;
 using internal::Primed;
+using internal::kMinSigmaM;
 
 namespace {
 
-/// sigma_z never falls below this, so that a noise-free scan still has a band (assumed: a tenth of
-/// the Sandia scanner's 4 mm noise).
-constexpr double kMinSigmaM = 4e-4;
 /// The one-seed plane grows in rounds: each takes, in every direction, the farthest point near the
 /// mean elevation within a radius that starts at this many times the neighbours' radius and doubles
 /// (ours: the paper takes the farthest point at once, which a slightly tilted first plane sends onto
@@ -180,13 +179,6 @@ std::optional<Initial> OneSeedStart(const Eigen::Matrix3Xd& data, const Eigen::V
   return init;
 }
 
-std::string Mm(double m) {
-  std::ostringstream s;
-  s.precision(3);
-  s << m * 1e3 << " mm";
-  return s.str();
-}
-
 }  // namespace
 
 SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Vector3d>& seeds_in,
@@ -295,14 +287,7 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       found.push_back(out.plane.plane.SignedDistance(data.col(i)));
       own.push_back(own_plane ? own_plane->SignedDistance(data.col(i)) : 0.0);
     }
-    const double rms_found = internal::Rms(found), rms_own = std::max(kMinSigmaM, internal::Rms(own));
-    if (rms_found > o.max_neighbour_residual_ratio * rms_own) {
-      std::ostringstream m;
-      m << "plane: the seed's " << init.neighbours.size() << " nearest points lie " << Mm(rms_found)
-        << " RMS from the plane found, against " << Mm(rms_own)
-        << " from their own plane: they are not all on one plane, which the one-seed method needs (choose a seed away from edges)";
-      out.status = Status::Fail(m.str());
-    }
+    out.status = internal::NeighboursOnSurface("plane", found, own, o.max_neighbour_residual_ratio);
   }
   return out;
 }

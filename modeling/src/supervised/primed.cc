@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 #include "../robust_stats.h"
 
@@ -97,6 +98,29 @@ double Rms(const std::vector<double>& v) {
   double ss = 0;
   for (double x : v) ss += x * x;
   return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
+}
+
+std::string Mm(double m) {
+  std::ostringstream s;
+  s.precision(3);
+  s << m * 1e3 << " mm";
+  return s.str();
+}
+
+double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d w = p - c.center;
+  return (w - w.dot(c.axis) * c.axis).norm() - c.radius;
+}
+
+core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
+                                 double max_ratio) {
+  const double rms_found = Rms(found), rms_own = std::max(kMinSigmaM, Rms(own));
+  if (rms_found <= max_ratio * rms_own) return core::Status::Ok();
+  std::ostringstream m;
+  m << what << ": the seed's " << found.size() << " nearest points lie " << Mm(rms_found) << " RMS from the " << what
+    << " found, against " << Mm(rms_own) << " from their own: they are not all on one " << what
+    << ", which the one-seed method needs (choose a seed away from edges)";
+  return core::Status::Fail(m.str());
 }
 
 double RobustSigma(std::vector<double> r) {

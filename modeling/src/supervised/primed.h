@@ -4,8 +4,10 @@
 // (../shared/papers/supervised-world-modeling-with-primitives.md, sections 3.1-3.2).
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "s2g/core/status.h"
 #include "s2g/core/types.h"
 
 namespace s2g::modeling::internal {
@@ -42,6 +44,22 @@ double LocalNoiseSigma(const Eigen::Matrix3Xd& data, const std::vector<int>& pts
 
 /// The root mean square of the values.
 double Rms(const std::vector<double>& v);
+
+/// Spreads (sigma_z, sigma_r) never fall below this, so that a noise-free scan still has a band
+/// (assumed: a tenth of the Sandia scanner's 4 mm noise).
+constexpr double kMinSigmaM = 4e-4;
+
+/// "12.3 mm", for messages.
+std::string Mm(double m);
+
+/// Distance of p from the cylinder's axis minus its radius.
+double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p);
+
+/// The one-seed methods' check of the paper's caveat: the seed's nearest points lie on the surface
+/// found when their RMS distance from it (`found`) is at most `max_ratio` times that from their own
+/// best fit (`own`). Fails naming `what` ("plane", "cylinder") and both figures otherwise.
+core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
+                                 double max_ratio);
 
 /// 1.4826 x the median absolute value: a robust standard deviation of residuals about zero.
 double RobustSigma(std::vector<double> residuals);
