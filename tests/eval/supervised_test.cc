@@ -353,10 +353,10 @@ TEST(eval_Supervised, OneSeedSucceedsWhereItsNeighboursLieOnTheSurfaceAndOtherwi
   std::cout << "one seed: " << on_right << " of " << on_surface << " picks whose neighbours lie on the surface modeled right; "
             << off_failed << " of " << off_surface << " others failed with a message; " << wrong << " wrong models\n";
   // The issue asks for >= 95% and no wrong model at all: not reached yet. Measured 298 of 328 (90.9%)
-  // and 12 wrong models (picks on the boards of vermiculite_pit, whose one-seed planes grow onto the
-  // terrain, and picks next to the crate's edges); pinned here so that it can only get better.
+  // and 11 wrong models (picks on the boards and the drum of vermiculite_pit, whose one-seed planes
+  // grow onto the terrain, and picks next to the crate's edges); pinned so that it can only get better.
   EXPECT_GE(on_right, 0.90 * on_surface);
-  EXPECT_LE(wrong, 12);
+  EXPECT_LE(wrong, 11);
   EXPECT_GT(off_surface, 0);  // some picks did land near edges
 }
 
