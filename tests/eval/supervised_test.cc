@@ -352,11 +352,9 @@ TEST(eval_Supervised, OneSeedSucceedsWhereItsNeighboursLieOnTheSurfaceAndOtherwi
   }
   std::cout << "one seed: " << on_right << " of " << on_surface << " picks whose neighbours lie on the surface modeled right; "
             << off_failed << " of " << off_surface << " others failed with a message; " << wrong << " wrong models\n";
-  // The issue asks for >= 95% and no wrong model at all: not reached yet. Measured 298 of 328 (90.9%)
-  // and 11 wrong models (picks on the boards and the drum of vermiculite_pit, whose one-seed planes
-  // grow onto the terrain, and picks next to the crate's edges); pinned so that it can only get better.
-  EXPECT_GE(on_right, 0.90 * on_surface);
-  EXPECT_LE(wrong, 11);
+  // The issue: >= 95% and no wrong model. Measured 322 of 328 (98.2%), 21 of the 32 others failed.
+  EXPECT_GE(on_right, 0.97 * on_surface);
+  EXPECT_EQ(wrong, 0);
   EXPECT_GT(off_surface, 0);  // some picks did land near edges
 }
 

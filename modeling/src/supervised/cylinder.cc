@@ -34,6 +34,12 @@ constexpr std::size_t kBestPairs = 10;
 /// The surface along the axis is one piece: a gap along z' wider than this ends it (ours; the paper's
 /// raw min/max would take any stray point on the infinite cylinder). Assumed: 5 cm.
 constexpr double kMaxAxialGapM = 0.05;
+/// ... and where a slice of it this long covers under kMinArcCoverage of the widest slice's sectors
+/// around the axis (ours, assumed: a cylinder lying on a surface meets it along a strip beyond its
+/// ends, at the radius but in a narrow arc; on vermiculite_pit, one-seed drums ran 1.1 m on along the
+/// pit that way; measured).
+constexpr double kArcSliceM = 0.05;
+constexpr double kMinArcCoverage = 1.0 / 3.0;
 /// Rounds of segmentation by radius and Levenberg-Marquardt, each from the last one's cylinder, until
 /// the segmented points no longer change (at most this many; measured: 3-6 on the corner_pipes scans).
 constexpr int kMaxRefineRounds = 10;
@@ -298,9 +304,9 @@ std::optional<Arc> SweepArc(const std::vector<Eigen::Vector3d>& q, const Eigen::
 }
 
 // The points within `band` of the cylinder's surface whose positions along the axis form one piece
-// (no gap wider than kMaxAxialGapM) with the interval [t_lo, t_hi].
+// (no gap wider than kMaxAxialGapM, no slice covering under kMinArcCoverage) with [t_lo, t_hi].
 std::vector<int> SegmentByRadius(const Eigen::Matrix3Xd& data, const core::Cylinder& c, double band, double t_lo, double t_hi,
-                                 const Eigen::Vector3d& middle, double half_span) {
+                                 const Eigen::Vector3d& middle, double half_span, double sector_deg) {
   const double min_cos = std::cos(half_span);
   std::vector<std::pair<double, int>> near;
   for (Eigen::Index i = 0; i < data.cols(); ++i) {
@@ -317,19 +323,37 @@ std::vector<int> SegmentByRadius(const Eigen::Matrix3Xd& data, const core::Cylin
   std::vector<int> out;
   if (near.empty()) return out;
   // The run of positions without a gap that reaches into [t_lo, t_hi].
-  std::size_t a = 0;
-  for (std::size_t k = 0; k < near.size(); ++k) {
-    if (k > 0 && near[k].first - near[k - 1].first > kMaxAxialGapM) {
-      if (near[k - 1].first >= t_lo && near[a].first <= t_hi) break;
-      a = k;
-    }
-    if (k + 1 == near.size() || near[k + 1].first - near[k].first > kMaxAxialGapM) {
-      if (near[k].first >= t_lo && near[a].first <= t_hi) {
-        for (std::size_t m = a; m <= k; ++m) out.push_back(near[m].second);
-        break;
-      }
-    }
+  std::size_t a = 0, b = 0;
+  bool found = false;
+  for (std::size_t k = 0; k < near.size() && !found; ++k) {
+    if (k > 0 && near[k].first - near[k - 1].first > kMaxAxialGapM) a = k;
+    if ((k + 1 == near.size() || near[k + 1].first - near[k].first > kMaxAxialGapM) && near[k].first >= t_lo &&
+        near[a].first <= t_hi)
+      b = k, found = true;
   }
+  if (!found) return out;
+  // Its slices along the axis, each with the sectors around the axis it covers; from the slice of the
+  // middle of [t_lo, t_hi] outwards, the first slice covering too few ends it.
+  const Eigen::Vector3d ux = core::AnyOrthogonal(c.axis), uy = c.axis.cross(ux);
+  const int sectors = std::max(1, static_cast<int>(std::lround(360.0 / sector_deg)));
+  const double t0 = near[a].first;
+  const int slices = static_cast<int>((near[b].first - t0) / kArcSliceM) + 1;
+  std::vector<std::vector<char>> covered(static_cast<std::size_t>(slices), std::vector<char>(static_cast<std::size_t>(sectors), 0));
+  auto slice = [&](double t) { return std::clamp(static_cast<int>((t - t0) / kArcSliceM), 0, slices - 1); };
+  for (std::size_t m = a; m <= b; ++m) {
+    const Eigen::Vector3d w = data.col(near[m].second) - c.center;
+    const double phi = std::atan2(w.dot(uy), w.dot(ux)) + M_PI;
+    covered[static_cast<std::size_t>(slice(near[m].first))][static_cast<std::size_t>(std::min(sectors - 1, static_cast<int>(phi / (2 * M_PI) * sectors)))] = 1;
+  }
+  std::vector<int> cover(static_cast<std::size_t>(slices));
+  for (int k = 0; k < slices; ++k) cover[static_cast<std::size_t>(k)] = std::count(covered[static_cast<std::size_t>(k)].begin(), covered[static_cast<std::size_t>(k)].end(), 1);
+  const double limit = kMinArcCoverage * *std::max_element(cover.begin(), cover.end());
+  const int from = slice(std::clamp(0.5 * (t_lo + t_hi), near[a].first, near[b].first));
+  int lo = from, hi = from;
+  while (lo > 0 && cover[static_cast<std::size_t>(lo - 1)] >= limit) --lo;
+  while (hi + 1 < slices && cover[static_cast<std::size_t>(hi + 1)] >= limit) ++hi;
+  for (std::size_t m = a; m <= b; ++m)
+    if (const int k = slice(near[m].first); k >= lo && k <= hi) out.push_back(near[m].second);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -437,7 +461,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
       t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t);
     }
     const Eigen::Vector3d middle = (arc_middle - arc_middle.dot(cyl.axis) * cyl.axis).normalized();
-    std::vector<int> next = SegmentByRadius(data, cyl, o.radius_sigmas * sigma, t_lo, t_hi, middle, arc->half_span);
+    std::vector<int> next = SegmentByRadius(data, cyl, o.radius_sigmas * sigma, t_lo, t_hi, middle, arc->half_span, o.sector_deg);
     if (next == T) break;
     T = std::move(next);
     if (T.size() < 5) {
@@ -501,7 +525,9 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     std::vector<double> found, theirs;
     for (Eigen::Index i = 0; i < N.cols(); ++i)
       found.push_back(internal::RadialResidual(cyl, N.col(i))), theirs.push_back(internal::RadialResidual(own, N.col(i)));
-    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, o.max_neighbour_residual_ratio);
+    std::vector<int> sorted = T;
+    std::sort(sorted.begin(), sorted.end());
+    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, internal::CountIn(near, sorted), o);
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -19,12 +20,9 @@ using internal::kMinSigmaM;
 
 namespace {
 
-/// The one-seed plane grows in rounds: each takes, in every direction, the farthest point near the
-/// mean elevation within a radius that starts at this many times the neighbours' radius and doubles
-/// (ours: the paper takes the farthest point at once, which a slightly tilted first plane sends onto
-/// any surface it crosses far away).
+/// The one-seed plane grows in rounds of doubling reach from this many times the neighbours' radius
+/// (ours, see OneSeedStart).
 constexpr double kFirstReachFactor = 4.0;
-constexpr int kMaxReachRounds = 12;
 
 std::vector<double> Coordinate(const std::vector<Eigen::Vector3d>& q, const std::vector<int>& idx, int axis) {
   std::vector<double> c;
@@ -35,8 +33,11 @@ std::vector<double> Coordinate(const std::vector<Eigen::Vector3d>& q, const std:
 
 // One pass of the 2-D segmentation along `axis`: the extent split into `bins` equal bins; from the
 // fullest bin outwards, the first bin with fewer than `fraction` of its points is discarded with
-// everything beyond it. Returns whether points were discarded.
-bool TrimSparseBins(const std::vector<Eigen::Vector3d>& q, std::vector<int>& idx, int axis, int bins, double fraction) {
+// everything beyond it. With a one-seed `seed` (its primed coordinates), outwards from the seed's bin
+// instead (ours: from the fullest, a seed on the sparse far part of a floor loses its own region;
+// measured on box_on_floor and crate_corner). Returns whether points were discarded.
+bool TrimSparseBins(const std::vector<Eigen::Vector3d>& q, std::vector<int>& idx, int axis, int bins, double fraction,
+                    const std::optional<Eigen::Vector3d>& seed) {
   if (idx.size() < 2) return false;
   const std::vector<double> c = Coordinate(q, idx, axis);
   const auto [lo_it, hi_it] = std::minmax_element(c.begin(), c.end());
@@ -47,13 +48,14 @@ bool TrimSparseBins(const std::vector<Eigen::Vector3d>& q, std::vector<int>& idx
   for (double v : c) ++count[static_cast<std::size_t>(bin(v))];
   const int fullest = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
   const double limit = fraction * count[static_cast<std::size_t>(fullest)];
+  const int from = seed ? bin((*seed)[axis]) : fullest;
   int keep_lo = 0, keep_hi = bins - 1;
-  for (int b = fullest - 1; b >= 0; --b)
+  for (int b = from - 1; b >= 0; --b)
     if (count[static_cast<std::size_t>(b)] < limit) {
       keep_lo = b + 1;
       break;
     }
-  for (int b = fullest + 1; b < bins; ++b)
+  for (int b = from + 1; b < bins; ++b)
     if (count[static_cast<std::size_t>(b)] < limit) {
       keep_hi = b - 1;
       break;
@@ -117,11 +119,58 @@ double SigmaZ(const Eigen::Matrix3Xd& data, const core::Plane& plane, const std:
   return std::max(kMinSigmaM, internal::RobustSigma(r));
 }
 
+// The points of `idx` joined to `column` (one of them) through points of `idx` at most `link` apart,
+// sorted. They lie near `plane`: a region grown from the column over a grid of cells link / 2 wide in
+// it, each point checked against those of the 5 x 5 cells about its own (they hold every point within
+// link of it).
+std::vector<int> JoinedTo(const Eigen::Matrix3Xd& data, const std::vector<int>& idx, int column, double link,
+                          const core::Plane& plane) {
+  const internal::PlaneFrame pf(plane);
+  const double cell = 0.5 * link;
+  std::vector<Eigen::Vector2i> key(idx.size());
+  Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max()), hi = -lo;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    key[k] = (pf.To2d(data.col(idx[k])) / cell).array().floor().cast<int>();
+    lo = lo.cwiseMin(key[k]), hi = hi.cwiseMax(key[k]);
+  }
+  const auto start = std::find(idx.begin(), idx.end(), column);
+  if (start == idx.end()) return {};
+  // The points sorted by cell (counting sort over the dense grid of the cells' bounding box).
+  const Eigen::Vector2i size = hi - lo + Eigen::Vector2i::Ones();
+  auto flat = [&](const Eigen::Vector2i& c) { return static_cast<std::size_t>(c.y() - lo.y()) * static_cast<std::size_t>(size.x()) + static_cast<std::size_t>(c.x() - lo.x()); };
+  std::vector<std::size_t> first(static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) + 1, 0);
+  for (const auto& c : key) ++first[flat(c) + 1];
+  for (std::size_t c = 1; c < first.size(); ++c) first[c] += first[c - 1];
+  std::vector<std::size_t> order(idx.size()), fill(first.begin(), first.end() - 1);
+  for (std::size_t k = 0; k < idx.size(); ++k) order[fill[flat(key[k])]++] = k;
+  std::vector<char> seen(idx.size(), 0);
+  std::vector<std::size_t> queue{static_cast<std::size_t>(start - idx.begin())};
+  seen[queue.front()] = 1;
+  const double link2 = link * link;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t k = queue[head];
+    const Eigen::Vector3d p = data.col(idx[k]);
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const Eigen::Vector2i c = key[k] + Eigen::Vector2i(dx, dy);
+        if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
+        for (std::size_t m = first[flat(c)]; m < first[flat(c) + 1]; ++m)
+          if (const std::size_t j = order[m]; !seen[j] && (data.col(idx[j]) - p).squaredNorm() <= link2) seen[j] = 1, queue.push_back(j);
+      }
+  }
+  std::vector<int> out;
+  for (std::size_t k : queue) out.push_back(idx[k]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 struct Initial {
   core::Plane plane;
-  std::vector<Eigen::Vector3d> points;  // the seeds the plane is fitted to
+  Eigen::Matrix3Xd points;              // the seeds the plane is fitted to (one seed: the points joined)
   std::vector<int> neighbours;          // one seed: its nearest points (to check at the end)
   double sigma_z = 0;
+  double link_m = 0;                    // one seed: the neighbours' radius, the gap that still joins
+  int seed_column = -1;                 // one seed: its scan point
 };
 
 Eigen::Matrix3Xd Matrix(const std::vector<Eigen::Vector3d>& v) {
@@ -130,51 +179,45 @@ Eigen::Matrix3Xd Matrix(const std::vector<Eigen::Vector3d>& v) {
   return m;
 }
 
-// The one-seed start (section 3.1): the plane of the seed's nearest points, then in each direction the
-// farthest point closest to their mean elevation angle off the plane, refitted.
-std::optional<Initial> OneSeedStart(const Eigen::Matrix3Xd& data, const Eigen::Vector3d& seed, const Eigen::Vector3d& view,
+// The one-seed start (section 3.1): the plane of the seed's nearest points, grown over the surface.
+// The paper then refits on "the points farthest from the seed that are closest to the mean elevation
+// angle in each direction". Ours, in rounds of doubling reach: the plane refitted on every point within
+// band_sigmas x sigma_z of it (the same elevation angle) that is joined to the seed through such points
+// at most the neighbours' radius apart. Measured on the industrial scenes: the farthest points lie
+// where a slightly tilted first plane leaves the surface, so they confirm the tilt, and across a gap
+// they lie on another surface at the seed's height (vermiculite_pit's boards, 1-3 cm above a rough
+// pit); one-seed planes were right on 298 of 328 picks that way.
+std::optional<Initial> OneSeedStart(const Eigen::Matrix3Xd& data, int seed_column, const Eigen::Vector3d& view,
                                     const SupervisedOptions& o) {
+  const Eigen::Vector3d seed = data.col(seed_column);
   Initial init;
+  init.seed_column = seed_column;
   init.neighbours = internal::NearestColumns(data, seed, o.plane_neighbours);
-  init.points = {seed};
-  for (int i : init.neighbours) init.points.push_back(data.col(i));
-  auto plane = internal::LeastSquaresPlane(Matrix(init.points), view - seed);
+  init.points = internal::Columns(data, init.neighbours);
+  auto plane = internal::LeastSquaresPlane(init.points, view - seed);
   if (!plane) return std::nullopt;
   init.plane = *plane;
   init.sigma_z = SigmaZ(data, init.plane, {seed}, o.plane_neighbours);
-  double reach = 0;
-  for (int i : init.neighbours) reach = std::max(reach, (data.col(i) - seed).norm());
-  reach *= kFirstReachFactor;
-  for (int round = 0; round < kMaxReachRounds; ++round, reach *= 2) {
-    // Elevation angles are taken from the seed's foot on the plane, where the least-squares plane's
-    // points have mean elevation zero (ours: from the noisy seed itself, or averaged over the 50
-    // nearest, the mean elevation is off by degrees and tilts the far picks out of the plane).
-    const Eigen::Vector3d foot = seed - init.plane.SignedDistance(seed) * init.plane.normal;
-    const Primed f = Primed::Along(init.plane.normal, foot, Eigen::Vector3d::UnitX());
-    std::vector<double> best(static_cast<std::size_t>(o.plane_directions), 0.0);
-    std::vector<int> pick(static_cast<std::size_t>(o.plane_directions), -1);
-    bool reached_all = true;
-    for (Eigen::Index i = 0; i < data.cols(); ++i) {
-      const Eigen::Vector3d q = f.To(data.col(i));
-      const double rho = q.head<2>().norm();
-      if (rho > reach) {
-        reached_all = false;
-        continue;
-      }
-      if (rho < 1e-6) continue;
-      // Near the mean elevation: within the angle that band_sigmas x sigma_z subtends at this distance.
-      if (std::abs(std::atan2(q.z(), rho)) > std::atan(o.band_sigmas * init.sigma_z / rho)) continue;
-      const double phi = std::atan2(q.y(), q.x()) + M_PI;
-      const auto dir = static_cast<std::size_t>(std::min<double>(o.plane_directions - 1, phi / (2 * M_PI) * o.plane_directions));
-      if (rho > best[dir]) best[dir] = rho, pick[dir] = static_cast<int>(i);
-    }
-    // The picks of every round stay: each round reaches farther on a better plane.
-    for (int i : pick)
-      if (i >= 0) init.points.push_back(data.col(i));
-    plane = internal::LeastSquaresPlane(Matrix(init.points), view - seed);
+  for (int i : init.neighbours) init.link_m = std::max(init.link_m, (data.col(i) - seed).norm());
+  for (double reach = kFirstReachFactor * init.link_m;; reach *= 2) {
+    std::vector<int> near{seed_column};
+    for (Eigen::Index i = 0; i < data.cols(); ++i)
+      if (const Eigen::Vector3d d = data.col(i) - seed;
+          i != seed_column && std::abs(init.plane.SignedDistance(data.col(i))) <= o.band_sigmas * init.sigma_z &&
+          (d - d.dot(init.plane.normal) * init.plane.normal).norm() <= reach)
+        near.push_back(static_cast<int>(i));
+    const std::vector<int> joined = JoinedTo(data, near, seed_column, init.link_m, init.plane);
+    init.points = internal::Columns(data, joined);
+    plane = internal::LeastSquaresPlane(init.points, init.plane.normal);
     if (!plane) return std::nullopt;
     init.plane = *plane;
-    if (reached_all) break;
+    // Done once the joined points end inside the reach: a farther one would join no more.
+    double farthest = 0;
+    for (int i : joined) {
+      const Eigen::Vector3d d = data.col(i) - seed;
+      farthest = std::max(farthest, (d - d.dot(init.plane.normal) * init.plane.normal).norm());
+    }
+    if (farthest < reach - init.link_m) break;
   }
   return init;
 }
@@ -197,7 +240,7 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
 
   Initial init;
   if (one_seed) {
-    auto start = OneSeedStart(data, seeds[0], view_point, o);
+    auto start = OneSeedStart(data, internal::NearestColumn(data, seeds_in[0]), view_point, o);
     if (!start) {
       out.status = Status::Fail("plane: the points nearest the seed are collinear");
       return out;
@@ -210,26 +253,32 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       return out;
     }
     init.plane = *plane;
-    init.points = seeds;
+    init.points = Matrix(seeds);
     init.sigma_z = SigmaZ(data, init.plane, seeds, o.plane_neighbours);
   }
 
   // The data rotated so that the plane is z' = 0 (x' horizontal where the plane is not), then the
   // 1-D segmentation.
   const Eigen::Vector3d on_plane = centre - init.plane.SignedDistance(centre) * init.plane.normal;
-  // A level plane has no horizontal direction: x' then follows the seeds' longest spread, so that the
-  // bins run along the sides of a rectangle the seeds were spread over.
-  Eigen::Vector3d x_hint = Eigen::Vector3d::UnitX();
-  if (!one_seed) {
-    const Eigen::Matrix3Xd c = Matrix(seeds).colwise() - centre;
-    x_hint = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c * c.transpose()).eigenvectors().col(2);
-  }
+  // A level plane has no horizontal direction: x' then follows the longest spread of the seeds (of the
+  // points the start reached, for one seed), so that the bins run along the sides of the rectangle they
+  // were spread over.
+  const Eigen::Matrix3Xd spread_c = init.points.colwise() - init.points.rowwise().mean();
+  const Eigen::Vector3d x_hint =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread_c * spread_c.transpose()).eigenvectors().col(2);
   const Primed f = Primed::Along(init.plane.normal, on_plane, x_hint);
   const std::vector<Eigen::Vector3d> q = ToPrimed(f, data);
   std::vector<int> T = Band(q, o.band_sigmas * init.sigma_z);
 
-  // 2-D segmentation: the seeds' bounding box grown about its centre, then the sparse bins.
-  if (!one_seed) {
+  // 2-D segmentation: the seeds' bounding box grown about its centre, then the sparse bins. One seed
+  // has no box; ours: only the points joined to the seed as in the start (see OneSeedStart; without
+  // it the bins keep any surface at the seed's height, such as vermiculite_pit's other board).
+  if (one_seed) {
+    T.push_back(init.seed_column);
+    std::sort(T.begin(), T.end());
+    T.erase(std::unique(T.begin(), T.end()), T.end());
+    T = JoinedTo(data, T, init.seed_column, init.link_m, init.plane);
+  } else {
     Eigen::AlignedBox2d box;
     for (const auto& s : seeds) box.extend(f.To(s).head<2>());
     const Eigen::Vector2d c = box.center(), h = 0.5 * o.seed_box_growth * box.sizes();
@@ -238,9 +287,10 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       if (((q[static_cast<std::size_t>(i)].head<2>() - c).array().abs() <= h.array()).all()) kept.push_back(i);
     T.swap(kept);
   }
+  const std::optional<Eigen::Vector3d> seed_q = one_seed ? std::optional(q[static_cast<std::size_t>(init.seed_column)]) : std::nullopt;
   for (bool changed = true; changed;) {
-    changed = TrimSparseBins(q, T, 0, o.bins, o.sparse_bin_fraction);
-    changed |= TrimSparseBins(q, T, 1, o.bins, o.sparse_bin_fraction);
+    changed = TrimSparseBins(q, T, 0, o.bins, o.sparse_bin_fraction, seed_q);
+    changed |= TrimSparseBins(q, T, 1, o.bins, o.sparse_bin_fraction, seed_q);
   }
   if (o.remove_wings) {
     TrimWings(q, T, 0, o.bins);
@@ -287,7 +337,16 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       found.push_back(out.plane.plane.SignedDistance(data.col(i)));
       own.push_back(own_plane ? own_plane->SignedDistance(data.col(i)) : 0.0);
     }
-    out.status = internal::NeighboursOnSurface("plane", found, own, o.max_neighbour_residual_ratio);
+    out.status = internal::NeighboursOnSurface("plane", found, own, internal::CountIn(init.neighbours, out.inliers), o);
+    // ... and when their own plane is that plane, within the tilt the noise gives 50 points.
+    const double tilt = own_plane ? std::acos(std::min(1.0, std::abs(own_plane->normal.dot(out.plane.plane.normal)))) * 180.0 / M_PI : 90.0;
+    if (out.status.ok() && tilt > o.max_neighbour_tilt_deg) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "plane: the seed's " << init.neighbours.size() << " nearest points' own plane is " << tilt << " degrees off the plane found (at most "
+        << o.max_neighbour_tilt_deg << "): they are not all on one plane, which the one-seed method needs (choose a seed away from edges)";
+      out.status = Status::Fail(m.str());
+    }
   }
   return out;
 }

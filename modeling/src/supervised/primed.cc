@@ -113,14 +113,23 @@ double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
 }
 
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
-                                 double max_ratio) {
+                                 std::size_t inside, const SupervisedOptions& o) {
   const double rms_found = Rms(found), rms_own = std::max(kMinSigmaM, Rms(own));
-  if (rms_found <= max_ratio * rms_own) return core::Status::Ok();
+  const double fraction = found.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(found.size());
+  if (fraction >= o.min_neighbour_inlier_fraction && rms_found <= o.max_neighbour_residual_ratio * rms_own)
+    return core::Status::Ok();
   std::ostringstream m;
-  m << what << ": the seed's " << found.size() << " nearest points lie " << Mm(rms_found) << " RMS from the " << what
-    << " found, against " << Mm(rms_own) << " from their own: they are not all on one " << what
+  m << what << ": of the seed's " << found.size() << " nearest points " << inside << " are on the " << what
+    << " found, and they lie " << Mm(rms_found) << " RMS from it against " << Mm(rms_own)
+    << " from their own: they are not all on one " << what
     << ", which the one-seed method needs (choose a seed away from edges)";
   return core::Status::Fail(m.str());
+}
+
+std::size_t CountIn(const std::vector<int>& columns, const std::vector<int>& sorted_inliers) {
+  std::size_t n = 0;
+  for (int c : columns) n += std::binary_search(sorted_inliers.begin(), sorted_inliers.end(), c);
+  return n;
 }
 
 double RobustSigma(std::vector<double> r) {

@@ -9,6 +9,7 @@
 
 #include "s2g/core/status.h"
 #include "s2g/core/types.h"
+#include "s2g/modeling/supervised.h"
 
 namespace s2g::modeling::internal {
 
@@ -56,10 +57,13 @@ std::string Mm(double m);
 double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p);
 
 /// The one-seed methods' check of the paper's caveat: the seed's nearest points lie on the surface
-/// found when their RMS distance from it (`found`) is at most `max_ratio` times that from their own
-/// best fit (`own`). Fails naming `what` ("plane", "cylinder") and both figures otherwise.
+/// found when at least `min_inside` of them are among its inliers (`inside` of them are) and their RMS
+/// distance from it (`found`) is at most `max_ratio` times that from their own best fit (`own`).
+/// Fails naming `what` ("plane", "cylinder") and the figures otherwise.
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
-                                 double max_ratio);
+                                 std::size_t inside, const SupervisedOptions& o);
+/// How many of `columns` are in `sorted_inliers`.
+std::size_t CountIn(const std::vector<int>& columns, const std::vector<int>& sorted_inliers);
 
 /// 1.4826 x the median absolute value: a robust standard deviation of residuals about zero.
 double RobustSigma(std::vector<double> residuals);

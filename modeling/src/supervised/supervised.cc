@@ -16,11 +16,15 @@ Status SupervisedOptions::Validate() const {
   if (!(seed_box_growth >= 1)) return Status::Fail("SupervisedOptions: seed_box_growth must be at least 1");
   if (bins < 2 || !(sparse_bin_fraction >= 0 && sparse_bin_fraction < 1))
     return Status::Fail("SupervisedOptions: need bins >= 2 and sparse_bin_fraction in [0, 1)");
-  if (plane_neighbours < 3 || cylinder_neighbours < 5 || plane_directions < 3)
-    return Status::Fail("SupervisedOptions: need plane_neighbours >= 3, cylinder_neighbours >= 5, plane_directions >= 3");
+  if (plane_neighbours < 3 || cylinder_neighbours < 5)
+    return Status::Fail("SupervisedOptions: need plane_neighbours >= 3 and cylinder_neighbours >= 5");
   if (!(arc_step_deg > 0 && arc_step_deg < 90) || !(sector_deg > 0 && sector_deg <= 180))
     return Status::Fail("SupervisedOptions: need arc_step_deg in (0, 90) and sector_deg in (0, 180]");
   if (!(max_neighbour_residual_ratio >= 1)) return Status::Fail("SupervisedOptions: max_neighbour_residual_ratio must be at least 1");
+  if (!(min_neighbour_inlier_fraction >= 0 && min_neighbour_inlier_fraction <= 1))
+    return Status::Fail("SupervisedOptions: min_neighbour_inlier_fraction must be in [0, 1]");
+  if (!(max_neighbour_tilt_deg > 0 && max_neighbour_tilt_deg <= 90))
+    return Status::Fail("SupervisedOptions: max_neighbour_tilt_deg must be in (0, 90]");
   if (mesh_segments < 3) return Status::Fail("SupervisedOptions: mesh_segments must be at least 3");
   return Status::Ok();
 }

@@ -74,9 +74,6 @@ struct SupervisedOptions {
   bool remove_wings = true;
   /// One-seed plane: its nearest points give the initial plane (section 3.1: 50).
   int plane_neighbours = 50;
-  /// One-seed plane: directions in the plane in which the farthest point near the mean elevation
-  /// angle is taken ("in each direction", section 3.1; how many is not given: 8, assumed).
-  int plane_directions = 8;
   /// Cylinder arc sweep: the step towards the arc's end (section 3.2: 7.5 degrees) and the factor of
   /// sigma_r bounding each neighbourhood and the segmentation by radius (not given: 3, assumed).
   double arc_step_deg = 7.5;
@@ -93,6 +90,13 @@ struct SupervisedOptions {
   /// (ours; assumed 2: two overlaid views misregistered by millimetres make the ratio 1.5-2.2 on
   /// the corner_pipes scans). Straddling an edge, they lie far from the one surface found.
   double max_neighbour_residual_ratio = 2.0;
+  /// ... and when at least this fraction of them are among its inliers (ours; the paper's "all", less
+  /// the 3-sigma band's tail).
+  double min_neighbour_inlier_fraction = 0.9;
+  /// ... and (planes) when their own least-squares plane is within this angle of the plane found (ours:
+  /// measured on the industrial scenes' Sandia scans, the 50 nearest points of a seed on one face fit a
+  /// plane within 9.3 degrees of it; those of seeds on an edge whose plane came out wrong, 12.5-36).
+  double max_neighbour_tilt_deg = 11.0;
   int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
   core::Status Validate() const;
 };
