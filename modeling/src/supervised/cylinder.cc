@@ -527,7 +527,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
       found.push_back(internal::RadialResidual(cyl, N.col(i))), theirs.push_back(internal::RadialResidual(own, N.col(i)));
     std::vector<int> sorted = T;
     std::sort(sorted.begin(), sorted.end());
-    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, internal::CountIn(near, sorted), o);
+    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, sigma, internal::CountIn(near, sorted), o);
   }
   return out;
 }

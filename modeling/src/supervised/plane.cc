@@ -23,6 +23,18 @@ namespace {
 /// The one-seed plane grows in rounds of doubling reach from this many times the neighbours' radius
 /// (ours, see OneSeedStart).
 constexpr double kFirstReachFactor = 4.0;
+constexpr int kMaxRounds = 24;
+/// The gap that still joins is at least this (assumed: on a Kinect scan the 50 nearest reach 5-7 mm,
+/// and shadows cut a table into patches too small to fix its plane; measured on the mOSD scans, a
+/// seed's patch came out 5 degrees off).
+constexpr double kMinLinkM = 0.02;
+/// The band widens when the points it took spread this many times more than the sigma_z it was drawn
+/// with (ours: the 50 nearest points of a Kinect scan lie within 0.5 mm of their own plane, but a
+/// whole table several times that, over the depth quantisation's layers and the sensor's warp).
+/// Gaussian noise cut at 3 sigma keeps its spread, a band filled evenly shows 2.2 times it; 1.5
+/// (assumed) lets a rough ground beside a board fill part of it without widening.
+constexpr double kWidenRatio = 1.5;
+constexpr int kMaxWidenings = 6;
 
 std::vector<double> Coordinate(const std::vector<Eigen::Vector3d>& q, const std::vector<int>& idx, int axis) {
   std::vector<double> c;
@@ -164,12 +176,24 @@ std::vector<int> JoinedTo(const Eigen::Matrix3Xd& data, const std::vector<int>& 
   return out;
 }
 
+// Whether the residuals of `idx` about `plane` spread more than kWidenRatio x sigma; if so, sigma
+// becomes their robust sigma.
+bool Widen(const Eigen::Matrix3Xd& data, const core::Plane& plane, const std::vector<int>& idx, double& sigma) {
+  std::vector<double> r;
+  for (int i : idx) r.push_back(plane.SignedDistance(data.col(i)));
+  const double spread = internal::RobustSigma(r);
+  if (!(spread > kWidenRatio * sigma)) return false;
+  sigma = spread;
+  return true;
+}
+
 struct Initial {
   core::Plane plane;
   Eigen::Matrix3Xd points;              // the seeds the plane is fitted to (one seed: the points joined)
   std::vector<int> neighbours;          // one seed: its nearest points (to check at the end)
   double sigma_z = 0;
-  double link_m = 0;                    // one seed: the neighbours' radius, the gap that still joins
+  double reach_m = 0;                   // one seed: the neighbours' radius
+  double link_m = 0;                    // one seed: the gap that still joins
   int seed_column = -1;                 // one seed: its scan point
 };
 
@@ -198,7 +222,9 @@ std::optional<Initial> OneSeedStart(const Eigen::Matrix3Xd& data, int seed_colum
   if (!plane) return std::nullopt;
   init.plane = *plane;
   init.sigma_z = SigmaZ(data, init.plane, {seed}, o.plane_neighbours);
-  for (int i : init.neighbours) init.link_m = std::max(init.link_m, (data.col(i) - seed).norm());
+  for (int i : init.neighbours) init.reach_m = std::max(init.reach_m, (data.col(i) - seed).norm());
+  init.link_m = std::max(init.reach_m, kMinLinkM);
+  int rounds = 0;
   for (double reach = kFirstReachFactor * init.link_m;; reach *= 2) {
     std::vector<int> near{seed_column};
     for (Eigen::Index i = 0; i < data.cols(); ++i)
@@ -211,13 +237,16 @@ std::optional<Initial> OneSeedStart(const Eigen::Matrix3Xd& data, int seed_colum
     plane = internal::LeastSquaresPlane(init.points, init.plane.normal);
     if (!plane) return std::nullopt;
     init.plane = *plane;
-    // Done once the joined points end inside the reach: a farther one would join no more.
+    const bool widened = Widen(data, init.plane, joined, init.sigma_z);
+    // Done once the joined points end inside the reach (a farther one would join no more) and the band
+    // no longer widens.
     double farthest = 0;
     for (int i : joined) {
       const Eigen::Vector3d d = data.col(i) - seed;
       farthest = std::max(farthest, (d - d.dot(init.plane.normal) * init.plane.normal).norm());
     }
-    if (farthest < reach - init.link_m) break;
+    if ((farthest < reach - init.link_m && !widened) || ++rounds == kMaxRounds) break;
+    if (widened) reach /= 2;  // the same reach again with the wider band
   }
   return init;
 }
@@ -268,47 +297,51 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread_c * spread_c.transpose()).eigenvectors().col(2);
   const Primed f = Primed::Along(init.plane.normal, on_plane, x_hint);
   const std::vector<Eigen::Vector3d> q = ToPrimed(f, data);
-  std::vector<int> T = Band(q, o.band_sigmas * init.sigma_z);
-
-  // 2-D segmentation: the seeds' bounding box grown about its centre, then the sparse bins. One seed
-  // has no box; ours: only the points joined to the seed as in the start (see OneSeedStart; without
-  // it the bins keep any surface at the seed's height, such as vermiculite_pit's other board).
-  if (one_seed) {
-    T.push_back(init.seed_column);
-    std::sort(T.begin(), T.end());
-    T.erase(std::unique(T.begin(), T.end()), T.end());
-    T = JoinedTo(data, T, init.seed_column, init.link_m, init.plane);
-  } else {
-    Eigen::AlignedBox2d box;
-    for (const auto& s : seeds) box.extend(f.To(s).head<2>());
-    const Eigen::Vector2d c = box.center(), h = 0.5 * o.seed_box_growth * box.sizes();
-    std::vector<int> kept;
-    for (int i : T)
-      if (((q[static_cast<std::size_t>(i)].head<2>() - c).array().abs() <= h.array()).all()) kept.push_back(i);
-    T.swap(kept);
-  }
   const std::optional<Eigen::Vector3d> seed_q = one_seed ? std::optional(q[static_cast<std::size_t>(init.seed_column)]) : std::nullopt;
-  for (bool changed = true; changed;) {
-    changed = TrimSparseBins(q, T, 0, o.bins, o.sparse_bin_fraction, seed_q);
-    changed |= TrimSparseBins(q, T, 1, o.bins, o.sparse_bin_fraction, seed_q);
+  std::vector<int> T;
+  std::optional<core::Plane> refit;
+  for (int widening = 0;; ++widening) {
+    T = Band(q, o.band_sigmas * init.sigma_z);
+    // 2-D segmentation: the seeds' bounding box grown about its centre, then the sparse bins. One seed
+    // has no box; ours: only the points joined to the seed as in the start (see OneSeedStart; without
+    // it the bins keep any surface at the seed's height, such as vermiculite_pit's other board).
+    if (one_seed) {
+      T.push_back(init.seed_column);
+      std::sort(T.begin(), T.end());
+      T.erase(std::unique(T.begin(), T.end()), T.end());
+      T = JoinedTo(data, T, init.seed_column, init.link_m, init.plane);
+    } else {
+      Eigen::AlignedBox2d box;
+      for (const auto& s : seeds) box.extend(f.To(s).head<2>());
+      const Eigen::Vector2d c = box.center(), h = 0.5 * o.seed_box_growth * box.sizes();
+      std::vector<int> kept;
+      for (int i : T)
+        if (((q[static_cast<std::size_t>(i)].head<2>() - c).array().abs() <= h.array()).all()) kept.push_back(i);
+      T.swap(kept);
+    }
+    for (bool changed = true; changed;) {
+      changed = TrimSparseBins(q, T, 0, o.bins, o.sparse_bin_fraction, seed_q);
+      changed |= TrimSparseBins(q, T, 1, o.bins, o.sparse_bin_fraction, seed_q);
+    }
+    if (o.remove_wings) {
+      TrimWings(q, T, 0, o.bins);
+      TrimWings(q, T, 1, o.bins);
+    }
+    if (T.size() < 3) {
+      out.status = Status::Fail("plane: fewer than 3 points left after the segmentation (sigma_z " + Mm(init.sigma_z) + ")");
+      return out;
+    }
+    // The plane refitted on the segmented points (ours: the paper keeps the seeds' plane; thousands of
+    // points fix its orientation far better than a few seeds); the band again, wider, while the
+    // segment spreads more than the band's sigma_z (see kWidenRatio).
+    refit = internal::LeastSquaresPlane(internal::Columns(data, T), init.plane.normal);
+    if (!refit) {
+      out.status = Status::Fail("plane: the segmented points are collinear");
+      return out;
+    }
+    if (widening == kMaxWidenings || !Widen(data, *refit, T, init.sigma_z)) break;
   }
-  if (o.remove_wings) {
-    TrimWings(q, T, 0, o.bins);
-    TrimWings(q, T, 1, o.bins);
-  }
-  if (T.size() < 3) {
-    out.status = Status::Fail("plane: fewer than 3 points left after the segmentation (sigma_z " + Mm(init.sigma_z) + ")");
-    return out;
-  }
-
-  // The plane refitted on the segmented points (ours: the paper keeps the seeds' plane; thousands of
-  // points fix its orientation far better than a few seeds), the band taken again about it within
-  // the segmented extent, and the convex hull.
-  auto refit = internal::LeastSquaresPlane(internal::Columns(data, T), init.plane.normal);
-  if (!refit) {
-    out.status = Status::Fail("plane: the segmented points are collinear");
-    return out;
-  }
+  // The band taken again about the refitted plane within the segmented extent, and the convex hull.
   std::vector<double> res;
   for (int i : T) res.push_back(refit->SignedDistance(data.col(i)));
   const double sigma = std::max(kMinSigmaM, internal::RobustSigma(res));
@@ -337,14 +370,17 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
       found.push_back(out.plane.plane.SignedDistance(data.col(i)));
       own.push_back(own_plane ? own_plane->SignedDistance(data.col(i)) : 0.0);
     }
-    out.status = internal::NeighboursOnSurface("plane", found, own, internal::CountIn(init.neighbours, out.inliers), o);
-    // ... and when their own plane is that plane, within the tilt the noise gives 50 points.
-    const double tilt = own_plane ? std::acos(std::min(1.0, std::abs(own_plane->normal.dot(out.plane.plane.normal)))) * 180.0 / M_PI : 90.0;
-    if (out.status.ok() && tilt > o.max_neighbour_tilt_deg) {
+    out.status = internal::NeighboursOnSurface("plane", found, own, sigma, internal::CountIn(init.neighbours, out.inliers), o);
+    // ... and when their own plane departs from it at their farthest by at most
+    // max_neighbour_departure_m (their plane's tilt off it times their reach).
+    const double tilt = own_plane ? std::acos(std::min(1.0, std::abs(own_plane->normal.dot(out.plane.plane.normal)))) : M_PI / 2;
+    const double departure = std::tan(std::min(tilt, 1.5)) * init.reach_m;
+    if (out.status.ok() && departure > o.max_neighbour_departure_m) {
       std::ostringstream m;
       m.precision(3);
-      m << "plane: the seed's " << init.neighbours.size() << " nearest points' own plane is " << tilt << " degrees off the plane found (at most "
-        << o.max_neighbour_tilt_deg << "): they are not all on one plane, which the one-seed method needs (choose a seed away from edges)";
+      m << "plane: the plane of the seed's " << init.neighbours.size() << " nearest points is " << tilt * 180.0 / M_PI
+        << " degrees off the plane found, " << Mm(departure) << " at their farthest (at most " << Mm(o.max_neighbour_departure_m)
+        << "): they are not all on one plane, which the one-seed method needs (choose a seed away from edges)";
       out.status = Status::Fail(m.str());
     }
   }
@@ -352,3 +388,5 @@ SeedPlane SegmentPlane(const Eigen::Matrix3Xd& data, const std::vector<Eigen::Ve
 }
 
 }  // namespace s2g::modeling
+
+

@@ -113,15 +113,20 @@ double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
 }
 
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
-                                 std::size_t inside, const SupervisedOptions& o) {
-  const double rms_found = Rms(found), rms_own = std::max(kMinSigmaM, Rms(own));
+                                 double sigma, std::size_t inside, const SupervisedOptions& o) {
+  double mean = 0;
+  for (double v : found) mean += v / static_cast<double>(found.size());
+  std::vector<double> about_mean;
+  for (double v : found) about_mean.push_back(v - mean);
+  const double rms_found = Rms(about_mean), rms_own = std::max(kMinSigmaM, Rms(own));
   const double fraction = found.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(found.size());
-  if (fraction >= o.min_neighbour_inlier_fraction && rms_found <= o.max_neighbour_residual_ratio * rms_own)
+  if (fraction >= o.min_neighbour_inlier_fraction && std::abs(mean) <= o.max_neighbour_offset_sigmas * sigma &&
+      rms_found <= o.max_neighbour_residual_ratio * rms_own)
     return core::Status::Ok();
   std::ostringstream m;
-  m << what << ": of the seed's " << found.size() << " nearest points " << inside << " are on the " << what
-    << " found, and they lie " << Mm(rms_found) << " RMS from it against " << Mm(rms_own)
-    << " from their own: they are not all on one " << what
+  m << what << ": of the seed's " << found.size() << " nearest points " << inside << " are on the " << what << " found; they lie "
+    << Mm(std::abs(mean)) << " off it on average (its points' sigma " << Mm(sigma) << "), and " << Mm(rms_found)
+    << " RMS about that against " << Mm(rms_own) << " from their own fit: they are not all on one " << what
     << ", which the one-seed method needs (choose a seed away from edges)";
   return core::Status::Fail(m.str());
 }

@@ -57,11 +57,14 @@ std::string Mm(double m);
 double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p);
 
 /// The one-seed methods' check of the paper's caveat: the seed's nearest points lie on the surface
-/// found when at least `min_inside` of them are among its inliers (`inside` of them are) and their RMS
-/// distance from it (`found`) is at most `max_ratio` times that from their own best fit (`own`).
-/// Fails naming `what` ("plane", "cylinder") and the figures otherwise.
+/// found when at least `min_inside` of them are among its inliers (`inside` of them are), their mean
+/// distance from it (`found`) is at most `max_offset_sigmas` times its inliers' robust sigma (`sigma`),
+/// and their distances less that mean are at most `max_ratio` times as large (RMS) as those from their
+/// own best fit (`own`). The mean goes into its own bound: a Kinect's table lies up to 1.9 sigma off
+/// its plane here and there (measured on the mOSD scans), and two misregistered views lie apart,
+/// without the points leaving the surface. Fails naming `what` ("plane", "cylinder") and the figures.
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
-                                 std::size_t inside, const SupervisedOptions& o);
+                                 double sigma, std::size_t inside, const SupervisedOptions& o);
 /// How many of `columns` are in `sorted_inliers`.
 std::size_t CountIn(const std::vector<int>& columns, const std::vector<int>& sorted_inliers);
 

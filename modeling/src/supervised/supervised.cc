@@ -23,8 +23,8 @@ Status SupervisedOptions::Validate() const {
   if (!(max_neighbour_residual_ratio >= 1)) return Status::Fail("SupervisedOptions: max_neighbour_residual_ratio must be at least 1");
   if (!(min_neighbour_inlier_fraction >= 0 && min_neighbour_inlier_fraction <= 1))
     return Status::Fail("SupervisedOptions: min_neighbour_inlier_fraction must be in [0, 1]");
-  if (!(max_neighbour_tilt_deg > 0 && max_neighbour_tilt_deg <= 90))
-    return Status::Fail("SupervisedOptions: max_neighbour_tilt_deg must be in (0, 90]");
+  if (!(max_neighbour_offset_sigmas > 0)) return Status::Fail("SupervisedOptions: max_neighbour_offset_sigmas must be positive");
+  if (!(max_neighbour_departure_m > 0)) return Status::Fail("SupervisedOptions: max_neighbour_departure_m must be positive");
   if (mesh_segments < 3) return Status::Fail("SupervisedOptions: mesh_segments must be at least 3");
   return Status::Ok();
 }

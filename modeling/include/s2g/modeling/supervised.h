@@ -93,10 +93,16 @@ struct SupervisedOptions {
   /// ... and when at least this fraction of them are among its inliers (ours; the paper's "all", less
   /// the 3-sigma band's tail).
   double min_neighbour_inlier_fraction = 0.9;
-  /// ... and (planes) when their own least-squares plane is within this angle of the plane found (ours:
-  /// measured on the industrial scenes' Sandia scans, the 50 nearest points of a seed on one face fit a
-  /// plane within 9.3 degrees of it; those of seeds on an edge whose plane came out wrong, 12.5-36).
-  double max_neighbour_tilt_deg = 11.0;
+  /// ... and when their mean distance from it is at most this many times its inliers' robust sigma
+  /// (ours: measured, at most 0.74 for the right picks on the Sandia scans and 1.85 on the mOSD Kinect
+  /// scans; 2.1 for a pick on a board's edge whose plane took the ground beside it).
+  double max_neighbour_offset_sigmas = 2.0;
+  /// ... and (planes) when their own least-squares plane departs from the plane found by at most this
+  /// much at the farthest of them (ours: a seed on an edge has its neighbours' plane tilted towards the
+  /// other face. Measured: on the Sandia scans of the industrial scenes the right picks depart at most
+  /// 4.1 mm, those on an edge whose plane came out wrong 5.8 mm and more; on the mOSD Kinect scans,
+  /// whose 50 nearest reach 7 mm and whose depth steps tilt their plane by up to 23 degrees, 3 mm).
+  double max_neighbour_departure_m = 0.005;
   int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
   core::Status Validate() const;
 };
