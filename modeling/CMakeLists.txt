@@ -1,7 +1,7 @@
 # CGAL only in the random surfaces' Delaunay triangulation (src/supervised/random_surface.cc).
 find_package(CGAL REQUIRED)
 s2g_module(modeling
-  SOURCES src/fitting.cc src/rotational_fit.cc src/world_model.cc src/export.cc src/autonomous.cc src/free_space.cc src/occupancy.cc src/clusters.cc src/normals.cc src/nearest.cc src/preprocess.cc src/candidates.cc src/candidates/box.cc src/candidates/cylinder.cc src/candidates/rotational.cc src/freeform.cc src/triangulate_points.cc src/remainder.cc src/rsd.cc src/plane_geometry.cc
+  SOURCES src/fitting.cc src/rotational_fit.cc src/world_model.cc src/export.cc src/autonomous.cc src/free_space.cc src/occupancy.cc src/clusters.cc src/normals.cc src/nearest.cc src/preprocess.cc src/candidates.cc src/candidates/box.cc src/candidates/cylinder.cc src/candidates/rotational.cc src/freeform.cc src/triangulate_points.cc src/remainder.cc src/rsd.cc src/plane_geometry.cc src/visible_fraction.cc
     src/supervised/seed_file.cc src/supervised/primed.cc src/supervised/plane.cc src/supervised/cylinder.cc
     src/supervised/random_surface.cc src/supervised/building.cc src/supervised/supervised.cc
   PUBLIC_DEPS s2g::core

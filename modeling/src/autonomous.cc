@@ -18,6 +18,7 @@
 #include "union_find.h"
 #include "plane_geometry.h"
 #include "point_grid.h"
+#include "visible_fraction.h"
 #include "robust_stats.h"
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/free_space.h"
@@ -67,26 +68,6 @@ std::vector<int> AllOf(std::size_t n) {
   return all;
 }
 
-
-// Fraction of the model surface within `radius` of an observed point.
-double VisibleFraction(const core::TriangleMesh& mesh, const Eigen::Matrix3Xd& observed, double radius, std::uint64_t seed) {
-  if (mesh.empty() || observed.cols() == 0) return 0.0;
-  std::vector<int> all(static_cast<std::size_t>(observed.cols()));
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  const internal::PointGrid grid(observed, all, radius);
-  core::Rng rng(seed, 0x5EE);
-  const Eigen::Matrix3Xd s = core::SampleSurface(mesh, 2000, rng);
-  int seen = 0;
-  for (Eigen::Index i = 0; i < s.cols(); ++i) {
-    bool near = false;
-    grid.ForCube(grid.Key(s.col(i)), 1, [&](int c) {
-      for (int m : grid.members[static_cast<std::size_t>(c)])
-        near = near || (observed.col(m) - s.col(i)).squaredNorm() < radius * radius;
-    });
-    seen += near;
-  }
-  return static_cast<double>(seen) / static_cast<double>(s.cols());
-}
 
 }  // namespace
 
@@ -707,7 +688,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
       obj.mesh = std::move(surface);
       obj.completion = "none";
       obj.fit_inliers = op.size();
-      obj.visible_fraction = VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
+      obj.visible_fraction = internal::VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
       return obj;
     }
   }
@@ -734,7 +715,7 @@ ModeledObject Choose(const Fits& fits, const Cluster& cluster, const core::Point
   obj.remainder = std::move(rest.parts);
   obj.mirror = rest.mirror;
   obj.mesh.Append(rest.mesh);
-  obj.visible_fraction = VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
+  obj.visible_fraction = internal::VisibleFraction(obj.mesh, op.p, 2.0 * fits.threshold_m, seed);
   return obj;
 }
 

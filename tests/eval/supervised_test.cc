@@ -82,10 +82,14 @@ TEST(eval_Supervised, CornerPipesPlanesPipesCornerAndFloorContact) {
       const Eigen::Vector3d p = c.center + c.radius * (std::cos(a) * ux + std::sin(a) * uy) + o->height_boundary[k][0] * c.axis;
       worst = std::max(worst, std::abs(p.z()));
     }
-    std::cout << id << ": radius " << dr << " mm, axis " << da << " deg, bottom off the floor by up to " << worst * 1e3 << " mm\n";
+    std::cout << id << ": radius " << dr << " mm, axis " << da << " deg, bottom off the floor by up to " << worst * 1e3
+              << " mm, visible fraction " << o->visible_fraction << "\n";
     EXPECT_LT(std::abs(dr), 1.0) << id;  // the 2 mm; measured 0.6-0.7
     EXPECT_LT(da, 0.15) << id;           // the 1 degree; measured 0.08-0.09
     EXPECT_LT(worst, 0.8e-3) << id;      // the 1 mm; measured 0.48-0.62
+    // Two views about 90 degrees apart see a little over half of a pipe's side: measured 0.53-0.59.
+    EXPECT_GT(o->visible_fraction, 0.48) << id;
+    EXPECT_LT(o->visible_fraction, 0.65) << id;
   }
   // The corner of the room: the three modeled planes meet within 5 mm of (0, 0, 0).
   const auto corner = modeling::IntersectPlanes(PlaneOf(r.Find("floor+z")).plane, PlaneOf(r.Find("wall_x+x")).plane,

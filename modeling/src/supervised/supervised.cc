@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "../plane_geometry.h"
+#include "../visible_fraction.h"
 #include "s2g/core/mesh.h"
 
 namespace s2g::modeling {
@@ -52,6 +53,11 @@ struct Item {
   bool support = false;     // a support plane (SeedOp::support)
   bool consumed = false;    // a box from planes replaced it
 };
+
+/// The seed of the surface samples of visible_fraction, and the distance within which a box's face
+/// counts as seen (assumed: twice the 3-sigma band of the Sandia scanner's 4 mm noise).
+constexpr std::uint64_t kVisibleSeed = 1;
+constexpr double kBoxSeenM = 0.024;
 
 /// Points this close to a modeled primitive belong to it, not to a random surface: its edges, which
 /// its own segmentation leaves (assumed: 3 cm, a board's thickness and a few noise widths).
@@ -270,6 +276,16 @@ SupervisedResult ModelSupervised(const core::PointCloud& cloud, const SeedFile& 
     }
     m.stands_on = it.stands_on ? *it.stands_on : lowest_up.value_or(core::Plane{});
     m.fit_inliers = it.points.size();
+    // A plane bounded by its own inliers' hull is seen by construction (as in the autonomous modeller);
+    // the other primitives' surfaces are seen where a point they took lies within twice their band.
+    if (it.plane || it.surface) {
+      m.visible_fraction = 1.0;
+    } else if (it.cylinder) {
+      m.visible_fraction = internal::VisibleFraction(m.mesh, internal::Columns(data, it.points),
+                                                     2.0 * o.radius_sigmas * it.cylinder->sigma_r_m, kVisibleSeed);
+    } else if (it.box) {
+      m.visible_fraction = internal::VisibleFraction(m.mesh, internal::Columns(data, it.points), kBoxSeenM, kVisibleSeed);
+    }
     for (int c : it.points) {
       std::uint32_t& s = result.segment[static_cast<std::size_t>(point_of_column[static_cast<std::size_t>(c)])];
       if (s == core::kLabelNone) s = m.label, ++m.segment_points;
