@@ -58,6 +58,13 @@ class cli_EndToEnd : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   Ran S2g(const std::string& args) { return RunShell(std::string("'") + S2G_BINARY + "' " + args, dir_); }
+  // `s2g run` of a one-trial experiment (box_can, seed 4, one grasp per object) into out/, with `extra`
+  // keys added.
+  Ran RunTinyExperiment(const std::string& name, const std::string& extra) {
+    Write("exp.yaml", "name: " + name + "\nscenes: [tabletop/box_can]\nseeds: [4]\ngrasps_per_object: 1\nmetric_samples: 5000\n"
+                      "sensor_page_scene: tabletop/box_can\n" + extra);
+    return S2g("run exp.yaml -o out");
+  }
   void Write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
   // The folder holds nothing but the inputs the test wrote.
   void ExpectOnly(const std::set<std::string>& names) {
@@ -305,10 +312,7 @@ TEST_F(cli_EndToEnd, ModelOfDegenerateCloudsSaysWhatIsMissing) {
 
 // Both methods on the same scan, trial by trial, and the report's side-by-side table (issue 7).
 TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
-  Write("exp.yaml",
-        "name: both\nscenes: [tabletop/box_can]\nseeds: [4]\nmethods: [autonomous, supervised]\ngrasps_per_object: 1\n"
-        "metric_samples: 5000\nsensor_page_scene: tabletop/box_can\n");
-  const Ran r = S2g("run exp.yaml -o out");
+  const Ran r = RunTinyExperiment("both", "methods: [autonomous, supervised]\n");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("[1/2] tabletop/box_can kinect_v1 seed 4:"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("[2/2] tabletop/box_can kinect_v1 seed 4 supervised:"), std::string::npos) << r.out;
@@ -324,10 +328,7 @@ TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
 }
 
 TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
-  Write("exp.yaml",
-        "name: tiny\nscenes: [tabletop/box_can]\nseeds: [4]\ngrasps_per_object: 1\nmetric_samples: 5000\n"
-        "sensor_page_scene: tabletop/box_can\n");
-  const Ran r = S2g("run exp.yaml -o out");
+  const Ran r = RunTinyExperiment("tiny", "");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("[1/1] tabletop/box_can kinect_v1 seed 4"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "results.sqlite"));

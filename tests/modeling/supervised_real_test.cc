@@ -173,9 +173,9 @@ TEST(modeling_SupervisedRealScans, TableFromSeveralSeedsAndFromOneSeedOnTheMosdS
 
     // The autonomous modeller's support plane, beside it.
     const ModelingResult autonomous = ModelScan(c, AutonomousOptions{});
-    const double autonomous_deg = autonomous.world.support_planes.empty()
-                                      ? NAN
-                                      : Degrees(autonomous.world.support_planes.front().plane.plane.normal, t.plane.normal);
+    ASSERT_FALSE(autonomous.world.support_planes.empty()) << path;
+    const double autonomous_deg = Degrees(autonomous.world.support_planes.front().plane.plane.normal, t.plane.normal);
+    EXPECT_LT(autonomous_deg, 0.05) << path;  // measured 0.01-0.02: the reference plane is the table's
 
     // One seed at random table points whose 50 nearest valid points are all table points.
     int on = 0, right = 0, wrong = 0;

@@ -57,10 +57,10 @@ std::string Mm(double m);
 double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p);
 
 /// The one-seed methods' check of the paper's caveat: the seed's nearest points lie on the surface
-/// found when at least `min_inside` of them are among its inliers (`inside` of them are), their mean
-/// distance from it (`found`) is at most `max_offset_sigmas` times its inliers' robust sigma (`sigma`),
-/// and their distances less that mean are at most `max_ratio` times as large (RMS) as those from their
-/// own best fit (`own`). The mean goes into its own bound: a Kinect's table lies up to 1.9 sigma off
+/// found when at least o.min_neighbour_inlier_fraction of them are among its inliers (`inside` of them
+/// are), their mean distance from it (`found`) is at most o.max_neighbour_offset_sigmas times its
+/// inliers' robust sigma (`sigma`), and their distances less that mean are at most
+/// o.max_neighbour_residual_ratio times as large (RMS) as those from their own best fit (`own`). The mean goes into its own bound: a Kinect's table lies up to 1.9 sigma off
 /// its plane here and there (measured on the mOSD scans), and two misregistered views lie apart,
 /// without the points leaving the surface. Fails naming `what` ("plane", "cylinder") and the figures.
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,

@@ -85,23 +85,25 @@ struct SupervisedOptions {
   int cylinder_neighbours = 100;
   /// One-seed operations succeed only when the seed's 50 (plane) or 100 (cylinder) nearest points lie
   /// on the surface found as well as on their own best plane or cylinder: the RMS of their distances
-  /// from it at most this many times that of their own fit. The paper's caveat ("it is important to
-  /// choose the seed point so that the closest 50 points are all within the plane") made a check
-  /// (ours; assumed 2: two overlaid views misregistered by millimetres make the ratio 1.5-2.2 on
-  /// the corner_pipes scans). Straddling an edge, they lie far from the one surface found.
+  /// from it, less their mean, at most this many times that of their own fit. The paper's caveat ("it
+  /// is important to choose the seed point so that the closest 50 points are all within the plane")
+  /// made a check (ours; assumed 2: two overlaid views misregistered by millimetres make the ratio
+  /// 1.5-2.2 on the corner_pipes scans). Straddling an edge, they lie far from the one surface found.
   double max_neighbour_residual_ratio = 2.0;
-  /// ... and when at least this fraction of them are among its inliers (ours; the paper's "all", less
-  /// the 3-sigma band's tail).
+  /// ... and when at least this fraction of them are among its inliers (ours, assumed: the paper's
+  /// "all", less the 3-sigma band's tail and a margin).
   double min_neighbour_inlier_fraction = 0.9;
   /// ... and when their mean distance from it is at most this many times its inliers' robust sigma
-  /// (ours: measured, at most 0.74 for the right picks on the Sandia scans and 1.85 on the mOSD Kinect
-  /// scans; 2.1 for a pick on a board's edge whose plane took the ground beside it).
+  /// (ours. Measured: the right picks lie at most 0.74 sigma off on the Sandia scans and 1.88 on the
+  /// mOSD Kinect scans, whose tables warp; a pick on a board's edge whose plane took the ground beside
+  /// it lay 2.1 off while the bounds were set).
   double max_neighbour_offset_sigmas = 2.0;
   /// ... and (planes) when their own least-squares plane departs from the plane found by at most this
   /// much at the farthest of them (ours: a seed on an edge has its neighbours' plane tilted towards the
-  /// other face. Measured: on the Sandia scans of the industrial scenes the right picks depart at most
-  /// 4.1 mm, those on an edge whose plane came out wrong 5.8 mm and more; on the mOSD Kinect scans,
-  /// whose 50 nearest reach 7 mm and whose depth steps tilt their plane by up to 23 degrees, 3 mm).
+  /// other face. Measured: the right picks depart at most 3.98 mm on the Sandia scans of the
+  /// industrial scenes and 3.47 mm on the mOSD Kinect scans, whose 50 nearest reach 5-7 mm but whose
+  /// depth steps tilt their plane by up to 23 degrees; 17 of the 22 Sandia picks not modeled right
+  /// depart further).
   double max_neighbour_departure_m = 0.005;
   int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
   core::Status Validate() const;
