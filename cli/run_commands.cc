@@ -1,4 +1,5 @@
 // s2g run.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -16,7 +17,7 @@ void AddRunCommand(CLI::App& app) {
   };
   static Args a;
   cmd->add_option("EXPERIMENT", a.experiment,
-                  "experiment file (YAML: name, scenes, sensors, seeds, grasps_per_object, metric_samples, sensor_page_scene); default: the three built-in scenes x seeds 1-3");
+                  "experiment file (YAML: name, scenes, sensors, seeds, methods, views, grasps_per_object, metric_samples, sensor_page_scene); default: the three built-in scenes x seeds 1-3");
   cmd->add_option("-o,--output", a.out, "output folder (results.sqlite, trials/, report/)")->default_val("out");
   cmd->callback([] {
     const eval::ExperimentSpec spec = a.experiment.empty() ? eval::DefaultExperiment() : Take(eval::LoadExperiment(a.experiment));
@@ -24,8 +25,10 @@ void AddRunCommand(CLI::App& app) {
     const auto result = eval::RunExperiment(spec, a.out, [](std::size_t i, std::size_t n, const eval::TrialOutcome& t) {
       int ok = 0;
       for (const auto& g : t.grasps.outcomes) ok += g.trial.success;
-      std::printf("[%zu/%zu] %s %s seed %llu%s: %zu objects, mean chamfer %.2f mm, F@5mm %.3f, grasps %d/%zu, %.1f s%s\n",
-                  i + 1, n, t.spec.scene.c_str(), t.scan.sensor.name.c_str(), static_cast<unsigned long long>(t.spec.seed),
+      const auto& view = t.scan.cloud.view;
+      const std::string views = view.empty() ? "" : " " + std::to_string(*std::max_element(view.begin(), view.end()) + 1) + " views";
+      std::printf("[%zu/%zu] %s %s%s seed %llu%s: %zu objects, mean chamfer %.2f mm, F@5mm %.3f, grasps %d/%zu, %.1f s%s\n",
+                  i + 1, n, t.spec.scene.c_str(), t.scan.sensor.name.c_str(), views.c_str(), static_cast<unsigned long long>(t.spec.seed),
                   t.spec.method == "autonomous" ? "" : (" " + t.spec.method).c_str(),
                   t.model.world.objects.size(), t.metrics.mean_chamfer_m.value_or(NAN) * 1000,
                   t.metrics.mean_fscore.value_or(NAN), ok, t.grasps.outcomes.size(),

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "s2g/core/io.h"
+#include "s2g/sim/multi_view.h"
 
 namespace s2g::eval {
 namespace fs = std::filesystem;
@@ -30,6 +31,8 @@ Status ExperimentSpec::Validate() const {
   for (const auto& m : methods)
     if (m != "autonomous" && m != "supervised")
       return Status::Fail("experiment '" + name + "': unknown method '" + m + "' (known: autonomous, supervised)");
+  if (views != "first" && views != "scene")
+    return Status::Fail("experiment '" + name + "': views must be 'first' or 'scene', got '" + views + "'");
   if (grasps_per_object < 0) return Status::Fail("experiment '" + name + "': grasps_per_object must not be negative");
   if (metric_samples < 100) return Status::Fail("experiment '" + name + "': metric_samples must be at least 100");
   return Status::Ok();
@@ -73,8 +76,8 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
   try {
     const YAML::Node root = YAML::Load(text.value());
     if (!root.IsMap()) return Status::Fail(src + ": expected a mapping of keys");
-    const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "methods", "grasps_per_object",
-                                        "metric_samples", "sensor_page_scene"};
+    const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "methods", "views",
+                                        "grasps_per_object", "metric_samples", "sensor_page_scene"};
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k))
@@ -96,6 +99,7 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     if (root["method"] && root["methods"]) return Status::Fail(src + ": give method or methods, not both");
     if (root["method"]) e.methods = {root["method"].as<std::string>()};
     if (Status s = list("methods", e.methods); !s) return s;
+    if (root["views"]) e.views = root["views"].as<std::string>();
     if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
     if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
     if (root["sensor_page_scene"]) e.sensor_page_scene = root["sensor_page_scene"].as<std::string>();
@@ -204,7 +208,14 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
     const sim::SceneRaycaster rc(out.scene);
     sim::ScanOptions so;
     so.seed = t.seed;
-    out.scan = sim::ScanScene(out.scene, rc, *sensor.value(), sim::SensorPose(out.scene.sensor), so);
+    if (e.views == "scene" && !out.scene.sensor.views.empty()) {
+      sim::MultiViewOptions mv;
+      for (const auto& v : out.scene.sensor.views) mv.views.push_back(sim::SensorPose(v));
+      mv.scan = so;
+      out.scan = sim::ScanViews(out.scene, rc, *sensor.value(), mv);
+    } else {
+      out.scan = sim::ScanScene(out.scene, rc, *sensor.value(), sim::SensorPose(out.scene.sensor), so);
+    }
   }
   out.seconds_scan = Since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -363,7 +374,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     res.run_id = stamp + "-" + std::to_string(k);
   }
   nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
-                        {"methods", spec.methods}, {"grasps_per_object", spec.grasps_per_object},
+                        {"methods", spec.methods}, {"views", spec.views}, {"grasps_per_object", spec.grasps_per_object},
                         {"metric_samples", spec.metric_samples}};
   if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, "scan2grasp 0.1.0", cfg.dump()}); !s) {
     res.status = s;

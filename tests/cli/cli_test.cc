@@ -325,6 +325,11 @@ TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
   EXPECT_EQ(b.status, 2);
   EXPECT_NE(b.err.find("unknown method 'guessing'"), std::string::npos) << b.err;
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
+  Write("bad_views.yaml", "name: bad\nscenes: [tabletop/box_can]\nviews: all\n");
+  const Ran v = S2g("run bad_views.yaml -o out2");
+  EXPECT_EQ(v.status, 2);
+  EXPECT_NE(v.err.find("views must be 'first' or 'scene', got 'all'"), std::string::npos) << v.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
 TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {

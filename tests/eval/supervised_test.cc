@@ -5,12 +5,14 @@
 #include <cmath>
 #include <iostream>
 #include <array>
+#include <filesystem>
 #include <map>
 #include <set>
 
 #include "kinect_scan.h"
 #include "sandia_scan.h"
 #include "s2g/core/rng.h"
+#include "s2g/eval/experiment.h"
 #include "s2g/eval/supervisor.h"
 #include "s2g/modeling/supervised.h"
 #include "s2g/sim/multi_view.h"
@@ -18,6 +20,7 @@
 namespace s2g::eval {
 namespace {
 
+namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
 
 struct SupervisedRun {
@@ -394,6 +397,56 @@ TEST(eval_Supervised, SeedFileRoundTrips) {
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(modeling::SeedFileYaml(back.value()), modeling::SeedFileYaml(r.sup.seeds));
   EXPECT_EQ(back.value().ops.size(), r.sup.seeds.ops.size());
+}
+
+// The comparison as the experiment runner makes it: experiments/industrial.yaml, each scene
+// scanned from its two views with view 1 registered 2 mm / 0.2 degrees off and modeled by both
+// methods on the same scan. The figures pinned are the ones the README's table gives (measured
+// 2026-12-15; tolerances 10% of a Chamfer distance, 0.03 of an F-score).
+TEST(eval_Supervised, ExperimentRunnerComparesBothMethodsOnTwoViewScans) {
+  const auto spec = LoadExperiment(fs::path(S2G_SOURCE_DIR) / "experiments" / "industrial.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  ASSERT_EQ(spec.value().views, "scene");
+  struct Expect {
+    const char* scene; const char* object; const char* method; const char* model_type;
+    double chamfer_mm, fscore;
+  };
+  const std::vector<Expect> expected = {
+      {"industrial/corner_pipes", "pipe_a", "autonomous", "cylinder", 1.72, 0.941},
+      {"industrial/corner_pipes", "pipe_a", "supervised", "cylinder", 2.72, 0.925},
+      {"industrial/corner_pipes", "pipe_b", "autonomous", "box", 13.95, 0.411},
+      {"industrial/corner_pipes", "pipe_b", "supervised", "cylinder", 7.84, 0.926},
+      {"industrial/box_on_floor", "box", "autonomous", "box", 10.25, 0.804},
+      {"industrial/box_on_floor", "box", "supervised", "box", 4.21, 0.685},
+      {"industrial/crate_corner", "crate", "autonomous", "box", 13.71, 0.387},
+      {"industrial/crate_corner", "crate", "supervised", "box", 4.90, 0.487},
+      {"industrial/vermiculite_pit", "board_a", "supervised", "plane", 5.15, 0.651},
+      {"industrial/vermiculite_pit", "board_b", "autonomous", "plane", 20.27, 0.208},
+      {"industrial/vermiculite_pit", "board_b", "supervised", "plane", 5.70, 0.638},
+      {"industrial/vermiculite_pit", "drum", "autonomous", "plane", 75.49, 0.077},
+      {"industrial/vermiculite_pit", "drum", "supervised", "cylinder", 8.38, 0.750},
+  };
+  std::size_t checked = 0;
+  for (const TrialSpec& t : spec.value().Trials()) {
+    const TrialOutcome o = RunTrial(t, spec.value());
+    ASSERT_TRUE(o.status.ok()) << t.scene << " " << t.method << ": " << o.status.message();
+    std::set<std::uint32_t> views(o.scan.cloud.view.begin(), o.scan.cloud.view.end());
+    EXPECT_EQ(views, (std::set<std::uint32_t>{0, 1})) << t.scene;
+    for (const ObjectMetrics& m : o.metrics.objects) {
+      std::cout << t.scene << " " << m.name << " " << t.method << ": " << m.model_type;
+      if (m.distances) std::cout << ", Chamfer " << m.distances->chamfer_m * 1e3 << " mm, F@5mm " << m.distances->fscore;
+      std::cout << "\n";
+      for (const Expect& e : expected) {
+        if (t.scene != e.scene || m.name != e.object || t.method != e.method) continue;
+        ++checked;
+        EXPECT_EQ(m.model_type, e.model_type) << e.scene << " " << e.object << " " << e.method;
+        ASSERT_TRUE(m.distances) << e.scene << " " << e.object << " " << e.method;
+        EXPECT_NEAR(m.distances->chamfer_m * 1e3, e.chamfer_mm, 0.1 * e.chamfer_mm) << e.scene << " " << e.object << " " << e.method;
+        EXPECT_NEAR(m.distances->fscore, e.fscore, 0.03) << e.scene << " " << e.object << " " << e.method;
+      }
+    }
+  }
+  EXPECT_EQ(checked, expected.size());
 }
 
 }  // namespace

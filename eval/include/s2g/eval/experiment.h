@@ -30,6 +30,10 @@ struct ExperimentSpec {
   /// "autonomous" (modeling/autonomous.h) and/or "supervised" (modeling/supervised.h, with the seeds
   /// of the simulated supervisor, eval/supervisor.h): every trial runs once per method, on the same scan.
   std::vector<std::string> methods = {"autonomous"};
+  /// How each scene is scanned: "first" (one view, the scene's sensor pose) or "scene" (the scene's
+  /// `sensor.views`, overlaid with the default registration error of sim/multi_view.h, as the
+  /// supervised-modeling paper's scans are; a scene without views is scanned from its one pose).
+  std::string views = "first";
   int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
   std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances
   /// The scene that the report's sensor page scans with every sensor preset (built-in name or file).
@@ -42,8 +46,8 @@ struct ExperimentSpec {
 /// The default experiment: the three built-in scenes x seeds 1, 2, 3 with the Kinect v1, each
 /// modeled by both methods.
 ExperimentSpec DefaultExperiment();
-/// Reads an experiment file (YAML: name, scenes, sensors, seeds, method or methods, grasps_per_object,
-/// metric_samples, sensor_page_scene).
+/// Reads an experiment file (YAML: name, scenes, sensors, seeds, method or methods, views,
+/// grasps_per_object, metric_samples, sensor_page_scene).
 core::Result<ExperimentSpec> LoadExperiment(const std::filesystem::path& path);
 
 /// One executed grasp: planned on the model, run on the ground truth.
