@@ -10,10 +10,12 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include "s2g/core/io.h"
 #include "s2g/core/rng.h"
 #include "s2g/modeling/autonomous.h"
+#include "s2g/modeling/fitting.h"
 #include "s2g/modeling/supervised.h"
 
 namespace s2g::modeling {
@@ -21,6 +23,22 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kMosd = fs::path(S2G_SHARED_DIR) / "data" / "real" / "mosd-learn";
+
+// The labelled mOSD scans, in name order.
+std::vector<fs::path> MosdScans() {
+  std::vector<fs::path> paths;
+  for (const auto& e : fs::directory_iterator(kMosd))
+    if (e.path().extension() == ".pcd") paths.push_back(e.path());
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+// 1.4826 x the median of |r|: the robust sigma of residuals.
+double RobustSigma(std::vector<double> r) {
+  for (double& e : r) e = std::abs(e);
+  std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());
+  return 1.4826 * r[r.size() / 2];
+}
 
 double Degrees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / M_PI;
@@ -58,9 +76,7 @@ Table ReferenceTable(const core::PointCloud& c) {
   t.plane = Tls(c, t.points, &t.centre);
   std::vector<double> r;
   for (int i : t.points) r.push_back(std::abs(t.plane.SignedDistance(c.xyz.col(i).cast<double>())));
-  std::vector<double> sorted = r;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  const double sigma = 1.4826 * sorted[sorted.size() / 2];
+  const double sigma = RobustSigma(r);
   std::vector<int> kept;
   for (std::size_t k = 0; k < t.points.size(); ++k)
     if (r[k] <= 3 * sigma) kept.push_back(t.points[k]);
@@ -79,21 +95,38 @@ Eigen::Vector3d NearestTablePoint(const core::PointCloud& c, const Table& t, con
   return c.xyz.col(best).cast<double>();
 }
 
+// The k valid points nearest p, nearest first (cloud indices).
+std::vector<int> NearestValid(const core::PointCloud& c, const Eigen::Vector3d& p, int k) {
+  std::vector<std::pair<double, int>> d;
+  for (std::size_t j = 0; j < c.size(); ++j)
+    if (c.xyz.col(static_cast<Eigen::Index>(j)).allFinite())
+      d.emplace_back((c.xyz.col(static_cast<Eigen::Index>(j)).cast<double>() - p).squaredNorm(), static_cast<int>(j));
+  std::partial_sort(d.begin(), d.begin() + k, d.end());
+  std::vector<int> out;
+  for (int m = 0; m < k; ++m) out.push_back(d[static_cast<std::size_t>(m)].second);
+  return out;
+}
+
 struct Found {
   bool ok = false;
   double normal_deg = 0, offset_mm = 0, iou = 0;
   std::string why;
 };
 
-// Runs one plane operation and scores it against the reference table.
-Found RunPlane(const core::PointCloud& c, const Table& t, std::vector<Eigen::Vector3d> seeds) {
+// The supervised modeller with one operation.
+SupervisedResult RunOne(const core::PointCloud& c, SeedOpKind kind, std::vector<Eigen::Vector3d> seeds) {
   SeedFile file;
   SeedOp op;
-  op.kind = SeedOpKind::kPlane;
-  op.id = "table";
+  op.kind = kind;
+  op.id = "it";
   op.seeds = std::move(seeds);
   file.ops = {op};
-  const SupervisedResult r = ModelSupervised(c, file, SupervisedOptions{});
+  return ModelSupervised(c, file, SupervisedOptions{});
+}
+
+// Runs one plane operation and scores it against the reference table.
+Found RunPlane(const core::PointCloud& c, const Table& t, std::vector<Eigen::Vector3d> seeds) {
+  const SupervisedResult r = RunOne(c, SeedOpKind::kPlane, std::move(seeds));
   Found f;
   if (!r.steps.front().status.ok() || r.world.objects.empty()) {
     f.why = r.steps.front().status.message();
@@ -125,11 +158,7 @@ TEST(modeling_SupervisedRealScans, TableFromSeveralSeedsAndFromOneSeedOnTheMosdS
   int scans = 0, several_right = 0, one_on = 0, one_right = 0, one_wrong = 0;
   double several_deg = 0, several_iou = 0, worst_halves = 0;
   core::Rng rng(5, 0);
-  std::vector<fs::path> paths;
-  for (const auto& e : fs::directory_iterator(kMosd))
-    if (e.path().extension() == ".pcd") paths.push_back(e.path());
-  std::sort(paths.begin(), paths.end());
-  for (const auto& path : paths) {
+  for (const auto& path : MosdScans()) {
     auto cloud = core::ReadPcd(path);
     ASSERT_TRUE(cloud.ok()) << cloud.status().message();
     const core::PointCloud& c = cloud.value();
@@ -183,13 +212,8 @@ TEST(modeling_SupervisedRealScans, TableFromSeveralSeedsAndFromOneSeedOnTheMosdS
     for (int n = 0; n < kOneSeedPicks; ++n) {
       const int i = t.points[static_cast<std::size_t>(rng.Uniform() * static_cast<double>(t.points.size())) % t.points.size()];
       const Eigen::Vector3d p = c.xyz.col(i).cast<double>();
-      std::vector<std::pair<double, int>> d;
-      for (std::size_t j = 0; j < c.size(); ++j)
-        if (c.xyz.col(static_cast<Eigen::Index>(j)).allFinite())
-          d.emplace_back((c.xyz.col(static_cast<Eigen::Index>(j)).cast<double>() - p).squaredNorm(), static_cast<int>(j));
-      std::partial_sort(d.begin(), d.begin() + 50, d.end());
       bool all_table = true;
-      for (int m = 0; m < 50; ++m) all_table &= c.label[static_cast<std::size_t>(d[m].second)] >= 1 && c.label[static_cast<std::size_t>(d[m].second)] <= 9;
+      for (int j : NearestValid(c, p, 50)) all_table &= c.label[static_cast<std::size_t>(j)] >= 1 && c.label[static_cast<std::size_t>(j)] <= 9;
       if (!all_table) continue;
       ++on;
       const Found f = RunPlane(c, t, {p});
@@ -216,6 +240,218 @@ TEST(modeling_SupervisedRealScans, TableFromSeveralSeedsAndFromOneSeedOnTheMosdS
   EXPECT_GE(one_right, 0.9 * one_on);         // measured 100 of 108 (92.6%)
   EXPECT_EQ(one_wrong, 0);
   EXPECT_LT(worst_halves, 1.0);               // measured 0.93: the 2 degree criterion stands
+}
+
+
+// The mOSD object of a label: labels 20-29 are the first object, 30-39 the second, ... (the README
+// beside the scans); 0 for the table and the invalid points.
+std::uint32_t MosdObject(std::uint32_t label) { return label >= 20 ? label / 10 : 0; }
+
+double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d w = p - c.center;
+  return (w - w.dot(c.axis) * c.axis).norm() - c.radius;
+}
+
+// The reference can: the geometric least-squares cylinder (RefineCylinder: Levenberg-Marquardt on
+// |dist(p, axis) - r|) of the object's labelled side points, started from the autonomous modeller's
+// cylinder of it. Three rounds: the side points are those at least 0.8 r from the axis (not the lid)
+// and within 3 robust sigmas of the cylinder; then the refit.
+struct Can {
+  core::Cylinder cylinder;
+  std::vector<int> points, side;
+  double rms_m = 0;
+};
+
+Can ReferenceCan(const core::PointCloud& c, std::uint32_t object, const core::Cylinder& start) {
+  constexpr double kLidRadiusFraction = 0.8;
+  Can can;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (MosdObject(c.label[i]) == object && c.xyz.col(static_cast<Eigen::Index>(i)).allFinite()) can.points.push_back(static_cast<int>(i));
+  can.cylinder = start;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<double> r;
+    std::vector<int> off_lid;
+    for (int i : can.points)
+      if (const double e = RadialResidual(can.cylinder, c.xyz.col(i).cast<double>()); e >= (kLidRadiusFraction - 1) * can.cylinder.radius)
+        r.push_back(std::abs(e)), off_lid.push_back(i);
+    const double sigma = RobustSigma(r);
+    can.side.clear();
+    for (std::size_t k = 0; k < off_lid.size(); ++k)
+      if (r[k] <= 3 * sigma) can.side.push_back(off_lid[k]);
+    Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(can.side.size()));
+    for (std::size_t k = 0; k < can.side.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = c.xyz.col(can.side[k]).cast<double>();
+    can.cylinder = RefineCylinder(P, can.cylinder, 50);
+  }
+  double ss = 0;
+  for (int i : can.side) ss += std::pow(RadialResidual(can.cylinder, c.xyz.col(i).cast<double>()), 2);
+  can.rms_m = std::sqrt(ss / static_cast<double>(can.side.size()));
+  return can;
+}
+
+struct FoundCylinder {
+  bool ok = false;
+  double radius_mm = 0, axis_deg = 0, offset_mm = 0;
+  std::string why;
+};
+
+// How far c is from the reference: radius, axis angle, and the distance of c's axis from the
+// reference axis's point nearest the can's points' centroid.
+FoundCylinder Compare(const core::Cylinder& c, const Can& can, const core::PointCloud& cloud) {
+  FoundCylinder f;
+  f.ok = true;
+  f.radius_mm = (c.radius - can.cylinder.radius) * 1e3;
+  f.axis_deg = Degrees(c.axis, can.cylinder.axis);
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (int i : can.points) m += cloud.xyz.col(i).cast<double>();
+  m /= static_cast<double>(can.points.size());
+  const Eigen::Vector3d on_ref = can.cylinder.center + (m - can.cylinder.center).dot(can.cylinder.axis) * can.cylinder.axis;
+  const Eigen::Vector3d w = on_ref - c.center;
+  f.offset_mm = (w - w.dot(c.axis) * c.axis).norm() * 1e3;
+  return f;
+}
+
+FoundCylinder RunCylinder(const core::PointCloud& c, const Can& can, std::vector<Eigen::Vector3d> seeds) {
+  const SupervisedResult r = RunOne(c, SeedOpKind::kCylinder, std::move(seeds));
+  if (!r.steps.front().status.ok() || r.world.objects.empty()) {
+    FoundCylinder f;
+    f.why = r.steps.front().status.message();
+    return f;
+  }
+  return Compare(std::get<core::Cylinder>(r.world.objects.front().params), can, c);
+}
+
+// A can is right within 5 mm of radius, 3 degrees of axis and 5 mm of axis position.
+bool Right(const FoundCylinder& f) { return f.ok && std::abs(f.radius_mm) <= 5 && f.axis_deg <= 3 && f.offset_mm <= 5; }
+
+// The outside of a can that the camera (at the origin) sees: its side points whose outward radial
+// direction faces the camera (the cups show their inner walls too), and their own geometric
+// least-squares cylinder. This is the reference for the seeded operations, which model the surface
+// their seeds lie on: on the cups the outside alone bends as a cylinder up to 5.9 mm wider than the
+// one the inner wall holds as well (measured below; the Kinect's depth at the grazing edges).
+Can OutsideOf(const core::PointCloud& c, const Can& can) {
+  Can out;
+  out.points = can.points;
+  for (int i : can.side) {
+    const Eigen::Vector3d p = c.xyz.col(i).cast<double>(), w = p - can.cylinder.center;
+    if ((w - w.dot(can.cylinder.axis) * can.cylinder.axis).dot(-p) > 0) out.side.push_back(i);
+  }
+  Eigen::Matrix3Xd P(3, static_cast<Eigen::Index>(out.side.size()));
+  for (std::size_t k = 0; k < out.side.size(); ++k) P.col(static_cast<Eigen::Index>(k)) = c.xyz.col(out.side[k]).cast<double>();
+  out.cylinder = RefineCylinder(P, can.cylinder, 50);
+  return out;
+}
+
+// Four seeds as the simulated supervisor places them (eval/supervisor.cc): in (arc length, height)
+// about the axis, over the outside, the first two along the axis at 10% and 90% of the seen height,
+// the other two across it at 10% and 90% of the seen arc, each the outside point nearest its target.
+std::vector<Eigen::Vector3d> FourSeeds(const core::PointCloud& c, const Can& outside) {
+  const core::Cylinder& ref = outside.cylinder;
+  const Eigen::Vector3d ux = core::AnyOrthogonal(ref.axis), uy = ref.axis.cross(ux);
+  Eigen::Vector2d mean_dir = Eigen::Vector2d::Zero();
+  for (int i : outside.side) {
+    const Eigen::Vector3d w = c.xyz.col(i).cast<double>() - ref.center;
+    mean_dir += Eigen::Vector2d(w.dot(ux), w.dot(uy)).normalized();
+  }
+  const double a0 = std::atan2(mean_dir.y(), mean_dir.x());
+  std::vector<Eigen::Vector2d> coord;
+  std::vector<double> arcs, heights;
+  for (int i : outside.side) {
+    const Eigen::Vector3d w = c.xyz.col(i).cast<double>() - ref.center;
+    coord.emplace_back(std::remainder(std::atan2(w.dot(uy), w.dot(ux)) - a0, 2 * M_PI) * ref.radius, w.dot(ref.axis));
+    arcs.push_back(coord.back().x()), heights.push_back(coord.back().y());
+  }
+  auto quantile = [](std::vector<double> v, double f) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(f * static_cast<double>(v.size() - 1))];
+  };
+  const double s10 = quantile(arcs, 0.1), s90 = quantile(arcs, 0.9), h10 = quantile(heights, 0.1), h90 = quantile(heights, 0.9);
+  const double sm = 0.5 * (s10 + s90), hm = 0.5 * (h10 + h90);
+  std::vector<Eigen::Vector3d> seeds;
+  for (const Eigen::Vector2d target : {Eigen::Vector2d(sm, h10), Eigen::Vector2d(sm, h90), Eigen::Vector2d(s10, hm), Eigen::Vector2d(s90, hm)}) {
+    std::size_t nearest = 0;
+    for (std::size_t k = 1; k < coord.size(); ++k)
+      if ((coord[k] - target).squaredNorm() < (coord[nearest] - target).squaredNorm()) nearest = k;
+    seeds.push_back(c.xyz.col(outside.side[nearest]).cast<double>());
+  }
+  return seeds;
+}
+
+// The cans of the mOSD scans (every autonomous cylinder whose segment is mostly one labelled object:
+// eight on learn33-44: a 9 cm cookie tin whose lid overhangs its side, in four scans; a 9 cm plastic
+// container; two cups and a Pringles can of about 4 cm), modeled from four seeds and from one seed at random outside points whose 100
+// nearest are all the can's, against the outside's own cylinder.
+TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans) {
+  if (!fs::is_directory(kMosd)) GTEST_SKIP() << "no real scans at " << kMosd << " (../shared/data absent)";
+  constexpr int kOneSeedPicks = 10;
+  int cans = 0, four_right = 0, four_wrong = 0, one_on = 0, one_right = 0, one_wrong = 0, autonomous_right = 0;
+  double four_radius = 0, four_axis = 0, widest_outside = 0;
+  core::Rng rng(7, 0);
+  for (const auto& path : MosdScans()) {
+    auto cloud = core::ReadPcd(path);
+    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
+    const core::PointCloud& c = cloud.value();
+    const ModelingResult autonomous = ModelScan(c, AutonomousOptions{});
+    for (const auto& o : autonomous.world.objects) {
+      const auto* cyl = std::get_if<core::Cylinder>(&o.params);
+      if (!cyl) continue;
+      // The labelled object most of its segment belongs to.
+      std::map<std::uint32_t, int> votes;
+      for (std::size_t i = 0; i < c.size(); ++i)
+        if (autonomous.segments.label[i] == o.label) ++votes[MosdObject(c.label[i])];
+      const auto best = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
+      if (best == votes.end() || best->first == 0) continue;
+      ++cans;
+      const Can whole = ReferenceCan(c, best->first, *cyl);
+      const Can outside = OutsideOf(c, whole);
+      const FoundCylinder outside_vs_whole = Compare(outside.cylinder, whole, c);
+      widest_outside = std::max(widest_outside, outside_vs_whole.radius_mm);
+      const FoundCylinder a = Compare(*cyl, whole, c);  // the autonomous fit uses every side point
+      autonomous_right += Right(a);
+
+      const FoundCylinder four = RunCylinder(c, outside, FourSeeds(c, outside));
+      four_right += Right(four), four_wrong += four.ok && !Right(four);
+      if (Right(four)) four_radius += std::abs(four.radius_mm), four_axis += four.axis_deg;
+
+      int on = 0, right = 0, wrong = 0;
+      std::string first_failure;
+      for (int n = 0; n < kOneSeedPicks; ++n) {
+        const int i = outside.side[static_cast<std::size_t>(rng.Uniform() * static_cast<double>(outside.side.size())) % outside.side.size()];
+        const Eigen::Vector3d p = c.xyz.col(i).cast<double>();
+        bool all_can = true;
+        for (int j : NearestValid(c, p, 100)) all_can &= MosdObject(c.label[static_cast<std::size_t>(j)]) == best->first;
+        if (!all_can) continue;
+        ++on;
+        const FoundCylinder f = RunCylinder(c, outside, {p});
+        const bool ok = Right(f);
+        right += ok, wrong += f.ok && !ok;
+        if (f.ok && !ok)
+          std::cout << std::fixed << std::setprecision(2) << path.filename().string() << ": wrong one-seed can, radius "
+                    << f.radius_mm << " mm, axis " << f.axis_deg << " deg, axis " << f.offset_mm << " mm off\n";
+        if (!f.ok && first_failure.empty()) first_failure = f.why;
+      }
+      one_on += on, one_right += right, one_wrong += wrong;
+      std::cout << std::fixed << std::setprecision(2) << path.filename().string() << " object " << best->first << ": r "
+                << whole.cylinder.radius * 1e3 << " mm, RMS " << whole.rms_m * 1e3 << " mm (" << whole.side.size() << " side points); its outside "
+                << outside_vs_whole.radius_mm << " mm, " << outside_vs_whole.axis_deg << " deg off that; autonomous " << a.radius_mm << " mm, "
+                << a.axis_deg << " deg, " << a.offset_mm << " mm off it; four seeds "
+                << (four.ok ? "" : "fail (" + four.why + ")") << four.radius_mm << " mm, " << four.axis_deg << " deg, " << four.offset_mm
+                << " mm off the outside; one seed right " << right << " of " << on << ", wrong " << wrong
+                << (first_failure.empty() ? "" : "; e.g. " + first_failure) << "\n";
+    }
+  }
+  std::cout << "cans: " << cans << "; autonomous right " << autonomous_right << "; four seeds right " << four_right
+            << " (mean |radius| " << four_radius / four_right << " mm, axis " << four_axis / four_right << " deg), wrong "
+            << four_wrong << "; one seed right " << one_right << " of " << one_on << ", wrong " << one_wrong
+            << "; outsides up to " << widest_outside << " mm wider\n";
+  EXPECT_EQ(cans, 8);
+  EXPECT_EQ(four_right, 4);           // measured 4: the cups, the can and the container; the tin fails
+  EXPECT_EQ(four_wrong, 0);           // ... with the arc's spread (7-85 times the noise), none wrong
+  EXPECT_LT(four_radius / four_right, 1.3);  // measured 1.00 mm
+  EXPECT_LT(four_axis / four_right, 0.5);    // measured 0.35 degrees
+  EXPECT_GE(one_right, 21);           // measured 23 of 73 (32%: far short of the simulated 95%)
+  EXPECT_LE(one_wrong, 6);            // measured 6: five on the tin (5.6-7.0 mm wide), one on a cup
+  EXPECT_EQ(autonomous_right, 4);     // measured 4: the tin is 5.7-8.7 mm and 3-6 degrees off
+  EXPECT_LT(widest_outside, 6.5);          // measured 5.94 mm
 }
 
 }  // namespace

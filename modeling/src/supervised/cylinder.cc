@@ -166,7 +166,7 @@ std::vector<int> GrowBox(const Eigen::Matrix3Xd& data, const Eigen::Vector3d& s,
 // chord of a 10 cm pipe through 3-4 mm of noise, and the pairs' directions are then those of the
 // sampling pattern.
 std::optional<Eigen::Vector3d> AxisFromOneSeed(const Eigen::Matrix3Xd& data, const Eigen::Vector3d& s,
-                                               const std::vector<int>& box, std::string* why) {
+                                               const std::vector<int>& box, std::string* why, double* curvature) {
   double reach = 0;
   for (int i : box) reach = std::max(reach, (data.col(i) - s).norm());
   std::vector<int> ball;
@@ -201,6 +201,7 @@ std::optional<Eigen::Vector3d> AxisFromOneSeed(const Eigen::Matrix3Xd& data, con
     return std::nullopt;
   }
   const Eigen::Vector2d d = hs.eigenvectors().col(straight);
+  *curvature = curved;
   return (d.x() * t1 + d.y() * t2).normalized();
 }
 
@@ -380,9 +381,10 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   std::vector<int> region;
   std::optional<Eigen::Vector3d> axis;
   std::string why;
+  double seed_curvature = 0;  // one seed: across the axis, per metre
   if (one_seed) {
     region = GrowBox(data, u[0], seed_cols[0], o.cylinder_neighbours);
-    axis = AxisFromOneSeed(data, u[0], region, &why);
+    axis = AxisFromOneSeed(data, u[0], region, &why, &seed_curvature);
   } else {
     axis = AxisFromFourSeeds(data, u, &region);
   }
@@ -441,6 +443,19 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   if (!arc || !(arc->radius > 0)) {
     out.status = Status::Fail("cylinder: the seeds' projections along the axis estimate are collinear: no arc");
     return out;
+  }
+
+  if (!one_seed) {
+    double noise = kMinSigmaM;
+    for (const auto& s : u) noise = std::max(noise, internal::LocalNoiseSigma(data, internal::NearestColumns(data, s, o.cylinder_neighbours)));
+    if (arc->sigma > o.max_arc_noise_ratio * noise) {
+      std::ostringstream m;
+      m << "cylinder: the arc through the seeds spreads " << Mm(arc->sigma) << " about its circle, "
+        << arc->sigma / noise << " times the noise at the seeds (" << Mm(noise) << "; at most " << o.max_arc_noise_ratio
+        << "): the seeds' region is not one cylinder";
+      out.status = Status::Fail(m.str());
+      return out;
+    }
   }
 
   // Segmentation by radius, then Levenberg-Marquardt over the five free parameters (eqs. 1-2: the
@@ -528,6 +543,13 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     std::vector<int> sorted = T;
     std::sort(sorted.begin(), sorted.end());
     out.status = internal::NeighboursOnSurface("cylinder", found, theirs, sigma, internal::CountIn(near, sorted), o);
+    if (out.status.ok() && seed_curvature * cyl.radius > o.max_curvature_radius_ratio) {
+      std::ostringstream m;
+      m << "cylinder: the radius found, " << Mm(cyl.radius) << ", is " << seed_curvature * cyl.radius
+        << " times the radius the surface about the seed bends with (" << Mm(1 / seed_curvature) << "; at most "
+        << o.max_curvature_radius_ratio << "): not the seed's cylinder (choose a seed away from edges)";
+      out.status = Status::Fail(m.str());
+    }
   }
   return out;
 }

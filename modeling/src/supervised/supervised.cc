@@ -26,6 +26,8 @@ Status SupervisedOptions::Validate() const {
     return Status::Fail("SupervisedOptions: min_neighbour_inlier_fraction must be in [0, 1]");
   if (!(max_neighbour_offset_sigmas > 0)) return Status::Fail("SupervisedOptions: max_neighbour_offset_sigmas must be positive");
   if (!(max_neighbour_departure_m > 0)) return Status::Fail("SupervisedOptions: max_neighbour_departure_m must be positive");
+  if (!(max_arc_noise_ratio >= 1)) return Status::Fail("SupervisedOptions: max_arc_noise_ratio must be at least 1");
+  if (!(max_curvature_radius_ratio >= 1)) return Status::Fail("SupervisedOptions: max_curvature_radius_ratio must be at least 1");
   if (mesh_segments < 3) return Status::Fail("SupervisedOptions: mesh_segments must be at least 3");
   return Status::Ok();
 }

@@ -105,6 +105,19 @@ struct SupervisedOptions {
   /// depth steps tilt their plane by up to 23 degrees; 17 of the 22 Sandia picks not modeled right
   /// depart further).
   double max_neighbour_departure_m = 0.005;
+  /// Four-seed cylinders succeed only when the arc sweep's sigma_r is at most this many times the
+  /// local noise at the seeds (the largest, over the seeds, spread of their 100 nearest points about
+  /// their 10-neighbour planes): an arc that spreads far more than the sensor's noise is not one
+  /// cylinder (ours. Measured: 0.96-2.79 on the Sandia scans of the industrial scenes, 1.9-2.3 on the
+  /// mOSD Kinect scans' cans and cups, all modeled right; 7.2-85 on their cookie tin, whose lid
+  /// overhangs its side, which was modeled 28-88 degrees off, up to 50 m wide, before this check).
+  double max_arc_noise_ratio = 4.0;
+  /// One-seed cylinders succeed only when their radius is at most this many times the radius of
+  /// curvature (1 / curvature) of the quadric the axis came from: a radius the seed's neighbourhood
+  /// does not bend to is not its cylinder (ours. Measured: 0.56-1.60 for the picks modeled right on
+  /// the Sandia scans, 0.23-1.6 on the mOSD Kinect scans; 4 of the 10 wrong real picks lay at
+  /// 9.4-182).
+  double max_curvature_radius_ratio = 2.0;
   int mesh_segments = 64;  ///< around a cylinder's axis in its mesh
   core::Status Validate() const;
 };
