@@ -359,7 +359,8 @@ TEST(eval_Supervised, OneSeedSucceedsWhereItsNeighboursLieOnTheSurfaceAndOtherwi
   }
   std::cout << "one seed: " << on_right << " of " << on_surface << " picks whose neighbours lie on the surface modeled right; "
             << off_failed << " of " << off_surface << " others failed with a message; " << wrong << " wrong models\n";
-  // The issue: >= 95% and no wrong model. Measured 320 of 328 (97.6%), 19 of the 32 others failed.
+  // The issue: >= 95% and no wrong model. Measured 320 of 328 (97.6%), 19 of the 32 others failed;
+  // with other draws of picks (seeds 12 and 13, not tests) 320 of 331 and 310 of 322, none wrong.
   EXPECT_GE(on_right, 0.97 * on_surface);
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(off_surface, 0);  // some picks did land near edges

@@ -448,8 +448,8 @@ TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans
   EXPECT_EQ(four_wrong, 0);           // ... with the arc's spread (7-85 times the noise), none wrong
   EXPECT_LT(four_radius / four_right, 1.3);  // measured 1.00 mm
   EXPECT_LT(four_axis / four_right, 0.5);    // measured 0.35 degrees
-  EXPECT_GE(one_right, 21);           // measured 23 of 73 (32%: far short of the simulated 95%)
-  EXPECT_LE(one_wrong, 6);            // measured 6: five on the tin (5.6-7.0 mm wide), one on a cup
+  EXPECT_GE(one_right, 20);           // measured 22 of 73 (30%: far short of the simulated 95%)
+  EXPECT_LE(one_wrong, 5);            // measured 5, all on the tin (5.6-7.0 mm too wide)
   EXPECT_EQ(autonomous_right, 4);     // measured 4: the tin is 5.7-8.7 mm and 3-6 degrees off
   EXPECT_LT(widest_outside, 6.5);          // measured 5.94 mm
 }

@@ -41,8 +41,15 @@ constexpr double kMaxAxialGapM = 0.05;
 constexpr double kArcSliceM = 0.05;
 constexpr double kMinArcCoverage = 1.0 / 3.0;
 /// Rounds of segmentation by radius and Levenberg-Marquardt, each from the last one's cylinder, until
-/// the segmented points no longer change (at most this many; measured: 3-6 on the corner_pipes scans).
+/// the segmented points no longer change (measured: 3-6 on the corner_pipes scans). A fit still
+/// moving after this many fails (ours: on vermiculite_pit, one-seed drums picked near the ground
+/// crept on for 20 rounds, taking in the ground where the drum meets it, to a radius 12-25 mm too
+/// large; failing them costs 1-3 of about 330 right one-seed picks).
 constexpr int kMaxRefineRounds = 10;
+/// ... unless its radius moved at most this much in the last round (ours: on the quantised Kinect
+/// depths a few points at the band's edges go in and out every round while the fit stays put,
+/// measured 0.003-0.024 mm per round on the mOSD cans; the creeping drums moved 0.2 mm).
+constexpr double kSettledRadiusM = 1e-4;
 constexpr int kLmIterations = 30;
 /// A view's own radius counts with at least this many inliers (assumed: a few scan lines of an arc).
 constexpr std::size_t kMinViewPoints = 200;
@@ -469,6 +476,8 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   double sigma = arc->sigma;
   const Eigen::Vector3d arc_middle = f.R.transpose() * Eigen::Vector3d(arc->middle.x(), arc->middle.y(), 0.0);
   std::vector<int> T;
+  bool settled = false;
+  double last_radius = cyl.radius;
   for (int round = 0; round < kMaxRefineRounds; ++round) {
     double t_lo = INFINITY, t_hi = -INFINITY;
     for (int i : region) {
@@ -477,12 +486,16 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     }
     const Eigen::Vector3d middle = (arc_middle - arc_middle.dot(cyl.axis) * cyl.axis).normalized();
     std::vector<int> next = SegmentByRadius(data, cyl, o.radius_sigmas * sigma, t_lo, t_hi, middle, arc->half_span, o.sector_deg);
-    if (next == T) break;
+    if (next == T) {
+      settled = true;
+      break;
+    }
     T = std::move(next);
     if (T.size() < 5) {
       out.status = Status::Fail("cylinder: fewer than 5 points within " + Mm(o.radius_sigmas * sigma) + " of the radius estimate " + Mm(cyl.radius));
       return out;
     }
+    last_radius = cyl.radius;
     cyl = RefineCylinder(internal::Columns(data, T), cyl, kLmIterations);
     std::vector<double> res;
     for (int i : T) res.push_back(internal::RadialResidual(cyl, data.col(i)));
@@ -490,6 +503,12 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   }
   if (!(cyl.radius > 0) || !cyl.axis.allFinite()) {
     out.status = Status::Fail("cylinder: the least-squares fit diverged");
+    return out;
+  }
+  if (!settled && std::abs(cyl.radius - last_radius) > kSettledRadiusM) {
+    out.status = Status::Fail("cylinder: the segmentation by radius and the least-squares fit have not settled after " +
+                              std::to_string(kMaxRefineRounds) + " rounds (the radius still moved " +
+                              Mm(std::abs(cyl.radius - last_radius)) + " in the last): the surface about the seeds is not one cylinder");
     return out;
   }
 
