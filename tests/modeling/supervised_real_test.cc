@@ -445,7 +445,7 @@ TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans
             << "; outsides up to " << widest_outside << " mm wider\n";
   EXPECT_EQ(cans, 8);
   EXPECT_EQ(four_right, 4);           // measured 4: the cups, the can and the container; the tin fails
-  EXPECT_EQ(four_wrong, 0);           // ... with the arc's spread (7-85 times the noise), none wrong
+  EXPECT_EQ(four_wrong, 0);           // ... once on the arc's spread, thrice unsettled; none wrong
   EXPECT_LT(four_radius / four_right, 1.3);  // measured 1.00 mm
   EXPECT_LT(four_axis / four_right, 0.5);    // measured 0.35 degrees
   EXPECT_GE(one_right, 20);           // measured 22 of 73 (30%: far short of the simulated 95%)

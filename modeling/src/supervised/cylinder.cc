@@ -452,19 +452,6 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     return out;
   }
 
-  if (!one_seed) {
-    double noise = kMinSigmaM;
-    for (const auto& s : u) noise = std::max(noise, internal::LocalNoiseSigma(data, internal::NearestColumns(data, s, o.cylinder_neighbours)));
-    if (arc->sigma > o.max_arc_noise_ratio * noise) {
-      std::ostringstream m;
-      m << "cylinder: the arc through the seeds spreads " << Mm(arc->sigma) << " about its circle, "
-        << arc->sigma / noise << " times the noise at the seeds (" << Mm(noise) << "; at most " << o.max_arc_noise_ratio
-        << "): the seeds' region is not one cylinder";
-      out.status = Status::Fail(m.str());
-      return out;
-    }
-  }
-
   // Segmentation by radius, then Levenberg-Marquardt over the five free parameters (eqs. 1-2: the
   // centre's and the axis' x', y' with their z' fixed, and r; RefineCylinder moves the same five in
   // the frame of the current axis, on the geometric residual |D - (c + t a)| - r with t from eq. 2),
@@ -475,6 +462,27 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
   cyl.radius = arc->radius;
   double sigma = arc->sigma;
   const Eigen::Vector3d arc_middle = f.R.transpose() * Eigen::Vector3d(arc->middle.x(), arc->middle.y(), 0.0);
+  if (!one_seed) {
+    // The noise at the seeds: the spread of each one's 100 nearest points about the arc's cylinder,
+    // less their mean offset from it (on quantised depths, the spread across the depth steps).
+    double noise = kMinSigmaM;
+    for (const auto& s : u) {
+      std::vector<double> res;
+      for (int i : internal::NearestColumns(data, s, o.cylinder_neighbours)) res.push_back(internal::RadialResidual(cyl, data.col(i)));
+      const double mean = std::accumulate(res.begin(), res.end(), 0.0) / static_cast<double>(res.size());
+      for (double& e : res) e -= mean;
+      noise = std::max(noise, internal::Rms(res));
+    }
+    if (arc->sigma > o.max_arc_noise_ratio * noise) {
+      std::ostringstream m;
+      m << "cylinder: the arc through the seeds spreads " << Mm(arc->sigma) << " about its circle, "
+        << arc->sigma / noise << " times the noise at the seeds (" << Mm(noise) << "; at most " << o.max_arc_noise_ratio
+        << "): the seeds' region is not one cylinder";
+      out.status = Status::Fail(m.str());
+      return out;
+    }
+  }
+
   std::vector<int> T;
   bool settled = false;
   double last_radius = cyl.radius;

@@ -106,11 +106,13 @@ struct SupervisedOptions {
   /// depart further).
   double max_neighbour_departure_m = 0.005;
   /// Four-seed cylinders succeed only when the arc sweep's sigma_r is at most this many times the
-  /// local noise at the seeds (the largest, over the seeds, spread of their 100 nearest points about
-  /// their 10-neighbour planes): an arc that spreads far more than the sensor's noise is not one
-  /// cylinder (ours. Measured: 0.96-2.79 on the Sandia scans of the industrial scenes, 1.9-2.3 on the
-  /// mOSD Kinect scans' cans and cups, all modeled right; 7.2-85 on their cookie tin, whose lid
-  /// overhangs its side, which was modeled 28-88 degrees off, up to 50 m wide, before this check).
+  /// noise at the seeds (the largest, over the seeds, spread of their 100 nearest points about the
+  /// arc's cylinder, less their mean offset from it; on quantised depths, the spread across the depth
+  /// steps): an arc that spreads far more than the surface at each seed is not one cylinder (ours.
+  /// Measured: 0.68-1.11 on the Sandia scans of the industrial scenes, 1.08-1.12 on the Kinect scans
+  /// of corner_pipes, 0.44-0.92 on the mOSD Kinect scans' cans and cups, all modeled right; on their
+  /// cookie tin, whose lid overhangs its side, 0.79-11.9: the check fails the worst, the others fail
+  /// as their fit runs away and never settles, cylinder.cc's kMaxRefineRounds).
   double max_arc_noise_ratio = 4.0;
   /// One-seed cylinders succeed only when their radius is at most this many times the radius of
   /// curvature (1 / curvature) of the quadric the axis came from: a radius the seed's neighbourhood
