@@ -10,4 +10,4 @@ target_include_directories(s2g_modeling_rsd_test SYSTEM PRIVATE ${PCL_INCLUDE_DI
 s2g_test(s2g_modeling_remainder_test SOURCES remainder_test.cc LIBS s2g::modeling s2g::sim s2g::eval)
 s2g_test(s2g_modeling_occupancy_test SOURCES occupancy_test.cc LIBS s2g::modeling)
 s2g_test(s2g_modeling_generated_tabletops_test SOURCES generated_tabletops_test.cc LIBS s2g::modeling s2g::sim s2g::eval)
-s2g_test(s2g_modeling_supervised_real_test SOURCES supervised_real_test.cc LIBS s2g::modeling)
+s2g_test(s2g_modeling_supervised_real_test SOURCES supervised_real_test.cc LIBS s2g::modeling s2g::eval)
