@@ -572,9 +572,11 @@ TEST(modeling_SupervisedRealScans, BoxesFromThreeSeededFacesOnTheMosdScans) {
   std::cout << "boxes with three faces seen: " << boxes << ", built " << built << ", within 1 cm and 4 degrees of the autonomous box "
             << agree << "; nearer the points than it " << closer << "\n";
   EXPECT_EQ(boxes, 7);
-  EXPECT_EQ(built, 7);
-  EXPECT_GE(agree, 4);   // measured 4 (2.1-9.5 mm at most, 1.1-3.7 degrees apart); 3 are 28-95 mm off
-  EXPECT_EQ(closer, 0);  // measured: the labelled points lie 1.0-2.5 mm from the autonomous boxes, 1.9-63 from these
+  // Measured 5: on learn0 and learn17 box_from_planes fails, its planes 86.9 and 9.9 degrees from
+  // perpendicular (before that check: boxes 95 mm and 43 degrees, and 28 mm, off).
+  EXPECT_EQ(built, 5);
+  EXPECT_GE(agree, 4);   // measured 4 (2.1-9.5 mm at most, 1.1-3.7 degrees apart); learn25's is 60 mm too tall
+  EXPECT_EQ(closer, 0);  // measured: the labelled points lie 1.0-2.2 mm from the autonomous boxes, 1.9-3.6 from these
 }
 
 }  // namespace

@@ -6,6 +6,9 @@
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
 
 #include "../plane_geometry.h"
 #include "s2g/modeling/supervised.h"
@@ -110,8 +113,33 @@ core::Status StandOnPlane(SeedCylinder& s, const core::Plane& plane) {
   return Status::Ok();
 }
 
+namespace {
+
+/// A box's three adjacent faces are perpendicular: planes further than this from perpendicular are
+/// not faces of one box (ours. Measured on the mOSD Kinect boxes modeled from seeded faces: 0.6-5.3
+/// degrees for the four that agree with the autonomous boxes within 1 cm; 9.87 for one 28 mm off;
+/// on learn0 a narrow side face's plane took the big face beside it, 3.1 degrees from parallel to
+/// it, and made a box 95 mm and 43 degrees off).
+constexpr double kMaxFaceSkewDeg = 8.0;
+
+std::string Deg(double d) {
+  std::ostringstream s;
+  s << std::setprecision(3) << d;
+  return s.str();
+}
+
+}  // namespace
+
 core::Result<core::Box> BoxFromPlanes(const BoundedPlane& a, const BoundedPlane& b, const BoundedPlane& c) {
   const std::array<const BoundedPlane*, 3> P = {&a, &b, &c};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d& n = P[static_cast<std::size_t>(i)]->plane.normal;
+    const Eigen::Vector3d& m = P[static_cast<std::size_t>((i + 1) % 3)]->plane.normal;
+    const double skew = std::asin(std::min(1.0, std::abs(n.normalized().dot(m.normalized())))) * 180 / M_PI;
+    if (skew > kMaxFaceSkewDeg)
+      return Status::Fail("box_from_planes: planes " + std::to_string(i + 1) + " and " + std::to_string((i + 1) % 3 + 1) + " are " +
+                          Deg(skew) + " degrees from perpendicular (at most " + Deg(kMaxFaceSkewDeg) + "): not adjacent faces of one box");
+  }
   const auto origin = IntersectPlanes(a.plane, b.plane, c.plane);
   if (!origin) return Status::Fail("box_from_planes: two of the planes are parallel");
   // Axis k runs along the line of the two planes other than k, towards their boundaries.
