@@ -378,7 +378,7 @@ std::vector<Eigen::Vector3d> FourSeeds(const core::PointCloud& c, const Can& out
   const double s10 = quantile(arcs, 0.1), s90 = quantile(arcs, 0.9), h10 = quantile(heights, 0.1), h90 = quantile(heights, 0.9);
   const double sm = 0.5 * (s10 + s90), hm = 0.5 * (h10 + h90);
   std::vector<Eigen::Vector3d> seeds;
-  for (const Eigen::Vector2d target : {Eigen::Vector2d(sm, h10), Eigen::Vector2d(sm, h90), Eigen::Vector2d(s10, hm), Eigen::Vector2d(s90, hm)}) {
+  for (const Eigen::Vector2d& target : {Eigen::Vector2d(sm, h10), Eigen::Vector2d(sm, h90), Eigen::Vector2d(s10, hm), Eigen::Vector2d(s90, hm)}) {
     std::size_t nearest = 0;
     for (std::size_t k = 1; k < coord.size(); ++k)
       if ((coord[k] - target).squaredNorm() < (coord[nearest] - target).squaredNorm()) nearest = k;
