@@ -23,6 +23,7 @@ namespace s2g::grasp {
 namespace {
 
 constexpr double kMargin = 0.001;  // Bullet's default 0.04 m would swallow a 12 mm finger.
+constexpr double kTouchM = 0.0005;  // a finger touches the object at a contact closer than this
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -245,16 +246,24 @@ TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double 
   btRigidBody* fingers[2];
   btSliderConstraint* sliders[2];
   const double half_t = 0.5 * gripper.finger_thickness_m;
+  Eigen::Vector3d p_FPad[2];  // each finger's pad centre in its body frame (axes of G)
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector3d p_GFinger = X_WG.inverse() * boxes[1 + i].center;
+    p_FPad[i] = Eigen::Vector3d(i == 0 ? half_t : -half_t, 0.0, 0.0) - Eigen::Vector3d(0.0, p_GFinger.y(), p_GFinger.z());
+  }
   for (int i = 0; i < 2; ++i) {
     fingers[i] = physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
                                  ToBt(R_WG, boxes[1 + i].center), 1.0);
-    // Slider frames: x along the finger's outward direction, so the slider position is the
-    // distance from G's origin to the finger centre (opening/2 + thickness/2).
+    // Slider frames: x along the finger's outward direction, on G's x axis: at G's origin on the
+    // palm and at the finger's centre line level with its pad centre on the finger (a slider holds
+    // its two frames on one line; with the finger's own centre there, 17 mm behind the pad along
+    // the approach, the fingers were pulled that much deeper than planned). The slider position is
+    // then the distance from G's origin to the finger's centre line (opening/2 + thickness/2).
     const Eigen::Matrix3d R_out =
         i == 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()))
                : Eigen::Matrix3d::Identity();
     const btTransform frame_palm = ToBt(R_out, -p_GPalm);
-    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d::Zero());
+    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d(0.0, p_FPad[i].y(), p_FPad[i].z()));
     auto slider = std::make_unique<btSliderConstraint>(*palm, *fingers[i], frame_palm, frame_finger, true);
     slider->setLowerLinLimit(half_t + 0.0005);
     slider->setUpperLinLimit(0.5 * gripper.max_opening_m + half_t);
@@ -289,6 +298,13 @@ TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double 
   for (int i = 0; i < max_close_steps && still < 10; ++i) {
     move_palm(0.0);
     physics.Step(dt);
+    for (int f = 0; f < 2; ++f) {
+      auto& at = f == 0 ? result.pad_a_at_touch : result.pad_b_at_touch;
+      if (!at && physics.Touching(object, fingers[f], kTouchM)) {
+        const btTransform& X = fingers[f]->getCenterOfMassTransform();
+        at = ToEigen(X * btVector3(p_FPad[f].x(), p_FPad[f].y(), p_FPad[f].z()));
+      }
+    }
     const double o = opening();
     // Stalled: closing at less than 5% of the commanded speed (both fingers together).
     still = std::abs(o - last_opening) < 0.05 * 2.0 * options.close_speed_mps * dt ? still + 1 : 0;

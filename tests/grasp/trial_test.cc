@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/planner.h"
 #include "s2g/grasp/trial.h"
@@ -47,6 +49,23 @@ TEST(grasp_RunGraspTrial, CentredAntipodalGraspOnABoxSucceedsAndOneBesideItFails
   EXPECT_LT(std::abs(beside.object_lift_m), 0.005) << beside.message;
   EXPECT_LT(beside.final_opening_m, 0.005) << beside.message;
   EXPECT_FALSE(beside.touching_a || beside.touching_b);
+}
+
+// The simulated pads meet the object where the planner put its contacts: at first touch each pad
+// centre lies on its planned contact (issue 8 asks within 1 mm; measured under 1 um, where before
+// the slider fix the pads touched 17.5 mm deeper along the approach).
+TEST(grasp_RunGraspTrial, PadCentresAtFirstTouchLieOnThePlannedContacts) {
+  const core::TriangleMesh box = Box5x5x8();
+  Grasp g = TopDown({0, 0, 0.045}, 0.05);
+  g.contact_a = g.X_WG * Eigen::Vector3d(-0.025, 0, 0);  // the box's faces at x = -/+ 25 mm
+  g.contact_b = g.X_WG * Eigen::Vector3d(0.025, 0, 0);
+  const TrialResult r = RunGraspTrial(box, 0.2, kTable, GripperModel::Panda(), g, TrialOptions{}, 1);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  ASSERT_TRUE(r.pad_a_at_touch && r.pad_b_at_touch) << r.message;
+  std::cout << "pad a at touch " << r.pad_a_at_touch->transpose() << " (planned " << g.contact_a.transpose() << "), pad b "
+            << r.pad_b_at_touch->transpose() << " (planned " << g.contact_b.transpose() << ")\n";
+  EXPECT_LT((*r.pad_a_at_touch - g.contact_a).norm(), 1e-4);
+  EXPECT_LT((*r.pad_b_at_touch - g.contact_b).norm(), 1e-4);
 }
 
 TEST(grasp_RunGraspTrial, TooWeakAGripDropsTheObject) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Physics trial of a grasp (Bullet): place the open gripper, close under a force limit, lift, hold.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "s2g/core/status.h"
@@ -35,6 +36,9 @@ struct TrialResult {
   double object_lift_m = 0.0;  ///< rise of the object's centre of mass along the support normal
   double final_opening_m = 0.0;  ///< distance between the pads at the end
   bool touching_a = false, touching_b = false;  ///< object touches finger a / b at the end
+  /// World-frame pad centre of finger a / b at the step it first touched the object while closing
+  /// (a contact closer than 0.5 mm), if it did: where the simulated grasp met the object.
+  std::optional<Eigen::Vector3d> pad_a_at_touch, pad_b_at_touch;
   std::string message;
   core::Status status;         ///< ok when the simulation ran (whatever the outcome)
 };
