@@ -68,6 +68,24 @@ TEST(grasp_RunGraspTrial, PadCentresAtFirstTouchLieOnThePlannedContacts) {
   EXPECT_LT((*r.pad_b_at_touch - g.contact_b).norm(), 1e-4);
 }
 
+// With mu = 0.1 the Panda's 70 N squeeze holds at most 2 mu F = 14 N: a 2 kg box (19.6 N) slips out
+// and the trial says it dropped; with mu = 0.5 (70 N) the same grasp holds it (issue 8).
+TEST(grasp_RunGraspTrial, LowFrictionLetsAHeavyBoxSlip) {
+  const Grasp g = TopDown({0, 0, 0.045}, 0.05);
+  TrialOptions slippery;
+  slippery.friction = 0.1;
+  const TrialResult slips = RunGraspTrial(Box5x5x8(), 2.0, kTable, GripperModel::Panda(), g, slippery, 1);
+  ASSERT_TRUE(slips.status.ok()) << slips.status.message();
+  EXPECT_FALSE(slips.success) << slips.message;
+  EXPECT_NE(slips.message.find("dropped or missed"), std::string::npos) << slips.message;
+  EXPECT_LT(slips.object_lift_m, 0.005) << slips.message;  // measured 0: it stays on the table
+  std::cout << "mu 0.1: " << slips.message << "\n";
+  const TrialResult holds = RunGraspTrial(Box5x5x8(), 2.0, kTable, GripperModel::Panda(), g, TrialOptions{}, 1);
+  std::cout << "mu 0.5: " << holds.message << "\n";
+  EXPECT_TRUE(holds.success) << holds.message;
+  EXPECT_NEAR(holds.object_lift_m, 0.1, 0.005) << holds.message;  // measured 99.6 mm
+}
+
 TEST(grasp_RunGraspTrial, TooWeakAGripDropsTheObject) {
   // μ = 0.5 on both pads holds at most 2 μ F = F newtons: 0.5 N cannot hold 1 kg (9.81 N).
   TrialOptions weak;
