@@ -301,8 +301,7 @@ TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double 
     for (int f = 0; f < 2; ++f) {
       auto& at = f == 0 ? result.pad_a_at_touch : result.pad_b_at_touch;
       if (!at && physics.Touching(object, fingers[f], kTouchM)) {
-        const btTransform& X = fingers[f]->getCenterOfMassTransform();
-        at = ToEigen(X * btVector3(p_FPad[f].x(), p_FPad[f].y(), p_FPad[f].z()));
+        at = ToEigen(fingers[f]->getCenterOfMassTransform() * ToBt(p_FPad[f]));
       }
     }
     const double o = opening();

@@ -428,6 +428,7 @@ TEST(eval_Supervised, ExperimentRunnerComparesBothMethodsOnTwoViewScans) {
       {"industrial/vermiculite_pit", "drum", "supervised", "cylinder", 8.38, 0.750},
   };
   std::size_t checked = 0;
+  std::map<std::string, double> supervised_centre_mm, supervised_size_mm;  // box and crate
   for (const TrialSpec& t : spec.value().Trials()) {
     const TrialOutcome o = RunTrial(t, spec.value());
     ASSERT_TRUE(o.status.ok()) << t.scene << " " << t.method << ": " << o.status.message();
@@ -437,6 +438,8 @@ TEST(eval_Supervised, ExperimentRunnerComparesBothMethodsOnTwoViewScans) {
       std::cout << t.scene << " " << m.name << " " << t.method << ": " << m.model_type;
       if (m.distances) std::cout << ", Chamfer " << m.distances->chamfer_m * 1e3 << " mm, F@5mm " << m.distances->fscore;
       std::cout << "\n";
+      if (m.box && t.method == "supervised")
+        supervised_centre_mm[m.name] = m.box->center_m * 1e3, supervised_size_mm[m.name] = m.box->max_abs_size_m * 1e3;
       for (const Expect& e : expected) {
         if (t.scene != e.scene || m.name != e.object || t.method != e.method) continue;
         ++checked;
@@ -448,6 +451,23 @@ TEST(eval_Supervised, ExperimentRunnerComparesBothMethodsOnTwoViewScans) {
     }
   }
   EXPECT_EQ(checked, expected.size());
+  // The README's account of the overlaid views: the supervised box's and crate's centres 7.4 and
+  // 9.0 mm off, their sizes at most 3.0 and 5.7 mm, with view 1 registered 1.4 mm and 0.27 degrees
+  // off (seed 1's draw).
+  std::cout << "supervised box centre " << supervised_centre_mm["box"] << " mm, size " << supervised_size_mm["box"] << " mm; crate "
+            << supervised_centre_mm["crate"] << ", " << supervised_size_mm["crate"] << " mm\n";
+  EXPECT_NEAR(supervised_centre_mm["box"], 7.4, 0.5);
+  EXPECT_NEAR(supervised_centre_mm["crate"], 9.0, 0.5);
+  EXPECT_NEAR(supervised_size_mm["box"], 3.0, 0.3);
+  EXPECT_NEAR(supervised_size_mm["crate"], 5.7, 0.3);
+  const scenes::Scene crate = testing::BuiltInScene("industrial/crate_corner");
+  sim::MultiViewOptions mv;
+  for (const auto& v : crate.sensor.views) mv.views.push_back(sim::SensorPose(v));
+  mv.scan.seed = 1;
+  const auto errors = sim::RegistrationErrors(mv);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NEAR(errors[1].translation_m.norm() * 1e3, 1.4, 0.05);
+  EXPECT_NEAR(errors[1].rotation_rad.norm() / kDeg, 0.27, 0.005);
 }
 
 }  // namespace

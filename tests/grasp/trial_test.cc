@@ -64,8 +64,8 @@ TEST(grasp_RunGraspTrial, PadCentresAtFirstTouchLieOnThePlannedContacts) {
   ASSERT_TRUE(r.pad_a_at_touch && r.pad_b_at_touch) << r.message;
   std::cout << "pad a at touch " << r.pad_a_at_touch->transpose() << " (planned " << g.contact_a.transpose() << "), pad b "
             << r.pad_b_at_touch->transpose() << " (planned " << g.contact_b.transpose() << ")\n";
-  EXPECT_LT((*r.pad_a_at_touch - g.contact_a).norm(), 1e-4);
-  EXPECT_LT((*r.pad_b_at_touch - g.contact_b).norm(), 1e-4);
+  EXPECT_LT((*r.pad_a_at_touch - g.contact_a).norm(), 1e-6);
+  EXPECT_LT((*r.pad_b_at_touch - g.contact_b).norm(), 1e-6);
 }
 
 // With mu = 0.1 the Panda's 70 N squeeze holds at most 2 mu F = 14 N: a 2 kg box (19.6 N) slips out

@@ -258,6 +258,21 @@ std::uint32_t MajorityObject(const core::PointCloud& c, const ModelingResult& mo
   return best == votes.end() ? 0 : best->first;
 }
 
+// Calls f(path, cloud, primitive, object) for every autonomous model object of type P on every
+// labelled mOSD scan whose segment is mostly one labelled object.
+template <class P, class F>
+void ForEachLabelledObject(F&& f) {
+  for (const auto& path : MosdScans()) {
+    auto cloud = core::ReadPcd(path);
+    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
+    const core::PointCloud& c = cloud.value();
+    const ModelingResult autonomous = ModelScan(c, AutonomousOptions{});
+    for (const auto& o : autonomous.world.objects)
+      if (const auto* p = std::get_if<P>(&o.params))
+        if (const std::uint32_t object = MajorityObject(c, autonomous, o.label); object != 0) f(path, c, *p, object);
+  }
+}
+
 double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
   const Eigen::Vector3d w = p - c.center;
   return (w - w.dot(c.axis) * c.axis).norm() - c.radius;
@@ -397,55 +412,45 @@ TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans
   int cans = 0, four_right = 0, four_wrong = 0, one_on = 0, one_right = 0, one_wrong = 0, autonomous_right = 0;
   double four_radius = 0, four_axis = 0, widest_outside = 0;
   core::Rng rng(7, 0);
-  for (const auto& path : MosdScans()) {
-    auto cloud = core::ReadPcd(path);
-    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
-    const core::PointCloud& c = cloud.value();
-    const ModelingResult autonomous = ModelScan(c, AutonomousOptions{});
-    for (const auto& o : autonomous.world.objects) {
-      const auto* cyl = std::get_if<core::Cylinder>(&o.params);
-      if (!cyl) continue;
-      const std::uint32_t object = MajorityObject(c, autonomous, o.label);
-      if (object == 0) continue;
-      ++cans;
-      const Can whole = ReferenceCan(c, object, *cyl);
-      const Can outside = OutsideOf(c, whole);
-      const FoundCylinder outside_vs_whole = Compare(outside.cylinder, whole, c);
-      widest_outside = std::max(widest_outside, outside_vs_whole.radius_mm);
-      const FoundCylinder a = Compare(*cyl, whole, c);  // the autonomous fit uses every side point
-      autonomous_right += Right(a);
+  ForEachLabelledObject<core::Cylinder>([&](const fs::path& path, const core::PointCloud& c, const core::Cylinder& cylinder, std::uint32_t object) {
+    ++cans;
+    const Can whole = ReferenceCan(c, object, cylinder);
+    const Can outside = OutsideOf(c, whole);
+    const FoundCylinder outside_vs_whole = Compare(outside.cylinder, whole, c);
+    widest_outside = std::max(widest_outside, outside_vs_whole.radius_mm);
+    const FoundCylinder a = Compare(cylinder, whole, c);  // the autonomous fit uses every side point
+    autonomous_right += Right(a);
 
-      const FoundCylinder four = RunCylinder(c, outside, FourSeeds(c, outside));
-      four_right += Right(four), four_wrong += four.ok && !Right(four);
-      if (Right(four)) four_radius += std::abs(four.radius_mm), four_axis += four.axis_deg;
+    const FoundCylinder four = RunCylinder(c, outside, FourSeeds(c, outside));
+    four_right += Right(four), four_wrong += four.ok && !Right(four);
+    if (Right(four)) four_radius += std::abs(four.radius_mm), four_axis += four.axis_deg;
 
-      int on = 0, right = 0, wrong = 0;
-      std::string first_failure;
-      for (int n = 0; n < kOneSeedPicks; ++n) {
-        const int i = outside.side[static_cast<std::size_t>(rng.Uniform() * static_cast<double>(outside.side.size())) % outside.side.size()];
-        const Eigen::Vector3d p = c.xyz.col(i).cast<double>();
-        bool all_can = true;
-        for (int j : NearestValid(c, p, 100)) all_can &= MosdObject(c.label[static_cast<std::size_t>(j)]) == object;
-        if (!all_can) continue;
-        ++on;
-        const FoundCylinder f = RunCylinder(c, outside, {p});
-        const bool ok = Right(f);
-        right += ok, wrong += f.ok && !ok;
-        if (f.ok && !ok)
-          std::cout << std::fixed << std::setprecision(2) << path.filename().string() << ": wrong one-seed can, radius "
-                    << f.radius_mm << " mm, axis " << f.axis_deg << " deg, axis " << f.offset_mm << " mm off\n";
-        if (!f.ok && first_failure.empty()) first_failure = f.why;
-      }
-      one_on += on, one_right += right, one_wrong += wrong;
-      std::cout << std::fixed << std::setprecision(2) << path.filename().string() << " object " << object << ": r "
-                << whole.cylinder.radius * 1e3 << " mm, RMS " << whole.rms_m * 1e3 << " mm (" << whole.side.size() << " side points); its outside "
-                << outside_vs_whole.radius_mm << " mm, " << outside_vs_whole.axis_deg << " deg off that; autonomous " << a.radius_mm << " mm, "
-                << a.axis_deg << " deg, " << a.offset_mm << " mm off it; four seeds "
-                << (four.ok ? "" : "fail (" + four.why + ")") << four.radius_mm << " mm, " << four.axis_deg << " deg, " << four.offset_mm
-                << " mm off the outside; one seed right " << right << " of " << on << ", wrong " << wrong
-                << (first_failure.empty() ? "" : "; e.g. " + first_failure) << "\n";
+    int on = 0, right = 0, wrong = 0;
+    std::string first_failure;
+    for (int n = 0; n < kOneSeedPicks; ++n) {
+      const int i = outside.side[static_cast<std::size_t>(rng.Uniform() * static_cast<double>(outside.side.size())) % outside.side.size()];
+      const Eigen::Vector3d p = c.xyz.col(i).cast<double>();
+      bool all_can = true;
+      for (int j : NearestValid(c, p, 100)) all_can &= MosdObject(c.label[static_cast<std::size_t>(j)]) == object;
+      if (!all_can) continue;
+      ++on;
+      const FoundCylinder f = RunCylinder(c, outside, {p});
+      const bool ok = Right(f);
+      right += ok, wrong += f.ok && !ok;
+      if (f.ok && !ok)
+        std::cout << std::fixed << std::setprecision(2) << path.filename().string() << ": wrong one-seed can, radius "
+                  << f.radius_mm << " mm, axis " << f.axis_deg << " deg, axis " << f.offset_mm << " mm off\n";
+      if (!f.ok && first_failure.empty()) first_failure = f.why;
     }
-  }
+    one_on += on, one_right += right, one_wrong += wrong;
+    std::cout << std::fixed << std::setprecision(2) << path.filename().string() << " object " << object << ": r "
+              << whole.cylinder.radius * 1e3 << " mm, RMS " << whole.rms_m * 1e3 << " mm (" << whole.side.size() << " side points); its outside "
+              << outside_vs_whole.radius_mm << " mm, " << outside_vs_whole.axis_deg << " deg off that; autonomous " << a.radius_mm << " mm, "
+              << a.axis_deg << " deg, " << a.offset_mm << " mm off it; four seeds "
+              << (four.ok ? "" : "fail (" + four.why + ")") << four.radius_mm << " mm, " << four.axis_deg << " deg, " << four.offset_mm
+              << " mm off the outside; one seed right " << right << " of " << on << ", wrong " << wrong
+              << (first_failure.empty() ? "" : "; e.g. " + first_failure) << "\n";
+  });
   std::cout << "cans: " << cans << "; autonomous right " << autonomous_right << "; four seeds right " << four_right
             << " (mean |radius| " << four_radius / four_right << " mm, axis " << four_axis / four_right << " deg), wrong "
             << four_wrong << "; one seed right " << one_right << " of " << one_on << ", wrong " << one_wrong
@@ -453,12 +458,13 @@ TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans
   EXPECT_EQ(cans, 8);
   EXPECT_EQ(four_right, 4);           // measured 4: the cups, the can and the container; the tin fails
   EXPECT_EQ(four_wrong, 0);           // ... once on the arc's spread, thrice unsettled; none wrong
-  EXPECT_LT(four_radius / four_right, 1.3);  // measured 1.00 mm
-  EXPECT_LT(four_axis / four_right, 0.5);    // measured 0.35 degrees
+  EXPECT_LT(four_radius / four_right, 1.1);  // measured 1.00 mm
+  EXPECT_LT(four_axis / four_right, 0.4);    // measured 0.35 degrees
+  EXPECT_EQ(one_on, 73);
   EXPECT_GE(one_right, 20);           // measured 22 of 73 (30%: far short of the simulated 95%)
   EXPECT_LE(one_wrong, 5);            // measured 5, all on the tin (5.6-7.0 mm too wide)
   EXPECT_EQ(autonomous_right, 4);     // measured 4: the tin is 5.7-8.7 mm and 3-6 degrees off
-  EXPECT_LT(widest_outside, 6.5);          // measured 5.94 mm
+  EXPECT_NEAR(widest_outside, 5.94, 0.1);
 }
 
 
@@ -471,112 +477,109 @@ TEST(modeling_SupervisedRealScans, CansFromFourSeedsAndFromOneSeedOnTheMosdScans
 TEST(modeling_SupervisedRealScans, BoxesFromThreeSeededFacesOnTheMosdScans) {
   if (!fs::is_directory(kMosd)) GTEST_SKIP() << "no real scans at " << kMosd << " (../shared/data absent)";
   constexpr std::size_t kMinFacePoints = 300;
-  int boxes = 0, built = 0, agree = 0, closer = 0;
-  for (const auto& path : MosdScans()) {
-    auto cloud = core::ReadPcd(path);
-    ASSERT_TRUE(cloud.ok()) << cloud.status().message();
-    const core::PointCloud& c = cloud.value();
-    const ModelingResult autonomous = ModelScan(c, AutonomousOptions{});
-    for (const auto& o : autonomous.world.objects) {
-      const auto* box = std::get_if<core::Box>(&o.params);
-      if (!box) continue;
-      const std::uint32_t object = MajorityObject(c, autonomous, o.label);
-      if (object == 0) continue;
-      // The object's points by the autonomous box face whose plane they lie nearest (within 1 cm).
-      std::vector<int> face[6];
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        if (MosdObject(c.label[i]) != object || !c.xyz.col(static_cast<Eigen::Index>(i)).allFinite()) continue;
-        const Eigen::Vector3d w = box->rotation.transpose() * (c.xyz.col(static_cast<Eigen::Index>(i)).cast<double>() - box->center);
-        int f = -1;
-        double d = 0.01;
-        for (int a = 0; a < 3; ++a)
-          for (int sgn : {0, 1})
-            if (const double e = std::abs(w[a] - (sgn ? 0.5 : -0.5) * box->size[a]); e < d) d = e, f = 2 * a + sgn;
-        if (f >= 0) face[f].push_back(static_cast<int>(i));
-      }
-      std::vector<int> seen;  // one face per axis: the fuller of each pair
-      for (int a = 0; a < 3; ++a) {
-        const int f = face[2 * a].size() >= face[2 * a + 1].size() ? 2 * a : 2 * a + 1;
-        if (face[f].size() >= kMinFacePoints) seen.push_back(f);
-      }
-      if (seen.size() < 3) continue;
-      ++boxes;
-      SeedFile file;
-      for (int f : seen) {
-        const int a = f / 2, u = (a + 1) % 3, v = (a + 2) % 3;
-        std::vector<double> us, vs;
-        for (int i : face[f]) {
-          const Eigen::Vector3d w = box->rotation.transpose() * (c.xyz.col(i).cast<double>() - box->center);
-          us.push_back(w[u]), vs.push_back(w[v]);
-        }
-        std::sort(us.begin(), us.end()), std::sort(vs.begin(), vs.end());
-        auto q = [](const std::vector<double>& x, double p) { return x[static_cast<std::size_t>(p * static_cast<double>(x.size() - 1))]; };
-        SeedOp op;
-        op.kind = SeedOpKind::kPlane;
-        op.id = "face" + std::to_string(f);
-        for (int k = 0; k < 4; ++k) {
-          const double ang = 2 * M_PI * k / 4 + M_PI / 4;
-          const double tu = 0.5 * (q(us, 0.05) + q(us, 0.95)) + 0.35 * (q(us, 0.95) - q(us, 0.05)) * std::cos(ang);
-          const double tv = 0.5 * (q(vs, 0.05) + q(vs, 0.95)) + 0.35 * (q(vs, 0.95) - q(vs, 0.05)) * std::sin(ang);
-          int nearest = face[f].front();
-          double dn = INFINITY;
-          for (int i : face[f]) {
-            const Eigen::Vector3d w = box->rotation.transpose() * (c.xyz.col(i).cast<double>() - box->center);
-            if (const double e = std::pow(w[u] - tu, 2) + std::pow(w[v] - tv, 2); e < dn) dn = e, nearest = i;
-          }
-          op.seeds.push_back(c.xyz.col(nearest).cast<double>());
-        }
-        file.ops.push_back(op);
-      }
-      SeedOp make;
-      make.kind = SeedOpKind::kBoxFromPlanes;
-      make.id = "box";
-      for (const auto& op : file.ops) make.refs.push_back(op.id);
-      file.ops.push_back(make);
-      const SupervisedResult r = ModelSupervised(c, file, SupervisedOptions{});
-      const core::Box* found = nullptr;
-      for (const auto& m : r.world.objects)
-        if (m.id == "box") found = std::get_if<core::Box>(&m.params);
-      std::ostringstream line;
-      line << std::fixed << std::setprecision(2) << path.filename().string() << " object " << object << ": autonomous box "
-           << box->size.x() * 1e3 << " x " << box->size.y() * 1e3 << " x " << box->size.z() * 1e3 << " mm, faces";
-      for (int f : seen) line << " " << face[f].size();
-      if (!found) {
-        for (const auto& st : r.steps)
-          if (!st.status.ok()) line << "; " << st.status.message();
-        std::cout << line.str() << "\n";
-        continue;
-      }
-      ++built;
-      // How far the object's labelled points lie from each box's surface, on average.
-      auto mean_distance = [&](const core::Box& b) {
-        double sum = 0;
-        int n = 0;
-        for (std::size_t i = 0; i < c.size(); ++i)
-          if (MosdObject(c.label[i]) == object && c.xyz.col(static_cast<Eigen::Index>(i)).allFinite())
-            sum += DistanceToBox(b, c.xyz.col(static_cast<Eigen::Index>(i)).cast<double>()), ++n;
-        return sum / n * 1e3;
-      };
-      const double d_autonomous = mean_distance(*box), d_supervised = mean_distance(*found);
-      line << "; points " << d_autonomous << " mm from the autonomous box, " << d_supervised << " from the supervised";
-      closer += d_supervised < d_autonomous;
-      const eval::BoxError e = eval::CompareBoxes(*found, *box);
-      // Within 1 cm in every size and 4 degrees of the autonomous box.
-      agree += e.max_abs_size_m <= 0.01 && e.rotation_deg <= 4;
-      line << "; supervised " << found->size.x() * 1e3 << " x " << found->size.y() * 1e3 << " x " << found->size.z() * 1e3
-           << " mm: sizes " << e.size_m.x() * 1e3 << ", " << e.size_m.y() * 1e3 << ", " << e.size_m.z() * 1e3 << " mm, rotation "
-           << e.rotation_deg << " deg off the autonomous box";
-      std::cout << line.str() << "\n";
+  int boxes = 0, built = 0, agree = 0, closer = 0, skewed = 0;
+  double farthest_autonomous = 0, nearest_supervised = INFINITY, farthest_supervised = 0;
+  ForEachLabelledObject<core::Box>([&](const fs::path& path, const core::PointCloud& c, const core::Box& box, std::uint32_t object) {
+    // The object's points by the autonomous box face whose plane they lie nearest (within 1 cm).
+    std::vector<int> face[6];
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (MosdObject(c.label[i]) != object || !c.xyz.col(static_cast<Eigen::Index>(i)).allFinite()) continue;
+      const Eigen::Vector3d w = box.rotation.transpose() * (c.xyz.col(static_cast<Eigen::Index>(i)).cast<double>() - box.center);
+      int f = -1;
+      double d = 0.01;
+      for (int a = 0; a < 3; ++a)
+        for (int sgn : {0, 1})
+          if (const double e = std::abs(w[a] - (sgn ? 0.5 : -0.5) * box.size[a]); e < d) d = e, f = 2 * a + sgn;
+      if (f >= 0) face[f].push_back(static_cast<int>(i));
     }
-  }
+    std::vector<int> seen;  // one face per axis: the fuller of each pair
+    for (int a = 0; a < 3; ++a) {
+      const int f = face[2 * a].size() >= face[2 * a + 1].size() ? 2 * a : 2 * a + 1;
+      if (face[f].size() >= kMinFacePoints) seen.push_back(f);
+    }
+    if (seen.size() < 3) return;
+    ++boxes;
+    SeedFile file;
+    for (int f : seen) {
+      const int a = f / 2, u = (a + 1) % 3, v = (a + 2) % 3;
+      std::vector<double> us, vs;
+      for (int i : face[f]) {
+        const Eigen::Vector3d w = box.rotation.transpose() * (c.xyz.col(i).cast<double>() - box.center);
+        us.push_back(w[u]), vs.push_back(w[v]);
+      }
+      std::sort(us.begin(), us.end()), std::sort(vs.begin(), vs.end());
+      auto q = [](const std::vector<double>& x, double p) { return x[static_cast<std::size_t>(p * static_cast<double>(x.size() - 1))]; };
+      SeedOp op;
+      op.kind = SeedOpKind::kPlane;
+      op.id = "face" + std::to_string(f);
+      for (int k = 0; k < 4; ++k) {
+        const double ang = 2 * M_PI * k / 4 + M_PI / 4;
+        const double tu = 0.5 * (q(us, 0.05) + q(us, 0.95)) + 0.35 * (q(us, 0.95) - q(us, 0.05)) * std::cos(ang);
+        const double tv = 0.5 * (q(vs, 0.05) + q(vs, 0.95)) + 0.35 * (q(vs, 0.95) - q(vs, 0.05)) * std::sin(ang);
+        int nearest = face[f].front();
+        double dn = INFINITY;
+        for (int i : face[f]) {
+          const Eigen::Vector3d w = box.rotation.transpose() * (c.xyz.col(i).cast<double>() - box.center);
+          if (const double e = std::pow(w[u] - tu, 2) + std::pow(w[v] - tv, 2); e < dn) dn = e, nearest = i;
+        }
+        op.seeds.push_back(c.xyz.col(nearest).cast<double>());
+      }
+      file.ops.push_back(op);
+    }
+    SeedOp make;
+    make.kind = SeedOpKind::kBoxFromPlanes;
+    make.id = "box";
+    for (const auto& op : file.ops) make.refs.push_back(op.id);
+    file.ops.push_back(make);
+    const SupervisedResult r = ModelSupervised(c, file, SupervisedOptions{});
+    const core::Box* found = nullptr;
+    for (const auto& m : r.world.objects)
+      if (m.id == "box") found = std::get_if<core::Box>(&m.params);
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(2) << path.filename().string() << " object " << object << ": autonomous box "
+         << box.size.x() * 1e3 << " x " << box.size.y() * 1e3 << " x " << box.size.z() * 1e3 << " mm, faces";
+    for (int f : seen) line << " " << face[f].size();
+    if (!found) {
+      for (const auto& st : r.steps)
+        if (!st.status.ok()) line << "; " << st.status.message(), skewed += st.status.message().find("from perpendicular") != std::string::npos;
+      std::cout << line.str() << "\n";
+      return;
+    }
+    ++built;
+    // How far the object's labelled points lie from each box's surface, on average.
+    auto mean_distance = [&](const core::Box& b) {
+      double sum = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < c.size(); ++i)
+        if (MosdObject(c.label[i]) == object && c.xyz.col(static_cast<Eigen::Index>(i)).allFinite())
+          sum += DistanceToBox(b, c.xyz.col(static_cast<Eigen::Index>(i)).cast<double>()), ++n;
+      return sum / n * 1e3;
+    };
+    const double d_autonomous = mean_distance(box), d_supervised = mean_distance(*found);
+    line << "; points " << d_autonomous << " mm from the autonomous box, " << d_supervised << " from the supervised";
+    closer += d_supervised < d_autonomous;
+    farthest_autonomous = std::max(farthest_autonomous, d_autonomous);
+    nearest_supervised = std::min(nearest_supervised, d_supervised), farthest_supervised = std::max(farthest_supervised, d_supervised);
+    const eval::BoxError e = eval::CompareBoxes(*found, box);
+    // Within 1 cm in every size and 4 degrees of the autonomous box.
+    agree += e.max_abs_size_m <= 0.01 && e.rotation_deg <= 4;
+    line << "; supervised " << found->size.x() * 1e3 << " x " << found->size.y() * 1e3 << " x " << found->size.z() * 1e3
+         << " mm: sizes " << e.size_m.x() * 1e3 << ", " << e.size_m.y() * 1e3 << ", " << e.size_m.z() * 1e3 << " mm, rotation "
+         << e.rotation_deg << " deg off the autonomous box";
+    std::cout << line.str() << "\n";
+  });
   std::cout << "boxes with three faces seen: " << boxes << ", built " << built << ", within 1 cm and 4 degrees of the autonomous box "
             << agree << "; nearer the points than it " << closer << "\n";
   EXPECT_EQ(boxes, 7);
   // Measured 5: on learn0 and learn17 box_from_planes fails, its planes 86.9 and 9.9 degrees from
   // perpendicular (before that check: boxes 95 mm and 43 degrees, and 28 mm, off).
   EXPECT_EQ(built, 5);
+  EXPECT_EQ(skewed, 2);
   EXPECT_GE(agree, 4);   // measured 4 (2.1-9.5 mm at most, 1.1-3.7 degrees apart); learn25's is 60 mm too tall
   EXPECT_EQ(closer, 0);  // measured: the labelled points lie 1.0-2.2 mm from the autonomous boxes, 1.9-3.6 from these
+  EXPECT_NEAR(farthest_autonomous, 2.2, 0.1);
+  EXPECT_NEAR(nearest_supervised, 1.9, 0.1);
+  EXPECT_NEAR(farthest_supervised, 3.6, 0.1);
 }
 
 }  // namespace

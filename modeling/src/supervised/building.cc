@@ -6,11 +6,10 @@
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 #include <string>
 
 #include "../plane_geometry.h"
+#include "primed.h"
 #include "s2g/modeling/supervised.h"
 
 namespace s2g::modeling {
@@ -122,12 +121,6 @@ namespace {
 /// it, and made a box 95 mm and 43 degrees off).
 constexpr double kMaxFaceSkewDeg = 8.0;
 
-std::string Deg(double d) {
-  std::ostringstream s;
-  s << std::setprecision(3) << d;
-  return s.str();
-}
-
 }  // namespace
 
 core::Result<core::Box> BoxFromPlanes(const BoundedPlane& a, const BoundedPlane& b, const BoundedPlane& c) {
@@ -138,7 +131,8 @@ core::Result<core::Box> BoxFromPlanes(const BoundedPlane& a, const BoundedPlane&
     const double skew = std::asin(std::min(1.0, std::abs(n.normalized().dot(m.normalized())))) * 180 / M_PI;
     if (skew > kMaxFaceSkewDeg)
       return Status::Fail("box_from_planes: planes " + std::to_string(i + 1) + " and " + std::to_string((i + 1) % 3 + 1) + " are " +
-                          Deg(skew) + " degrees from perpendicular (at most " + Deg(kMaxFaceSkewDeg) + "): not adjacent faces of one box");
+                          internal::Deg(skew) + " from perpendicular (at most " + internal::Deg(kMaxFaceSkewDeg) +
+                          "): not adjacent faces of one box");
   }
   const auto origin = IntersectPlanes(a.plane, b.plane, c.plane);
   if (!origin) return Status::Fail("box_from_planes: two of the planes are parallel");

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <sstream>
 #include <tuple>
 
@@ -44,7 +43,7 @@ constexpr double kMinArcCoverage = 1.0 / 3.0;
 /// the segmented points no longer change (measured: 3-6 on the corner_pipes scans). A fit still
 /// moving after this many fails (ours: on vermiculite_pit, one-seed drums picked near the ground
 /// crept on for 20 rounds, taking in the ground where the drum meets it, to a radius 12-25 mm too
-/// large; failing them costs 1-3 of about 330 right one-seed picks).
+/// large; with kSettledRadiusM no right one-seed pick of three draws of about 330 fails this way).
 constexpr int kMaxRefineRounds = 10;
 /// ... unless its radius moved at most this much in the last round (ours: on the quantised Kinect
 /// depths a few points at the band's edges go in and out every round while the fit stays put,
@@ -469,9 +468,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     for (const auto& s : u) {
       std::vector<double> res;
       for (int i : internal::NearestColumns(data, s, o.cylinder_neighbours)) res.push_back(internal::RadialResidual(cyl, data.col(i)));
-      const double mean = std::accumulate(res.begin(), res.end(), 0.0) / static_cast<double>(res.size());
-      for (double& e : res) e -= mean;
-      noise = std::max(noise, internal::Rms(res));
+      noise = std::max(noise, internal::RmsAboutMean(res));
     }
     if (arc->sigma > o.max_arc_noise_ratio * noise) {
       std::ostringstream m;
@@ -567,9 +564,7 @@ SeedCylinder SegmentCylinder(const Eigen::Matrix3Xd& data, const std::vector<Eig
     std::vector<double> found, theirs;
     for (Eigen::Index i = 0; i < N.cols(); ++i)
       found.push_back(internal::RadialResidual(cyl, N.col(i))), theirs.push_back(internal::RadialResidual(own, N.col(i)));
-    std::vector<int> sorted = T;
-    std::sort(sorted.begin(), sorted.end());
-    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, sigma, internal::CountIn(near, sorted), o);
+    out.status = internal::NeighboursOnSurface("cylinder", found, theirs, sigma, internal::CountIn(near, T), o);  // T is sorted
     if (out.status.ok() && seed_curvature * cyl.radius > o.max_curvature_radius_ratio) {
       std::ostringstream m;
       m << "cylinder: the radius found, " << Mm(cyl.radius) << ", is " << seed_curvature * cyl.radius

@@ -100,10 +100,30 @@ double Rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
 }
 
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+double RmsAboutMean(const std::vector<double>& v) {
+  const double mean = Mean(v);
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
+}
+
 std::string Mm(double m) {
   std::ostringstream s;
   s.precision(3);
   s << m * 1e3 << " mm";
+  return s.str();
+}
+
+std::string Deg(double deg) {
+  std::ostringstream s;
+  s.precision(3);
+  s << deg << " degrees";
   return s.str();
 }
 
@@ -114,11 +134,7 @@ double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p) {
 
 core::Status NeighboursOnSurface(const std::string& what, const std::vector<double>& found, const std::vector<double>& own,
                                  double sigma, std::size_t inside, const SupervisedOptions& o) {
-  double mean = 0;
-  for (double v : found) mean += v / static_cast<double>(found.size());
-  std::vector<double> about_mean;
-  for (double v : found) about_mean.push_back(v - mean);
-  const double rms_found = Rms(about_mean), rms_own = std::max(kMinSigmaM, Rms(own));
+  const double mean = Mean(found), rms_found = RmsAboutMean(found), rms_own = std::max(kMinSigmaM, Rms(own));
   const double fraction = found.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(found.size());
   if (fraction >= o.min_neighbour_inlier_fraction && std::abs(mean) <= o.max_neighbour_offset_sigmas * sigma &&
       rms_found <= o.max_neighbour_residual_ratio * rms_own)

@@ -43,15 +43,19 @@ std::optional<core::Plane> LeastSquaresPlane(const Eigen::Matrix3Xd& points, con
 /// are flat, so this is the noise alone, whatever the surface's shape at a larger scale.
 double LocalNoiseSigma(const Eigen::Matrix3Xd& data, const std::vector<int>& pts, int k = 10);
 
-/// The root mean square of the values.
+/// The root mean square of the values, their mean, and their root mean square about that mean (0
+/// for none).
 double Rms(const std::vector<double>& v);
+double Mean(const std::vector<double>& v);
+double RmsAboutMean(const std::vector<double>& v);
 
 /// Spreads (sigma_z, sigma_r) never fall below this, so that a noise-free scan still has a band
 /// (assumed: a tenth of the Sandia scanner's 4 mm noise).
 constexpr double kMinSigmaM = 4e-4;
 
-/// "12.3 mm", for messages.
+/// "12.3 mm" (from metres) and "9.87 degrees", for messages.
 std::string Mm(double m);
+std::string Deg(double deg);
 
 /// Distance of p from the cylinder's axis minus its radius.
 double RadialResidual(const core::Cylinder& c, const Eigen::Vector3d& p);

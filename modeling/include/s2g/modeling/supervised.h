@@ -146,7 +146,7 @@ struct SeedCylinder {
   /// along the axis from the centre; NaN for sectors without points.
   std::vector<Eigen::Vector2d> heights;
   std::vector<int> inliers;
-  double sigma_r_m = 0.0;  ///< the radius spread of the arc sweep
+  double sigma_r_m = 0.0;  ///< the robust radial spread of the final segment about the cylinder
   double rms_m = 0.0;      ///< of the inliers' radial distances about the surface
   core::Status status;
 };
