@@ -1,9 +1,11 @@
 // s2g bench scan: a sensor's full scan rate beside two bare Embree references (issue 5, "Speed").
 // s2g bench fit-cylinder: the cylinder fit beside PCL's and CGAL's (issue 6, "Speed and accuracy").
+// s2g bench grasp: ε evaluations beside Qhull's hull, and parallel Bullet trials (issue 8, "Speed").
 #include <iostream>
 
 #include "commands.h"
 #include "s2g/bench/fit_cylinder.h"
+#include "s2g/grasp/grasp_bench.h"
 #include "s2g/sim/scan_bench.h"
 
 namespace s2g::cli {
@@ -67,6 +69,24 @@ void AddBenchCommand(CLI::App& app) {
     for (const auto& r : rows)
       if (r.method != "s2g")
         std::cout << "ratio " << r.method << "/" << r.config << " time / s2g time = " << r.ms / rows.front().ms << std::endl;
+  });
+
+  auto* grasp = cmd->add_subcommand(
+      "grasp",
+      "Ferrari-Canny epsilon evaluations per second on one core for two soft contacts (our closed form "
+      "beside the 6-D Qhull hull on the same contacts) and Bullet grasp trials per second in parallel; "
+      "one line");
+  static std::string grasp_mesh;
+  static grasp::GraspBenchOptions g;
+  grasp->add_option("MESH", grasp_mesh, "object mesh (.obj, .ply, .stl; e.g. a YCB mesh); default: a can-sized cylinder");
+  grasp->add_option("--pairs", g.contact_pairs, "two-contact grasps to evaluate")->default_val(g.contact_pairs);
+  grasp->add_option("--trials", g.trials, "Bullet trials")->default_val(g.trials);
+  grasp->add_option("--threads", g.threads, "TBB threads for the trials (0 = all cores)")->default_val(g.threads);
+  grasp->add_option("--mass", g.object_mass_kg, "object mass, kg")->default_val(g.object_mass_kg);
+  grasp->add_option("--seed", g.seed, "seed")->default_val(g.seed);
+  grasp->callback([] {
+    Check(g.Validate());
+    std::cout << grasp::BenchGrasp(grasp_mesh, g).Line() << std::endl;
   });
 }
 

@@ -12,13 +12,15 @@ find_path(S2G_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet R
 
 s2g_module(grasp
   SOURCES
+    src/grasp_bench.cc
     src/gripper.cc
     src/mass_properties.cc
     src/planner.cc
     src/qhull_util.cc
     src/quality.cc
+    src/robust.cc
     src/trial.cc
   PUBLIC_DEPS s2g::core Eigen3::Eigen
-  PRIVATE_DEPS fcl ${S2G_BULLET_F64_LIBS} ${QHULL_R_LIB})
+  PRIVATE_DEPS fcl TBB::tbb ${S2G_BULLET_F64_LIBS} ${QHULL_R_LIB})
 target_include_directories(s2g_grasp SYSTEM PRIVATE ${S2G_BULLET_INCLUDE_DIR})
 target_compile_definitions(s2g_grasp PRIVATE BT_USE_DOUBLE_PRECISION)

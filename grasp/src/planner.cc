@@ -120,6 +120,7 @@ core::Status GraspPlanOptions::Validate() const {
     err << "support_clearance_m must be >= 0 (got " << support_clearance_m << "); ";
   if (!(closing_tolerance_m >= 0))
     err << "closing_tolerance_m must be >= 0 (got " << closing_tolerance_m << "); ";
+  if (auto st = robust.Validate(); !st.ok()) err << st.message() << "; ";
   const std::string s = err.str();
   return s.empty() ? core::Status::Ok() : core::Status::Fail("GraspPlanOptions: " + s);
 }
@@ -146,8 +147,15 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   const core::AabbTree tree(object);
   const CollisionScene scene(object, support, options.support_clearance_m);
   const double cos_cone = std::cos(std::atan(options.friction));
-  const double torsion = SoftContactTorsionalFriction(options.friction, options.pad_contact_radius_m);
-  const QualityOptions quality{options.friction, options.cone_edges};
+  QualityOptions quality;
+  quality.friction = options.friction;
+  quality.cone_edges = options.cone_edges;
+  quality.model = options.contact_model;
+  QualityOptions with_volume = quality;
+  with_volume.volume = true;
+  // The robust ε of pair k draws from its own stream of a seed taken from a copy of rng (the
+  // candidates' own draws stay as they were), so it does not depend on which other pairs needed one.
+  const std::uint64_t robust_seed = core::Rng(rng).NextU64();
   const double max_width = gripper.max_opening_m - 2.0 * options.closing_tolerance_m;
 
   GraspPlan plan;
@@ -177,8 +185,12 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
     ++pairs;
 
     const Eigen::Vector3d q = hit->point;
-    const std::vector<Contact> contacts = {{p, -n_p, torsion}, {q, -n_q, torsion}};
-    const GraspQuality gq = FerrariCannyL1(contacts, mass.centroid, mass.max_radius, quality);
+    const std::vector<Contact> contacts = {{p, -n_p, options.pad_contact_radius_m},
+                                           {q, -n_q, options.pad_contact_radius_m}};
+    const GraspQuality gq = FerrariCannyL1(contacts, mass.centroid, mass.max_radius, with_volume);
+    const double min_friction =
+        MinForceClosureFriction(contacts, mass.centroid, mass.max_radius, quality);
+    const std::size_t first = plan.grasps.size();
 
     const Eigen::Vector3d x = (q - p) / width;
     const Eigen::Vector3d u = core::AnyOrthogonal(x), v = x.cross(u);
@@ -196,8 +208,20 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
       g.normal_a = n_p;
       g.normal_b = n_q;
       g.epsilon = gq.epsilon;
+      g.wrench_volume = gq.volume;
+      g.min_friction = min_friction;
       g.collision_free = !GraspCollides(scene, gripper, g.X_WG, width, options.closing_tolerance_m);
       plan.grasps.push_back(g);
+    }
+    const auto free = std::find_if(plan.grasps.begin() + static_cast<std::ptrdiff_t>(first),
+                                   plan.grasps.end(), [](const Grasp& g) { return g.collision_free; });
+    if (gq.force_closed && free != plan.grasps.end()) {
+      core::Rng pair_rng(robust_seed, static_cast<std::uint64_t>(pairs));
+      const double robust =
+          RobustEpsilon(tree, mass.centroid, mass.max_radius, free->X_WG, gripper.max_opening_m,
+                        options.pad_contact_radius_m, quality, options.robust, pair_rng);
+      for (auto it = plan.grasps.begin() + static_cast<std::ptrdiff_t>(first); it != plan.grasps.end(); ++it)
+        it->robust_epsilon = robust;
     }
   }
 
@@ -205,6 +229,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   const Eigen::Vector3d down = -support.normal;
   std::stable_sort(plan.grasps.begin(), plan.grasps.end(), [&](const Grasp& a, const Grasp& b) {
     if (good(a) != good(b)) return good(a);
+    if (a.robust_epsilon != b.robust_epsilon) return a.robust_epsilon > b.robust_epsilon;
     if (a.epsilon != b.epsilon) return a.epsilon > b.epsilon;
     return a.X_WG.linear().col(2).dot(down) > b.X_WG.linear().col(2).dot(down);
   });

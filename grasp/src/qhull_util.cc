@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <vector>
 
 extern "C" {
@@ -10,15 +11,15 @@ extern "C" {
 }
 
 namespace s2g::grasp::internal {
+namespace {
 
-HullSummary ComputeHull(const Eigen::MatrixXd& points) {
-  HullSummary out;
+/// Runs Qhull on the columns of `points` with `flags` and calls `visit(qh)` on success; returns
+/// Qhull's own message on failure.
+template <class Visit>
+core::Status RunQhull(const Eigen::MatrixXd& points, const char* flags, Visit&& visit) {
   const int dim = static_cast<int>(points.rows());
   const int n = static_cast<int>(points.cols());
-  if (dim < 2 || n < dim + 1) {
-    out.status = core::Status::Fail("ComputeHull: need at least dim + 1 points");
-    return out;
-  }
+  if (dim < 2 || n < dim + 1) return core::Status::Fail("ComputeHull: need at least dim + 1 points");
   std::vector<coordT> coords(points.data(), points.data() + points.size());  // column-major = per point
   // Capture Qhull's messages instead of printing them (open_memstream is POSIX).
   char* err_buf = nullptr;
@@ -28,10 +29,26 @@ HullSummary ComputeHull(const Eigen::MatrixXd& points) {
   qhT qh_storage;
   qhT* qh = &qh_storage;
   qh_zero(qh, err_file);
+  std::string flag_copy = flags;
+  const int exit_code = qh_new_qhull(qh, dim, n, coords.data(), False, flag_copy.data(), nullptr, err_file);
+  if (exit_code == 0) visit(qh);
+  qh_freeqhull(qh, !qh_ALL);
+  int cur_long = 0, tot_long = 0;
+  qh_memfreeshort(qh, &cur_long, &tot_long);
+  if (err_file) std::fclose(err_file);
+  std::string message = err_buf ? std::string(err_buf, err_len) : std::string();
+  std::free(err_buf);
+  if (exit_code != 0)
+    return core::Status::Fail("Qhull failed (exit code " + std::to_string(exit_code) + "): " + message.substr(0, 400));
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+HullSummary ComputeHull(const Eigen::MatrixXd& points, bool volume) {
+  HullSummary out;
   // Qt: triangulated output; FA: compute the total volume.
-  char flags[] = "qhull Qt FA";
-  const int exit_code = qh_new_qhull(qh, dim, n, coords.data(), False, flags, nullptr, err_file);
-  if (exit_code == 0) {
+  out.status = RunQhull(points, volume ? "qhull Qt FA" : "qhull Qt", [&](qhT* qh) {
     double min_dist = std::numeric_limits<double>::infinity();
     facetT* facet;
     FORALLfacets {
@@ -40,17 +57,27 @@ HullSummary ComputeHull(const Eigen::MatrixXd& points) {
     }
     out.min_inner_distance = min_dist;
     out.volume = qh->totvol;
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int cur_long = 0, tot_long = 0;
-  qh_memfreeshort(qh, &cur_long, &tot_long);
-  if (err_file) std::fclose(err_file);
-  std::string message = err_buf ? std::string(err_buf, err_len) : std::string();
-  std::free(err_buf);
-  if (exit_code != 0) {
-    out.status = core::Status::Fail("Qhull failed (exit code " + std::to_string(exit_code) +
-                                    "): " + message.substr(0, 400));
-  }
+  });
+  return out;
+}
+
+Hull3Facets ComputeHull3Facets(const Eigen::Matrix3Xd& points) {
+  Hull3Facets out;
+  out.status = RunQhull(points, "qhull Qt", [&](qhT* qh) {
+    std::map<unsigned, int> index;
+    facetT* facet;
+    FORALLfacets {
+      index[facet->id] = static_cast<int>(out.normals.size());
+      out.normals.emplace_back(facet->normal[0], facet->normal[1], facet->normal[2]);
+      out.offsets.push_back(-facet->offset);
+    }
+    FORALLfacets {
+      facetT *neighbor, **neighborp;
+      FOREACHneighbor_(facet) {
+        if (facet->id < neighbor->id) out.edges.emplace_back(index[facet->id], index[neighbor->id]);
+      }
+    }
+  });
   return out;
 }
 

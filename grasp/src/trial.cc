@@ -200,7 +200,7 @@ TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double 
   if (R_WB.determinant() < 0) R_WB.col(2) *= -1.0;
   const Eigen::Matrix3Xd vertices_B =
       R_WB.transpose() * (ground_truth_object.vertices.colwise() - mp.centroid);
-  const internal::HullSummary hull = internal::ComputeHull(ground_truth_object.vertices);
+  const internal::HullSummary hull = internal::ComputeHull(ground_truth_object.vertices, /*volume=*/true);
   if (!hull.status.ok()) {
     result.status = core::Status::Fail("convex hull of the object failed: " + hull.status.message());
     result.message = result.status.message();

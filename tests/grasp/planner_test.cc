@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include <cmath>
 
 #include "s2g/core/mesh.h"
@@ -73,13 +76,30 @@ TEST(grasp_PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
                                     options.support_clearance_m));
   }
   EXPECT_EQ(checked, plan.collision_free);
-  // Best first: the first grasp is collision-free and force-closed; ε never increases along the
-  // collision-free, force-closed prefix.
+  // Best first: the first grasp is collision-free and force-closed; the robust ε never increases
+  // along the collision-free, force-closed prefix.
   ASSERT_GT(plan.force_closed, 0);
   EXPECT_TRUE(plan.grasps.front().collision_free);
   EXPECT_GT(plan.grasps.front().epsilon, 0.0);
   for (int i = 1; i < plan.force_closed; ++i)
-    EXPECT_LE(plan.grasps[i].epsilon, plan.grasps[i - 1].epsilon);
+    EXPECT_LE(plan.grasps[i].robust_epsilon, plan.grasps[i - 1].robust_epsilon);
+  // The robust ε separates the candidates (the nominal ε of a soft pinch barely does): its spread
+  // over the force-closed, collision-free grasps.
+  std::vector<double> robust, nominal;
+  for (int i = 0; i < plan.force_closed; ++i) {
+    robust.push_back(plan.grasps[i].robust_epsilon);
+    nominal.push_back(plan.grasps[i].epsilon);
+  }
+  std::sort(robust.begin(), robust.end());
+  std::sort(nominal.begin(), nominal.end());
+  const auto quantile = [](const std::vector<double>& v, double q) { return v[static_cast<std::size_t>(q * (v.size() - 1))]; };
+  std::printf("%d grasps: robust eps 10/50/90%% %.5f %.5f %.5f, nominal eps %.5f %.5f %.5f\n", plan.force_closed,
+              quantile(robust, 0.1), quantile(robust, 0.5), quantile(robust, 0.9), quantile(nominal, 0.1),
+              quantile(nominal, 0.5), quantile(nominal, 0.9));
+  // Measured (seed 11): 61 grasps, robust 0.0057 / 0.0097 / 0.0161 (90/10 ratio 2.8), nominal
+  // 0.0191 / 0.0217 / 0.0242 (1.27).
+  EXPECT_GT(quantile(robust, 0.9), 2.5 * quantile(robust, 0.1));
+  EXPECT_LT(quantile(nominal, 0.9), 1.35 * quantile(nominal, 0.1));
 }
 
 TEST(grasp_PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {

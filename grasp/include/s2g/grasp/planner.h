@@ -6,6 +6,8 @@
 #include "s2g/core/status.h"
 #include "s2g/core/types.h"
 #include "s2g/grasp/gripper.h"
+#include "s2g/grasp/quality.h"
+#include "s2g/grasp/robust.h"
 
 namespace s2g::grasp {
 
@@ -17,7 +19,12 @@ struct Grasp {
   Eigen::Vector3d contact_b = Eigen::Vector3d::Zero();  ///< under finger b (at +x of G)
   Eigen::Vector3d normal_a = Eigen::Vector3d::Zero();   ///< outward unit surface normal at a
   Eigen::Vector3d normal_b = Eigen::Vector3d::Zero();   ///< outward unit surface normal at b
-  double epsilon = 0.0;         ///< Ferrari–Canny L1 ε with soft pad contacts (quality.h)
+  double epsilon = 0.0;         ///< Ferrari–Canny L1 ε at the planned contacts and μ (quality.h)
+  double robust_epsilon = 0.0;  ///< mean ε under pose and friction perturbations (robust.h)
+  double wrench_volume = 0.0;   ///< grasp-wrench-space volume at the planned contacts and μ
+  /// Smallest μ of MinFrictionLadder() (0.2 … 1.2) at which the contacts are force-closed; < 0 when
+  /// none is.
+  double min_friction = -1.0;
   bool collision_free = false;  ///< open gripper, closing fingers and palm clear of object and support
 };
 
@@ -28,12 +35,14 @@ struct GraspPlanOptions {
   /// rubber-pad-on-cardboard/plastic value (Dex-Net uses 0.5 as well).
   double friction = 0.5;
   int cone_edges = 8;          ///< friction-cone edges for ε
+  ContactModel contact_model = ContactModel::kSoft;  ///< how the pads transmit wrenches (quality.h)
+  RobustQualityOptions robust;  ///< perturbations of the robust ε, which ranks the grasps
   int approach_samples = 8;    ///< approach directions (rotations about the grasp axis) per pair
   /// The grasp axis at a sampled point deviates from the inward normal by a random tangent offset
   /// of at most this fraction of μ (1 = the whole friction cone, as Dex-Net samples). Larger tilts
   /// rarely pass the pad check on flat faces: the pad's edge touches before its centre.
   double axis_cone_fraction = 0.25;
-  /// Radius of the pad's contact patch for the soft-contact torsional friction (quality.h).
+  /// Radius of the pad's contact patch: the soft contact's torsion (quality.h).
   double pad_contact_radius_m = 0.005;
   double support_clearance_m = 0.002;  ///< the gripper must stay this far above the support plane
   /// How far in front of its contact a closing finger may first touch the object and still count
@@ -43,8 +52,8 @@ struct GraspPlanOptions {
 };
 
 struct GraspPlan {
-  /// All grasps, best first: collision-free and force-closed by decreasing ε (ties: approach most
-  /// against the support normal first), then the rest.
+  /// All grasps, best first: collision-free and force-closed by decreasing robust ε (ties: ε, then
+  /// approach most against the support normal first), then the rest.
   std::vector<Grasp> grasps;
   int sampled = 0;          ///< grasps evaluated (antipodal pairs × approach samples)
   int collision_free = 0;
@@ -52,7 +61,10 @@ struct GraspPlan {
   core::Status status;      ///< fails when no collision-free, force-closed grasp was found
 };
 
-/// Samples antipodal contact pairs on `object` (closed mesh, world frame), scores them by ε, tries
+/// Samples antipodal contact pairs on `object` (closed mesh, world frame), scores them by ε, the
+/// robust ε (computed once per pair, on pairs with a collision-free approach: its perturbations are
+/// isotropic, so the approach about the grasp axis does not change it), the wrench-space volume and
+/// the minimum friction, tries
 /// `approach_samples` approach directions each and checks the gripper with FCL against the object
 /// and the support. `support` is the table plane (normal up, the object above it); no part of the
 /// gripper may go below it. Same rng state and inputs give identical plans.
