@@ -121,6 +121,36 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
 }
 
 // ------------------------------------------------------------------------------------------ grasps
+grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_t target_label) {
+  grasp::TrialScene world;
+  bool found = false;
+  for (const scenes::SceneObject& o : scene.objects) {
+    if (o.label == target_label) {
+      world.target = world.bodies.size();
+      found = true;
+    }
+    world.bodies.push_back({o.name, o.mesh, o.shape == scenes::Shape::kTerrain ? 0.0 : o.mass_kg});
+  }
+  if (!found) throw core::Error("GroundTruthTrialScene: no object with label " + std::to_string(target_label));
+  if (scene.support) world.static_boxes.push_back({"support", *scene.support});
+  for (std::size_t i = 0; i < scene.shelves.size(); ++i)
+    world.static_boxes.push_back({"shelf " + std::to_string(i + 1), scene.shelves[i]});
+  // A freely placed target stands on the ground at its lowest point: give it a ground slab unless
+  // a board's top is that plane.
+  const scenes::SceneObject& target = scene.objects[world.target];
+  world.up = target.stands_on.normal.normalized();
+  bool on_board = false;
+  for (const auto& [name, box] : world.static_boxes) {
+    const Eigen::Vector3d top = box.center + 0.5 * box.size.z() * box.rotation.col(2);
+    on_board = on_board || std::abs(target.stands_on.SignedDistance(top)) < 1e-6;
+  }
+  if (!on_board) {
+    const grasp::TrialScene ground = grasp::SingleObjectScene(target.mesh, target.mass_kg, target.stands_on);
+    world.static_boxes.push_back({"ground", ground.static_boxes.front().second});
+  }
+  return world;
+}
+
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world, const GraspRunOptions& o) {
   GraspRun run;
   if (world.support_planes.empty()) return run;
@@ -133,28 +163,37 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
     summary.model_label = m.label;
     summary.object_name = gt ? gt->name : "";
     core::Rng rng(o.seed, 1000 + m.label);
-    const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, m.stands_on, o.gripper, o.plan, rng);
+    // The planning world: every other modelled object (the support is the plane it stands on).
+    std::vector<const core::TriangleMesh*> others;
+    for (std::size_t j = 0; j < world.objects.size(); ++j)
+      if (j != i && world.objects[j].type() != "plane") others.push_back(&world.objects[j].mesh);
+    grasp::GraspPlanOptions plan_options = o.plan;
+    plan_options.approach_m = o.trial.pre_grasp_m;
+    const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, m.stands_on, others, o.gripper, plan_options, rng);
     summary.sampled = plan.sampled;
     summary.collision_free = plan.collision_free;
     summary.force_closed = plan.force_closed;
     summary.status = plan.status.message();
     run.plans.push_back(summary);
     if (!gt || !plan.status.ok()) continue;
-    // The ground truth rests on its table top or shelf, or (placed freely) on the ground at its lowest point.
-    const core::Plane& gt_support = gt->stands_on;
-    int executed = 0;
-    for (std::size_t r = 0; r < plan.grasps.size() && executed < o.grasps_per_object; ++r) {
+    const grasp::TrialScene world_gt = GroundTruthTrialScene(scene, gt->label);
+    std::vector<grasp::Grasp> grasps;
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t r = 0; r < plan.grasps.size() && static_cast<int>(grasps.size()) < o.grasps_per_object; ++r) {
       const grasp::Grasp& g = plan.grasps[r];
       if (!g.collision_free || g.epsilon <= 0) break;  // sorted: the rest are worse
+      grasps.push_back(g);
+      seeds.push_back(o.seed * 7919 + m.label * 31 + r);
+    }
+    const auto trials = grasp::RunGraspTrials(world_gt, o.gripper, grasps, o.trial, seeds);
+    for (std::size_t r = 0; r < grasps.size(); ++r) {
       GraspOutcome out;
       out.object_name = gt->name;
       out.model_label = m.label;
       out.rank = static_cast<int>(r);
-      out.grasp = g;
-      out.trial = grasp::RunGraspTrial(gt->mesh, gt->mass_kg, gt_support, o.gripper, g, o.trial,
-                                       o.seed * 7919 + m.label * 31 + r);
+      out.grasp = grasps[r];
+      out.trial = trials[r];
       run.outcomes.push_back(out);
-      ++executed;
     }
   }
   return run;
@@ -173,11 +212,18 @@ std::string GraspRunToJson(const GraspRun& run) {
                       {"model_label", g.model_label},
                       {"rank", g.rank},
                       {"epsilon", g.grasp.epsilon},
+                      {"robust_epsilon", g.grasp.robust_epsilon},
+                      {"min_friction", g.grasp.min_friction},
                       {"width_m", g.grasp.width_m},
                       {"X_WG", {{"position", v3(g.grasp.X_WG.translation())}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
                       {"contacts", {v3(g.grasp.contact_a), v3(g.grasp.contact_b)}},
                       {"success", g.trial.success},
                       {"object_lift_m", g.trial.object_lift_m},
+                      {"outcome", grasp::TrialFailureName(g.trial.failure)},
+                      {"collided_with", g.trial.collided_with},
+                      {"slip_m", g.trial.slip_m},
+                      {"drop_time_s", g.trial.drop_time_s ? json(*g.trial.drop_time_s) : json(nullptr)},
+                      {"friction", g.trial.friction},
                       {"message", g.trial.message}});
   }
   return json({{"format", "s2g-grasps/1"}, {"gripper", "panda"}, {"plans", plans}, {"grasps", grasps}}).dump(2) + "\n";

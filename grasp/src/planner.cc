@@ -29,34 +29,53 @@ fcl::Transform3d BoxTransform(const core::Box& box) {
   return T;
 }
 
-/// FCL scene of one object and its support; checks boxes against both.
-class CollisionScene {
- public:
-  CollisionScene(const core::TriangleMesh& object, const core::Plane& support, double clearance)
-      : tree_(object) {
+/// A closed mesh for FCL (OBBRSS BVH) with its AABB tree for containment.
+struct MeshCollider {
+  explicit MeshCollider(const core::TriangleMesh& mesh) : tree(mesh) {
     auto model = std::make_shared<BvhModel>();
-    std::vector<fcl::Vector3d> vertices(object.num_vertices());
-    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = object.vertices.col(i);
-    std::vector<fcl::Triangle> triangles(object.num_faces());
+    std::vector<fcl::Vector3d> vertices(mesh.num_vertices());
+    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = mesh.vertices.col(i);
+    std::vector<fcl::Triangle> triangles(mesh.num_faces());
     for (std::size_t f = 0; f < triangles.size(); ++f)
-      triangles[f] = fcl::Triangle(object.faces(0, f), object.faces(1, f), object.faces(2, f));
+      triangles[f] = fcl::Triangle(mesh.faces(0, f), mesh.faces(1, f), mesh.faces(2, f));
     model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
     model->addSubModel(vertices, triangles);
     model->endModel();
-    object_ = std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity());
+    object = std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity());
+  }
+  core::AabbTree tree;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+};
+
+/// FCL scene of the planning world: the object, the other modelled objects and the support;
+/// checks boxes against them.
+class CollisionScene {
+ public:
+  CollisionScene(const core::TriangleMesh& object, const core::Plane& support,
+                 const std::vector<const core::TriangleMesh*>& obstacles, double clearance)
+      : object_(object) {
+    for (const core::TriangleMesh* m : obstacles)
+      if (m && !m->empty()) obstacles_.push_back(std::make_unique<MeshCollider>(*m));
     // The solid below the support, raised by the clearance: n·p + d <= clearance.
     auto half = std::make_shared<fcl::Halfspaced>(support.normal, clearance - support.d);
     support_ = std::make_unique<fcl::CollisionObjectd>(half, fcl::Transform3d::Identity());
   }
 
-  bool HitsObject(const core::Box& box) const {
-    // A box wholly inside the object touches no triangle: test containment of its centre too.
-    if (tree_.Contains(box.center)) return true;
-    return Collide(*object_, box);
+  bool HitsObject(const core::Box& box) const { return Hits(object_, box); }
+  /// The support or any other modelled object.
+  bool HitsWorld(const core::Box& box) const {
+    if (Collide(*support_, box)) return true;
+    for (const auto& o : obstacles_)
+      if (Hits(*o, box)) return true;
+    return false;
   }
-  bool HitsSupport(const core::Box& box) const { return Collide(*support_, box); }
 
  private:
+  static bool Hits(const MeshCollider& m, const core::Box& box) {
+    // A box wholly inside the mesh touches no triangle: test containment of its centre too.
+    if (m.tree.Contains(box.center)) return true;
+    return Collide(*m.object, box);
+  }
   static bool Collide(const fcl::CollisionObjectd& a, const core::Box& box) {
     fcl::CollisionObjectd b(std::make_shared<fcl::Boxd>(box.size), BoxTransform(box));
     // Only a yes/no answer is needed here, so the default request (1 contact, no contact info)
@@ -67,10 +86,19 @@ class CollisionScene {
     return result.isCollision();
   }
 
-  core::AabbTree tree_;
-  std::unique_ptr<fcl::CollisionObjectd> object_;
+  MeshCollider object_;
+  std::vector<std::unique_ptr<MeshCollider>> obstacles_;
   std::unique_ptr<fcl::CollisionObjectd> support_;
 };
+
+/// `box` (axis-aligned in G) stretched back along G's z by `back`: the volume it sweeps on an
+/// approach from `back` behind.
+core::Box SweptBack(const core::Box& box, const core::Pose& X_WG, double back) {
+  core::Box swept = box;
+  swept.size.z() += back;
+  swept.center -= 0.5 * back * X_WG.linear().col(2);
+  return swept;
+}
 
 /// The volume a finger sweeps while closing from `open_m` to `closed_m` (pad openings), in W.
 core::Box SweptFinger(const GripperModel& gripper, const core::Pose& X_WG, double side,
@@ -87,14 +115,17 @@ core::Box SweptFinger(const GripperModel& gripper, const core::Pose& X_WG, doubl
 }
 
 bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
-                   const core::Pose& X_WG, double width, double tolerance) {
+                   const core::Pose& X_WG, double width, double tolerance, double approach_m) {
   const double open = gripper.max_opening_m;
-  const auto boxes = GripperBoxes(gripper, open, X_WG);
-  if (scene.HitsSupport(boxes[0]) || scene.HitsObject(boxes[0])) return true;
+  // The open gripper on its approach from approach_m back must meet nothing.
+  for (const core::Box& box : GripperBoxes(gripper, open, X_WG)) {
+    const core::Box swept = SweptBack(box, X_WG, approach_m);
+    if (scene.HitsWorld(swept) || scene.HitsObject(swept)) return true;
+  }
   for (double side : {-1.0, 1.0}) {
     // Nothing but the pad contact may be touched while closing: the sweep up to `tolerance` in
-    // front of the contact must be clear of the object, and the whole sweep clear of the support.
-    if (scene.HitsSupport(SweptFinger(gripper, X_WG, side, open, width))) return true;
+    // front of the contact must be clear of the object, and the whole sweep clear of the rest.
+    if (scene.HitsWorld(SweptFinger(gripper, X_WG, side, open, width))) return true;
     if (scene.HitsObject(SweptFinger(gripper, X_WG, side, open, width + 2.0 * tolerance)))
       return true;
   }
@@ -120,6 +151,7 @@ core::Status GraspPlanOptions::Validate() const {
     err << "support_clearance_m must be >= 0 (got " << support_clearance_m << "); ";
   if (!(closing_tolerance_m >= 0))
     err << "closing_tolerance_m must be >= 0 (got " << closing_tolerance_m << "); ";
+  if (!(approach_m >= 0) || !std::isfinite(approach_m)) err << "approach_m must be finite and >= 0 (got " << approach_m << "); ";
   if (auto st = robust.Validate(); !st.ok()) err << st.message() << "; ";
   const std::string s = err.str();
   return s.empty() ? core::Status::Ok() : core::Status::Fail("GraspPlanOptions: " + s);
@@ -130,14 +162,20 @@ bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& sup
                         double support_clearance_m) {
   if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
   if (object.empty()) throw core::Error("GripperInCollision: empty object mesh");
-  const CollisionScene scene(object, support, support_clearance_m);
+  const CollisionScene scene(object, support, {}, support_clearance_m);
   for (const core::Box& box : GripperBoxes(gripper, opening_m, X_WG))
-    if (scene.HitsSupport(box) || scene.HitsObject(box)) return true;
+    if (scene.HitsWorld(box) || scene.HitsObject(box)) return true;
   return false;
 }
 
 GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
                      const GripperModel& gripper, const GraspPlanOptions& options, core::Rng& rng) {
+  return PlanGrasps(object, support, {}, gripper, options, rng);
+}
+
+GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
+                     const std::vector<const core::TriangleMesh*>& obstacles, const GripperModel& gripper,
+                     const GraspPlanOptions& options, core::Rng& rng) {
   if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
   if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
   if (object.empty()) throw core::Error("PlanGrasps: empty object mesh");
@@ -145,7 +183,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
 
   const internal::MassProperties mass = internal::ComputeMassProperties(object);
   const core::AabbTree tree(object);
-  const CollisionScene scene(object, support, options.support_clearance_m);
+  const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
   const double cos_cone = std::cos(std::atan(options.friction));
   QualityOptions quality;
   quality.friction = options.friction;
@@ -210,7 +248,8 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
       g.epsilon = gq.epsilon;
       g.wrench_volume = gq.volume;
       g.min_friction = min_friction;
-      g.collision_free = !GraspCollides(scene, gripper, g.X_WG, width, options.closing_tolerance_m);
+      g.collision_free =
+          !GraspCollides(scene, gripper, g.X_WG, width, options.closing_tolerance_m, options.approach_m);
       plan.grasps.push_back(g);
     }
     const auto free = std::find_if(plan.grasps.begin() + static_cast<std::ptrdiff_t>(first),

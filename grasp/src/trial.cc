@@ -1,6 +1,7 @@
 #include "s2g/grasp/trial.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -9,6 +10,8 @@
 // Bullet is linked in double precision (the -float64 libraries, see grasp/CMakeLists.txt), which
 // defines BT_USE_DOUBLE_PRECISION for this file: btScalar is double, matching Eigen's doubles.
 #include <btBulletDynamicsCommon.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
 
@@ -24,6 +27,21 @@ namespace {
 
 constexpr double kMargin = 0.001;  // Bullet's default 0.04 m would swallow a 12 mm finger.
 constexpr double kTouchM = 0.0005;  // a finger touches the object at a contact closer than this
+constexpr double kHoldTouchM = 0.002;  // at the end, a finger still holds the object within this
+/// Per-trial friction draws are truncated to this range (as the robust ε's, robust.h).
+constexpr double kMinFriction = 0.1, kMaxFriction = 1.0;
+/// A convex hull whose volume the mesh fills to this fraction makes the body a convex hull shape.
+constexpr double kConvexVolumeFraction = 0.99;
+/// Stalled fingers: closing at less than this fraction of the commanded speed for kStallSteps steps.
+constexpr double kStallFraction = 0.05;
+constexpr int kStallSteps = 10;
+/// Gains of the fingers' mirror coupling (SimGripper::Drive), for ~0.3 kg between 50 g fingers:
+/// 10 N per mm of asymmetry, about critically damped.
+constexpr double kCouplingNPerM = 1e4, kCouplingNsPerM = 110.0;
+/// The object has left the fingers when it touched neither for this long.
+constexpr double kDropS = 0.1;
+/// The slab under a single object's support plane (SingleObjectScene).
+constexpr double kSlabSizeM = 4.0, kSlabThicknessM = 0.1;
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -82,6 +100,13 @@ class PhysicsWorld {
     return raw;
   }
   void Step(double dt) { world_.stepSimulation(dt, 0); }
+  /// The first body in `others` that `a` touches closer than `distance`, or nullptr.
+  const btCollisionObject* TouchingAny(const btCollisionObject* a, const std::vector<const btCollisionObject*>& others,
+                                       double distance) {
+    for (const btCollisionObject* b : others)
+      if (Touching(a, b, distance)) return b;
+    return nullptr;
+  }
   /// True when the two bodies have a contact point closer than `distance`.
   bool Touching(const btCollisionObject* a, const btCollisionObject* b, double distance) {
     for (int i = 0; i < dispatcher_.getNumManifolds(); ++i) {
@@ -140,6 +165,21 @@ btCollisionShape* MakeObjectShape(PhysicsWorld& physics, const Eigen::Matrix3Xd&
   return physics.Own(std::move(shape));
 }
 
+/// A static concave mesh: Bullet's BVH triangle mesh (world frame).
+btCollisionShape* MakeStaticMeshShape(PhysicsWorld& physics, const core::TriangleMesh& mesh) {
+  auto indices = std::make_unique<std::vector<int>>(mesh.faces.data(), mesh.faces.data() + mesh.faces.size());
+  auto coords = std::make_unique<std::vector<btScalar>>(mesh.vertices.data(), mesh.vertices.data() + mesh.vertices.size());
+  auto array = std::make_unique<btTriangleIndexVertexArray>(
+      static_cast<int>(mesh.faces.cols()), indices->data(), 3 * static_cast<int>(sizeof(int)),
+      static_cast<int>(mesh.vertices.cols()), coords->data(), 3 * static_cast<int>(sizeof(btScalar)));
+  auto shape = std::make_unique<btBvhTriangleMeshShape>(array.get(), true);
+  shape->setMargin(kMargin);
+  physics.index_buffers.push_back(std::move(indices));
+  physics.vertex_buffers.push_back(std::move(coords));
+  physics.triangle_arrays.push_back(std::move(array));
+  return physics.Own(std::move(shape));
+}
+
 btBoxShape* MakeBox(PhysicsWorld& physics, const Eigen::Vector3d& size) {
   auto box = std::make_unique<btBoxShape>(ToBt(0.5 * size));
   box->setMargin(kMargin);  // btBoxShape keeps its outer size when the margin changes
@@ -147,7 +187,176 @@ btBoxShape* MakeBox(PhysicsWorld& physics, const Eigen::Vector3d& size) {
   return physics.Own(std::move(box));
 }
 
+/// The bodies of the world in Bullet, by name.
+struct NamedBody {
+  const btRigidBody* body;
+  std::string name;
+};
+
+/// Mass properties in the principal frame B and the shape of one trial body.
+struct BodyModel {
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  ///< principal moments
+  bool convex = true;
+};
+
+BodyModel ModelBody(const TrialBody& body) {
+  BodyModel m;
+  const internal::MassProperties mp = internal::ComputeMassProperties(body.mesh);
+  const internal::HullSummary hull = internal::ComputeHull(body.mesh.vertices, /*volume=*/true);
+  if (!hull.status.ok())
+    throw core::Error("RunGraspTrial: convex hull of '" + body.name + "' failed: " + hull.status.message());
+  m.convex = mp.volume >= kConvexVolumeFraction * hull.volume;
+  m.centroid = mp.centroid;
+  if (body.mass_kg > 0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mp.inertia_per_density * (body.mass_kg / mp.volume));
+    m.R_WB = eig.eigenvectors();
+    if (m.R_WB.determinant() < 0) m.R_WB.col(2) *= -1.0;
+    m.inertia = eig.eigenvalues();
+  }
+  return m;
+}
+
+/// The gripper in Bullet: a kinematic palm and two fingers on motorised sliders.
+struct SimGripper {
+  btRigidBody* palm = nullptr;
+  btRigidBody* fingers[2] = {nullptr, nullptr};
+  btSliderConstraint* sliders[2] = {nullptr, nullptr};
+  Eigen::Vector3d p_FPad[2];  ///< each finger's pad centre in its body frame (axes of G)
+  core::Pose X_WG = core::Pose::Identity();  ///< the (perturbed) grasp pose
+  Eigen::Vector3d palm_center_at_grasp = Eigen::Vector3d::Zero();
+  double half_thickness = 0.0;
+
+  /// Moves the palm to the grasp pose offset by `offset` (world).
+  void MovePalm(const Eigen::Vector3d& offset) const {
+    const btTransform X = ToBt(X_WG.linear(), palm_center_at_grasp + offset);
+    palm->getMotionState()->setWorldTransform(X);
+    palm->setWorldTransform(X);
+  }
+  double Position(int i) const {
+    btSliderConstraint* s = sliders[i];
+    s->calculateTransforms(s->getRigidBodyA().getCenterOfMassTransform(), s->getRigidBodyB().getCenterOfMassTransform());
+    return s->getLinearPos() - half_thickness;
+  }
+  double Opening() const { return Position(0) + Position(1); }
+  /// Drives both fingers inwards at `speed` under the squeeze force `force`, mirrored as the
+  /// Panda's and the Robotiq's fingers are (one drive): a PD term on the asymmetry shifts force
+  /// from the inner finger to the outer one, so a pinched object is held at the centre. (Two equal
+  /// force-limited motors alone leave it free to drift along the closing axis: 14 mm in a shake,
+  /// measured.)
+  void Drive(double speed, double force, double dt) {
+    const double asym = 0.5 * (Position(0) - Position(1));
+    const double rate = (asym - last_asym) / dt;
+    last_asym = asym;
+    const double shift = std::clamp(kCouplingNPerM * asym + kCouplingNsPerM * rate, -force, force);
+    sliders[0]->setTargetLinMotorVelocity(-speed);
+    sliders[1]->setTargetLinMotorVelocity(-speed);
+    sliders[0]->setMaxLinMotorForce(force + shift);
+    sliders[1]->setMaxLinMotorForce(force - shift);
+  }
+  double last_asym = 0.0;
+  std::vector<std::pair<const btCollisionObject*, std::string>> Parts() const {
+    return {{palm, "palm"}, {fingers[0], "finger a"}, {fingers[1], "finger b"}};
+  }
+};
+
+/// Adds the gripper open at `X_WG` shifted by `offset` (world), its sliders' motors idle.
+SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const core::Pose& X_WG,
+                      const Eigen::Vector3d& offset, double grip_force) {
+  SimGripper g;
+  g.X_WG = X_WG;
+  g.half_thickness = 0.5 * gripper.finger_thickness_m;
+  const Eigen::Matrix3d R_WG = X_WG.linear();
+  const auto boxes = GripperBoxes(gripper, gripper.max_opening_m, X_WG);
+  g.palm_center_at_grasp = boxes[0].center;
+  const Eigen::Vector3d p_GPalm = X_WG.inverse() * boxes[0].center;
+  g.palm = physics.AddBody(MakeBox(physics, boxes[0].size), 0.0, btVector3(0, 0, 0), ToBt(R_WG, boxes[0].center + offset), 1.0);
+  g.palm->setCollisionFlags(g.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  btBoxShape* finger_shape = MakeBox(physics, boxes[1].size);
+  btVector3 finger_inertia;
+  finger_shape->calculateLocalInertia(gripper.finger_mass_kg, finger_inertia);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector3d p_GFinger = X_WG.inverse() * boxes[1 + i].center;
+    g.p_FPad[i] = Eigen::Vector3d(i == 0 ? g.half_thickness : -g.half_thickness, 0.0, 0.0) -
+                  Eigen::Vector3d(0.0, p_GFinger.y(), p_GFinger.z());
+    g.fingers[i] = physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
+                                   ToBt(R_WG, boxes[1 + i].center + offset), 1.0);
+    // Slider frames: x along the finger's outward direction, on G's x axis: at G's origin on the
+    // palm and at the finger's centre line level with its pad centre on the finger (a slider holds
+    // its two frames on one line; with the finger's own centre there, 17 mm behind the pad along
+    // the approach, the fingers were pulled that much deeper than planned). The slider position is
+    // then the distance from G's origin to the finger's centre line (opening/2 + thickness/2).
+    const Eigen::Matrix3d R_out = i == 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()))
+                                         : Eigen::Matrix3d::Identity();
+    const btTransform frame_palm = ToBt(R_out, -p_GPalm);
+    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d(0.0, g.p_FPad[i].y(), g.p_FPad[i].z()));
+    auto slider = std::make_unique<btSliderConstraint>(*g.palm, *g.fingers[i], frame_palm, frame_finger, true);
+    slider->setLowerLinLimit(g.half_thickness + 0.0005);
+    slider->setUpperLinLimit(0.5 * gripper.max_opening_m + g.half_thickness);
+    slider->setLowerAngLimit(0.0);
+    slider->setUpperAngLimit(0.0);
+    slider->setPoweredLinMotor(true);
+    slider->setTargetLinMotorVelocity(0.0);
+    slider->setMaxLinMotorForce(grip_force);
+    g.sliders[i] = physics.AddConstraint(std::move(slider));
+  }
+  return g;
+}
+
+/// The first world body a gripper part touches, as "<body> (<part>)", or "".
+std::string GripperContact(PhysicsWorld& physics, const SimGripper& g, const std::vector<NamedBody>& world) {
+  for (const auto& [part, part_name] : g.Parts())
+    for (const NamedBody& b : world)
+      if (physics.Touching(part, b.body, kTouchM)) return b.name + " (" + part_name + ")";
+  return "";
+}
+
 }  // namespace
+
+core::Status TrialScene::Validate() const {
+  std::ostringstream err;
+  if (bodies.empty()) err << "no bodies; ";
+  if (target >= bodies.size()) err << "target " << target << " is not a body; ";
+  else if (!(bodies[target].mass_kg > 0)) err << "the target '" << bodies[target].name << "' must have a mass > 0; ";
+  for (const TrialBody& b : bodies) {
+    if (b.mesh.empty()) err << "body '" << b.name << "' has an empty mesh; ";
+    if (!(b.mass_kg >= 0) || !std::isfinite(b.mass_kg)) err << "body '" << b.name << "' has mass " << b.mass_kg << "; ";
+  }
+  for (const auto& [name, box] : static_boxes)
+    if (!(box.size.minCoeff() > 0)) err << "static box '" << name << "' must have positive sizes; ";
+  if (!(std::abs(up.norm() - 1.0) < 1e-6)) err << "up must be a unit vector; ";
+  const std::string s = err.str();
+  return s.empty() ? core::Status::Ok() : core::Status::Fail("TrialScene: " + s);
+}
+
+TrialScene SingleObjectScene(const core::TriangleMesh& object, double mass_kg, const core::Plane& support) {
+  TrialScene scene;
+  scene.bodies.push_back({"object", object, mass_kg});
+  scene.up = support.normal.normalized();
+  core::Box slab;
+  slab.size = Eigen::Vector3d(kSlabSizeM, kSlabSizeM, kSlabThicknessM);
+  // Below the plane, centred under the object.
+  const Eigen::Vector3d c = object.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(object.vertices.rowwise().mean());
+  slab.center = c - (support.SignedDistance(c) / support.normal.norm() + 0.5 * kSlabThicknessM) * scene.up;
+  slab.rotation.col(2) = scene.up;
+  slab.rotation.col(0) = core::AnyOrthogonal(scene.up);
+  slab.rotation.col(1) = scene.up.cross(slab.rotation.col(0));
+  scene.static_boxes.push_back({"support", slab});
+  return scene;
+}
+
+std::string TrialFailureName(TrialFailure failure) {
+  switch (failure) {
+    case TrialFailure::kNone: return "held";
+    case TrialFailure::kPreGraspCollision: return "pre-grasp collision";
+    case TrialFailure::kApproachCollision: return "approach collision";
+    case TrialFailure::kMissed: return "missed";
+    case TrialFailure::kDropped: return "dropped";
+    case TrialFailure::kSlipped: return "slipped";
+  }
+  return "?";
+}
 
 core::Status TrialOptions::Validate() const {
   std::ostringstream err;
@@ -157,14 +366,21 @@ core::Status TrialOptions::Validate() const {
   auto non_negative = [&](const char* name, double v) {
     if (!(v >= 0) || !std::isfinite(v)) err << name << " must be finite and >= 0 (got " << v << "); ";
   };
+  non_negative("pre_grasp_m", pre_grasp_m);
+  positive("approach_speed_mps", approach_speed_mps);
   non_negative("lift_m", lift_m);
   positive("lift_speed_mps", lift_speed_mps);
+  non_negative("shake_amplitude_m", shake_amplitude_m);
+  if (shake_cycles < 0) err << "shake_cycles must be >= 0 (got " << shake_cycles << "); ";
+  positive("shake_s", shake_s);
   non_negative("hold_s", hold_s);
   non_negative("settle_s", settle_s);
   positive("close_speed_mps", close_speed_mps);
   positive("max_close_s", max_close_s);
   if (!(grip_force_n < 0 || grip_force_n > 0)) err << "grip_force_n must be > 0, or < 0 for the gripper's max; ";
-  non_negative("friction", friction);
+  if (!(friction >= kMinFriction && friction <= kMaxFriction))
+    err << "friction must be in [" << kMinFriction << ", " << kMaxFriction << "] (got " << friction << "); ";
+  non_negative("friction_sigma", friction_sigma);
   positive("time_step_s", time_step_s);
   if (time_step_s > 0.02) err << "time_step_s must be <= 0.02 (got " << time_step_s << "); ";
   if (solver_iterations < 1) err << "solver_iterations must be >= 1; ";
@@ -172,176 +388,197 @@ core::Status TrialOptions::Validate() const {
   non_negative("placement_noise_rad", placement_noise_rad);
   if (!(min_lift_fraction > 0 && min_lift_fraction <= 1))
     err << "min_lift_fraction must be in (0, 1] (got " << min_lift_fraction << "); ";
+  positive("max_slip_m", max_slip_m);
   const std::string s = err.str();
   return s.empty() ? core::Status::Ok() : core::Status::Fail("TrialOptions: " + s);
 }
 
-TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double object_mass_kg,
-                          const core::Plane& support, const GripperModel& gripper,
-                          const Grasp& grasp, const TrialOptions& options, std::uint64_t seed) {
+TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, const Grasp& grasp,
+                          const TrialOptions& options, std::uint64_t seed) {
   if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
   if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
-  if (ground_truth_object.empty()) throw core::Error("RunGraspTrial: empty object mesh");
-  if (!(object_mass_kg > 0))
-    throw core::Error("RunGraspTrial: object_mass_kg must be > 0 (got " +
-                      std::to_string(object_mass_kg) + ")");
-  ground_truth_object.CheckConsistent();
+  if (auto st = scene.Validate(); !st.ok()) throw core::Error(st.message());
+  for (const TrialBody& b : scene.bodies) b.mesh.CheckConsistent();
 
   TrialResult result;
-  const Eigen::Vector3d up = support.normal.normalized();
+  const Eigen::Vector3d up = scene.up;
   const double dt = options.time_step_s;
   const double grip_force = options.grip_force_n > 0 ? options.grip_force_n : gripper.max_grip_force_n;
+  auto steps = [dt](double seconds) { return static_cast<int>(std::lround(seconds / dt)); };
 
-  // Object: uniform density, body frame at the centroid along the principal axes.
-  const internal::MassProperties mp = internal::ComputeMassProperties(ground_truth_object);
-  const Eigen::Matrix3d inertia = mp.inertia_per_density * (object_mass_kg / mp.volume);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
-  Eigen::Matrix3d R_WB = eig.eigenvectors();
-  if (R_WB.determinant() < 0) R_WB.col(2) *= -1.0;
-  const Eigen::Matrix3Xd vertices_B =
-      R_WB.transpose() * (ground_truth_object.vertices.colwise() - mp.centroid);
-  const internal::HullSummary hull = internal::ComputeHull(ground_truth_object.vertices, /*volume=*/true);
-  if (!hull.status.ok()) {
-    result.status = core::Status::Fail("convex hull of the object failed: " + hull.status.message());
-    result.message = result.status.message();
-    return result;
-  }
-  const bool convex = mp.volume >= 0.99 * hull.volume;
-
-  PhysicsWorld physics(-9.81 * up, options.solver_iterations);
-  auto* plane = physics.Own(std::make_unique<btStaticPlaneShape>(ToBt(up), -support.d));
-  // Bullet multiplies the two bodies' friction coefficients: give μ to the object and 1 to the
-  // support and fingers, so every pair with the object has μ.
-  physics.AddBody(plane, 0.0, btVector3(0, 0, 0), btTransform::getIdentity(), 1.0);
-  btCollisionShape* object_shape =
-      MakeObjectShape(physics, vertices_B, ground_truth_object.faces, convex);
-  btRigidBody* object = physics.AddBody(object_shape, object_mass_kg, ToBt(eig.eigenvalues()),
-                                        ToBt(R_WB, mp.centroid), options.friction);
-  object->setRollingFriction(0.0);
-
-  auto com_height = [&] { return up.dot(ToEigen(object->getCenterOfMassPosition())); };
-  const int settle_steps = static_cast<int>(std::lround(options.settle_s / dt));
-  for (int i = 0; i < settle_steps; ++i) physics.Step(dt);
-  const double start_height = com_height();
-
-  // Gripper, placed open at the (optionally perturbed) grasp pose.
+  // The trial's draws: placement error, then friction.
   core::Rng rng(seed);
   Eigen::Vector3d dp, dw;
   for (int i = 0; i < 3; ++i) dp[i] = options.placement_noise_m * rng.Normal();
   for (int i = 0; i < 3; ++i) dw[i] = options.placement_noise_rad * rng.Normal();
+  result.friction = options.friction;
+  if (options.friction_sigma > 0) {
+    do result.friction = options.friction + options.friction_sigma * rng.Normal();
+    while (result.friction < kMinFriction || result.friction > kMaxFriction);
+  }
+
+  // World: static boxes, then the bodies (the target's model kept for the report).
+  PhysicsWorld physics(-9.81 * up, options.solver_iterations);
+  std::vector<NamedBody> world;
+  for (const auto& [name, box] : scene.static_boxes) {
+    auto* b = physics.AddBody(MakeBox(physics, box.size), 0.0, btVector3(0, 0, 0), ToBt(box.rotation, box.center), 1.0);
+    world.push_back({b, name});
+  }
+  btRigidBody* object = nullptr;
+  bool target_convex = true;
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const TrialBody& body = scene.bodies[i];
+    const BodyModel m = ModelBody(body);
+    btRigidBody* rb = nullptr;
+    if (body.mass_kg > 0) {
+      const Eigen::Matrix3Xd vertices_B = m.R_WB.transpose() * (body.mesh.vertices.colwise() - m.centroid);
+      rb = physics.AddBody(MakeObjectShape(physics, vertices_B, body.mesh.faces, m.convex), body.mass_kg,
+                           ToBt(m.inertia), ToBt(m.R_WB, m.centroid), result.friction);
+      rb->setRollingFriction(0.0);
+    } else {
+      btCollisionShape* shape = m.convex ? MakeObjectShape(physics, body.mesh.vertices, body.mesh.faces, true)
+                                         : MakeStaticMeshShape(physics, body.mesh);
+      rb = physics.AddBody(shape, 0.0, btVector3(0, 0, 0), btTransform::getIdentity(), result.friction);
+    }
+    world.push_back({rb, body.name});
+    if (i == scene.target) {
+      object = rb;
+      target_convex = m.convex;
+    }
+  }
+  auto com_height = [&] { return up.dot(ToEigen(object->getCenterOfMassPosition())); };
+  for (int i = 0, n = steps(options.settle_s); i < n; ++i) physics.Step(dt);
+  const double start_height = com_height();
+
+  // The (perturbed) grasp pose; the gripper appears open at the pre-grasp pose.
   core::Pose X_WG = grasp.X_WG;
   X_WG.translation() += dp;
   if (dw.norm() > 0) X_WG.linear() = Eigen::AngleAxisd(dw.norm(), dw.normalized()) * X_WG.linear();
-  const Eigen::Matrix3d R_WG = X_WG.linear();
+  const Eigen::Vector3d approach = X_WG.linear().col(2), across = X_WG.linear().col(1);
+  SimGripper g = AddGripper(physics, gripper, X_WG, -options.pre_grasp_m * approach, grip_force);
 
-  const auto boxes = GripperBoxes(gripper, gripper.max_opening_m, X_WG);
-  const Eigen::Vector3d p_GPalm = X_WG.inverse() * boxes[0].center;
-  btRigidBody* palm = physics.AddBody(MakeBox(physics, boxes[0].size), 0.0, btVector3(0, 0, 0),
-                                      ToBt(R_WG, boxes[0].center), 1.0);
-  palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  std::ostringstream msg;
+  auto finish = [&](TrialFailure failure) {
+    result.failure = failure;
+    result.success = failure == TrialFailure::kNone;
+    result.final_opening_m = g.Opening();
+    msg << TrialFailureName(failure) << ": " << (target_convex ? "convex hull" : "GImpact") << " target, mu "
+        << result.friction;
+    result.message = msg.str();
+    return result;
+  };
 
-  btBoxShape* finger_shape = MakeBox(physics, boxes[1].size);
-  btVector3 finger_inertia;
-  finger_shape->calculateLocalInertia(gripper.finger_mass_kg, finger_inertia);
-  btRigidBody* fingers[2];
-  btSliderConstraint* sliders[2];
-  const double half_t = 0.5 * gripper.finger_thickness_m;
-  Eigen::Vector3d p_FPad[2];  // each finger's pad centre in its body frame (axes of G)
-  for (int i = 0; i < 2; ++i) {
-    const Eigen::Vector3d p_GFinger = X_WG.inverse() * boxes[1 + i].center;
-    p_FPad[i] = Eigen::Vector3d(i == 0 ? half_t : -half_t, 0.0, 0.0) - Eigen::Vector3d(0.0, p_GFinger.y(), p_GFinger.z());
+  // Pre-grasp and approach: any contact with the world before the fingers close fails the trial.
+  g.MovePalm(-options.pre_grasp_m * approach);
+  physics.Step(dt);
+  if (std::string hit = GripperContact(physics, g, world); !hit.empty()) {
+    result.collided_with = hit;
+    msg << "at the pre-grasp pose " << options.pre_grasp_m * 1e3 << " mm back the gripper touches " << hit << "; ";
+    return finish(TrialFailure::kPreGraspCollision);
   }
-  for (int i = 0; i < 2; ++i) {
-    fingers[i] = physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
-                                 ToBt(R_WG, boxes[1 + i].center), 1.0);
-    // Slider frames: x along the finger's outward direction, on G's x axis: at G's origin on the
-    // palm and at the finger's centre line level with its pad centre on the finger (a slider holds
-    // its two frames on one line; with the finger's own centre there, 17 mm behind the pad along
-    // the approach, the fingers were pulled that much deeper than planned). The slider position is
-    // then the distance from G's origin to the finger's centre line (opening/2 + thickness/2).
-    const Eigen::Matrix3d R_out =
-        i == 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()))
-               : Eigen::Matrix3d::Identity();
-    const btTransform frame_palm = ToBt(R_out, -p_GPalm);
-    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d(0.0, p_FPad[i].y(), p_FPad[i].z()));
-    auto slider = std::make_unique<btSliderConstraint>(*palm, *fingers[i], frame_palm, frame_finger, true);
-    slider->setLowerLinLimit(half_t + 0.0005);
-    slider->setUpperLinLimit(0.5 * gripper.max_opening_m + half_t);
-    slider->setLowerAngLimit(0.0);
-    slider->setUpperAngLimit(0.0);
-    slider->setPoweredLinMotor(true);
-    slider->setTargetLinMotorVelocity(0.0);
-    slider->setMaxLinMotorForce(grip_force);
-    sliders[i] = physics.AddConstraint(std::move(slider));
-  }
-  auto opening = [&] {
-    double o = 0.0;
-    for (auto* s : sliders) {
-      s->calculateTransforms(s->getRigidBodyA().getCenterOfMassTransform(),
-                             s->getRigidBodyB().getCenterOfMassTransform());
-      o += s->getLinearPos() - half_t;
+  const int approach_steps = static_cast<int>(std::ceil(options.pre_grasp_m / options.approach_speed_mps / dt));
+  for (int i = 1; i <= approach_steps; ++i) {
+    const double back = std::max(0.0, options.pre_grasp_m - i * dt * options.approach_speed_mps);
+    g.MovePalm(-back * approach);
+    physics.Step(dt);
+    if (std::string hit = GripperContact(physics, g, world); !hit.empty()) {
+      result.collided_with = hit;
+      msg << "the approach hit " << hit << " " << back * 1e3 << " mm before the grasp pose; ";
+      return finish(TrialFailure::kApproachCollision);
     }
-    return o;
-  };
-  auto move_palm = [&](double rise) {
-    const btTransform X = ToBt(R_WG, boxes[0].center + rise * up);
-    palm->getMotionState()->setWorldTransform(X);
-    palm->setWorldTransform(X);
-  };
-  auto diverged = [&] { return !ToEigen(object->getCenterOfMassPosition()).allFinite(); };
+  }
 
   // Close under the force limit until both fingers stall.
-  for (auto* s : sliders) s->setTargetLinMotorVelocity(-options.close_speed_mps);
-  const int max_close_steps = static_cast<int>(std::ceil(options.max_close_s / dt));
-  double last_opening = opening();
-  int still = 0;
-  for (int i = 0; i < max_close_steps && still < 10; ++i) {
-    move_palm(0.0);
+  double last_opening = g.Opening();
+  for (int i = 0, still = 0, n = static_cast<int>(std::ceil(options.max_close_s / dt)); i < n && still < kStallSteps; ++i) {
+    g.Drive(options.close_speed_mps, grip_force, dt);
+    g.MovePalm(Eigen::Vector3d::Zero());
     physics.Step(dt);
     for (int f = 0; f < 2; ++f) {
       auto& at = f == 0 ? result.pad_a_at_touch : result.pad_b_at_touch;
-      if (!at && physics.Touching(object, fingers[f], kTouchM)) {
-        at = ToEigen(fingers[f]->getCenterOfMassTransform() * ToBt(p_FPad[f]));
-      }
+      if (!at && physics.Touching(object, g.fingers[f], kTouchM))
+        at = ToEigen(g.fingers[f]->getCenterOfMassTransform() * ToBt(g.p_FPad[f]));
     }
-    const double o = opening();
-    // Stalled: closing at less than 5% of the commanded speed (both fingers together).
-    still = std::abs(o - last_opening) < 0.05 * 2.0 * options.close_speed_mps * dt ? still + 1 : 0;
+    const double o = g.Opening();
+    still = std::abs(o - last_opening) < kStallFraction * 2.0 * options.close_speed_mps * dt ? still + 1 : 0;
     last_opening = o;
   }
-  const double closed_opening = opening();
+  msg << "closed to " << g.Opening() * 1e3 << " mm; ";
+  auto touching = [&](double d) {
+    result.touching_a = physics.Touching(object, g.fingers[0], d);
+    result.touching_b = physics.Touching(object, g.fingers[1], d);
+    return result.touching_a && result.touching_b;
+  };
+  if (!touching(kHoldTouchM)) return finish(TrialFailure::kMissed);
+  auto object_in_palm = [&] {
+    return ToEigen(g.palm->getCenterOfMassTransform().inverse() * object->getCenterOfMassPosition());
+  };
+  const Eigen::Vector3d p_PO_closed = object_in_palm();
 
-  // Lift along the support normal, then hold.
+  // Lift along up, shake across the fingers, hold; note when the object leaves the fingers.
+  // Dropped: touching neither finger for kDropS; the drop time is when that began.
+  const int drop_steps = std::max(1, steps(kDropS));
+  double t = 0.0, lost_since = 0.0;
+  int lost = 0;
+  auto step_at = [&](const Eigen::Vector3d& offset) {
+    g.Drive(options.close_speed_mps, grip_force, dt);
+    g.MovePalm(offset);
+    physics.Step(dt);
+    t += dt;
+    const bool held = physics.Touching(object, g.fingers[0], kHoldTouchM) || physics.Touching(object, g.fingers[1], kHoldTouchM);
+    if (held) {
+      lost = 0;
+      return;
+    }
+    if (lost++ == 0) lost_since = t;
+    if (lost == drop_steps && !result.drop_time_s) result.drop_time_s = lost_since;
+  };
   const int lift_steps = static_cast<int>(std::ceil(options.lift_m / options.lift_speed_mps / dt));
-  for (int i = 1; i <= lift_steps; ++i) {
-    move_palm(std::min(options.lift_m, i * dt * options.lift_speed_mps));
-    physics.Step(dt);
+  for (int i = 1; i <= lift_steps; ++i) step_at(std::min(options.lift_m, i * dt * options.lift_speed_mps) * up);
+  const int shake_steps = options.shake_cycles > 0 ? steps(options.shake_s) : 0;
+  for (int i = 1; i <= shake_steps; ++i) {
+    const double phase = 2.0 * M_PI * options.shake_cycles * i / shake_steps;
+    step_at(options.lift_m * up + options.shake_amplitude_m * std::sin(phase) * across);
   }
-  const int hold_steps = static_cast<int>(std::lround(options.hold_s / dt));
-  for (int i = 0; i < hold_steps; ++i) {
-    move_palm(options.lift_m);
-    physics.Step(dt);
-  }
-  if (diverged()) {
+  for (int i = 0, n = steps(options.hold_s); i < n; ++i) step_at(options.lift_m * up);
+  if (!ToEigen(object->getCenterOfMassPosition()).allFinite()) {
     result.status = core::Status::Fail("Bullet simulation diverged (object position not finite)");
     result.message = result.status.message();
     return result;
   }
 
   result.object_lift_m = com_height() - start_height;
-  result.final_opening_m = opening();
-  result.touching_a = physics.Touching(object, fingers[0], 0.002);
-  result.touching_b = physics.Touching(object, fingers[1], 0.002);
+  result.slip_m = (object_in_palm() - p_PO_closed).norm();
+  msg << "object rose " << result.object_lift_m * 1e3 << " mm, slipped " << result.slip_m * 1e3 << " mm";
+  if (result.drop_time_s) msg << ", left the fingers " << *result.drop_time_s << " s after the lift began";
+  msg << "; ";
   const bool lifted = result.object_lift_m >= options.min_lift_fraction * options.lift_m;
-  result.success = lifted && result.touching_a && result.touching_b;
-  std::ostringstream msg;
-  msg << (result.success ? "held" : "dropped or missed") << ": closed to "
-      << closed_opening * 1e3 << " mm, object rose " << result.object_lift_m * 1e3
-      << " mm, final opening " << result.final_opening_m * 1e3 << " mm, touching a/b "
-      << result.touching_a << "/" << result.touching_b << ", " << (convex ? "convex hull" : "GImpact")
-      << " object";
-  result.message = msg.str();
-  return result;
+  if (!touching(kHoldTouchM) || !lifted) return finish(TrialFailure::kDropped);
+  if (result.slip_m > options.max_slip_m) return finish(TrialFailure::kSlipped);
+  return finish(TrialFailure::kNone);
+}
+
+TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double object_mass_kg,
+                          const core::Plane& support, const GripperModel& gripper, const Grasp& grasp,
+                          const TrialOptions& options, std::uint64_t seed) {
+  if (ground_truth_object.empty()) throw core::Error("RunGraspTrial: empty object mesh");
+  if (!(object_mass_kg > 0))
+    throw core::Error("RunGraspTrial: object_mass_kg must be > 0 (got " + std::to_string(object_mass_kg) + ")");
+  return RunGraspTrial(SingleObjectScene(ground_truth_object, object_mass_kg, support), gripper, grasp, options, seed);
+}
+
+std::vector<TrialResult> RunGraspTrials(const TrialScene& scene, const GripperModel& gripper,
+                                        const std::vector<Grasp>& grasps, const TrialOptions& options,
+                                        const std::vector<std::uint64_t>& seeds, int threads) {
+  if (grasps.size() != seeds.size()) throw core::Error("RunGraspTrials: one seed per grasp is needed");
+  if (threads < 0) throw core::Error("RunGraspTrials: threads must be >= 0");
+  std::vector<TrialResult> results(grasps.size());
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  tbb::parallel_for(std::size_t{0}, grasps.size(), [&](std::size_t i) {
+    results[i] = RunGraspTrial(scene, gripper, grasps[i], options, seeds[i]);
+  });
+  return results;
 }
 
 }  // namespace s2g::grasp

@@ -262,7 +262,7 @@ TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   for (const char* stage : {"valid points", "up", "support", "structure", "normals and clusters", "rsd", "fits", "join", "split", "choose"})
     EXPECT_NE(mr.out.find(std::string("  time ") + stage + ": "), std::string::npos) << stage << " in\n" << mr.out;
   EXPECT_NE(Slurp(dir_ / "model" / "world.json").find("\"up_source\": \"detected\""), std::string::npos);
-  const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 1 -o grasps.json");
+  const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 2 -o grasps.json");
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_NE(Slurp(dir_ / "grasps.json").find("\"success\": true"), std::string::npos);
   const Ran e = S2g("eval --scene tabletop/box_can --model model --scan scan.pcd -o metrics.json");

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
-
 #include <cmath>
+#include <cstdio>
 
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/planner.h"
@@ -100,6 +99,37 @@ TEST(grasp_PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
   // 0.0191 / 0.0217 / 0.0242 (1.27).
   EXPECT_GT(quantile(robust, 0.9), 2.5 * quantile(robust, 0.1));
   EXPECT_LT(quantile(nominal, 0.9), 1.35 * quantile(nominal, 0.1));
+}
+
+// A 12 cm tall neighbour 3 cm beside the box: grasps whose gripper, at the grasp pose or anywhere
+// on its approach from 5 cm back, would meet it are rejected.
+TEST(grasp_PlanGrasps, ApproachesThroughANeighbourAreRejected) {
+  const core::TriangleMesh mesh = TableBox();
+  core::Box n;
+  n.size = Eigen::Vector3d(0.04, 0.10, 0.12);
+  n.center = Eigen::Vector3d(0.1 + 0.03 + 0.03 + 0.02, -0.2, 0.06);
+  const core::TriangleMesh neighbour = core::MakeBoxMesh(n);
+  const GripperModel panda = GripperModel::Panda();
+  const GraspPlanOptions options = Options();
+  core::Rng r1(11), r2(11);
+  const GraspPlan alone = PlanGrasps(mesh, kTable, panda, options, r1);
+  const GraspPlan crowded = PlanGrasps(mesh, kTable, {&neighbour}, panda, options, r2);
+  ASSERT_EQ(alone.sampled, crowded.sampled);  // the same candidates
+  std::printf("collision-free: %d alone, %d beside the neighbour\n", alone.collision_free, crowded.collision_free);
+  // Measured: 54 alone, 30 beside it.
+  EXPECT_LT(crowded.collision_free, 0.7 * alone.collision_free);
+  ASSERT_GT(crowded.collision_free, 0);
+  int checked = 0;
+  for (const Grasp& g : crowded.grasps) {
+    if (!g.collision_free) continue;
+    for (double back : {0.0, 0.01, 0.025, options.approach_m}) {
+      core::Pose X = g.X_WG;
+      X.translation() -= back * X.linear().col(2);
+      EXPECT_FALSE(GripperInCollision(neighbour, kTable, panda, X, panda.max_opening_m)) << back;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4 * crowded.collision_free);
 }
 
 TEST(grasp_PlanGrasps, CollisionCheckSeesTheSupportAndTheObject) {

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <iostream>
+#include <set>
 
+#include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/planner.h"
 #include "s2g/grasp/trial.h"
@@ -77,13 +80,70 @@ TEST(grasp_RunGraspTrial, LowFrictionLetsAHeavyBoxSlip) {
   const TrialResult slips = RunGraspTrial(Box5x5x8(), 2.0, kTable, GripperModel::Panda(), g, slippery, 1);
   ASSERT_TRUE(slips.status.ok()) << slips.status.message();
   EXPECT_FALSE(slips.success) << slips.message;
-  EXPECT_NE(slips.message.find("dropped or missed"), std::string::npos) << slips.message;
+  EXPECT_EQ(slips.failure, TrialFailure::kDropped) << slips.message;
+  EXPECT_NE(slips.message.find("dropped"), std::string::npos) << slips.message;
+  // It stays on the table while the fingers rise along it: they leave it when their pads pass its
+  // top, 40 mm - 10 mm (half a pad) up at 0.1 m/s (measured 0.458 s).
+  ASSERT_TRUE(slips.drop_time_s.has_value()) << slips.message;
+  EXPECT_NEAR(*slips.drop_time_s, 0.45, 0.03) << slips.message;
   EXPECT_LT(slips.object_lift_m, 0.005) << slips.message;  // measured 0: it stays on the table
   std::cout << "mu 0.1: " << slips.message << "\n";
   const TrialResult holds = RunGraspTrial(Box5x5x8(), 2.0, kTable, GripperModel::Panda(), g, TrialOptions{}, 1);
   std::cout << "mu 0.5: " << holds.message << "\n";
   EXPECT_TRUE(holds.success) << holds.message;
-  EXPECT_NEAR(holds.object_lift_m, 0.1, 0.005) << holds.message;  // measured 99.6 mm
+  EXPECT_NEAR(holds.object_lift_m, 0.1, 0.005) << holds.message;  // measured 99.7 mm
+  EXPECT_FALSE(holds.drop_time_s.has_value());
+  EXPECT_LT(holds.slip_m, 0.002) << holds.message;  // measured 0.53 mm through the shake
+}
+
+// A 7 cm tall box stands 2 cm beside the target, under the path of finger b. A top-down approach
+// starts 5 cm above the grasp pose, the finger tips at 85 mm, 1 cm above the grasp pads' centres
+// at 45 mm: the tips meet the neighbour's top (70 mm) 35 mm before the grasp pose.
+TEST(grasp_RunGraspTrial, ApproachThatHitsANeighbourFailsAndNamesIt) {
+  TrialScene scene = SingleObjectScene(Box5x5x8(), 0.2, kTable);
+  core::Box neighbour;
+  neighbour.size = Eigen::Vector3d(0.04, 0.05, 0.07);
+  neighbour.center = Eigen::Vector3d(0.045 + 0.02, 0, 0.035);
+  scene.bodies.push_back({"neighbour", core::MakeBoxMesh(neighbour), 0.3});
+  const TrialResult r = RunGraspTrial(scene, GripperModel::Panda(), TopDown({0, 0, 0.045}, 0.05), TrialOptions{}, 1);
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  std::cout << r.message << "\n";
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failure, TrialFailure::kApproachCollision);
+  EXPECT_EQ(r.collided_with, "neighbour (finger b)");
+  EXPECT_NE(r.message.find("the approach hit neighbour (finger b) 3"), std::string::npos) << r.message;
+  // Moved 3 cm further out it passes under the palm (its face at 90 mm) and the grasp holds.
+  scene.bodies.back().mesh.vertices.row(0).array() += 0.03;
+  const TrialResult clear = RunGraspTrial(scene, GripperModel::Panda(), TopDown({0, 0, 0.045}, 0.05), TrialOptions{}, 1);
+  EXPECT_TRUE(clear.success) << clear.message;
+}
+
+// Trials in parallel give what they give one at a time, whatever the thread count; the seed draws
+// the placement error and the friction.
+TEST(grasp_RunGraspTrials, ParallelTrialsMatchSerialOnesAndSeedsDrawNoiseAndFriction) {
+  const TrialScene scene = SingleObjectScene(Box5x5x8(), 0.2, kTable);
+  TrialOptions noisy;
+  noisy.placement_noise_m = 0.005;
+  noisy.placement_noise_rad = 0.05;
+  noisy.friction_sigma = 0.1;
+  const std::vector<Grasp> grasps(6, TopDown({0, 0, 0.045}, 0.05));
+  const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5, 6};
+  const auto one = RunGraspTrials(scene, GripperModel::Panda(), grasps, noisy, seeds, 1);
+  const auto two = RunGraspTrials(scene, GripperModel::Panda(), grasps, noisy, seeds, 2);
+  std::set<double> frictions;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const TrialResult serial = RunGraspTrial(scene, GripperModel::Panda(), grasps[i], noisy, seeds[i]);
+    for (const auto* r : {&one[i], &two[i]}) {
+      EXPECT_EQ(r->success, serial.success) << i;
+      EXPECT_EQ(r->object_lift_m, serial.object_lift_m) << i;
+      EXPECT_EQ(r->slip_m, serial.slip_m) << i;
+      EXPECT_EQ(r->message, serial.message) << i;
+    }
+    EXPECT_GE(serial.friction, 0.1);
+    EXPECT_LE(serial.friction, 1.0);
+    frictions.insert(serial.friction);
+  }
+  EXPECT_EQ(frictions.size(), grasps.size());  // every seed drew its own μ
 }
 
 TEST(grasp_RunGraspTrial, TooWeakAGripDropsTheObject) {
@@ -112,6 +172,32 @@ TEST(grasp_RunGraspTrial, PlannedBestGraspOnACylinderSucceedsAndIsDeterministic)
   EXPECT_TRUE(a.success) << a.message;
   EXPECT_EQ(a.object_lift_m, b.object_lift_m);
   EXPECT_EQ(a.final_opening_m, b.final_opening_m);
+}
+
+// A YCB mesh (../shared/data/ycb) standing on the table: the best planned grasp lifts it through
+// the shake. (The cracker box, 21 cm tall, is not in the list: its best-ranked grasp pinches it near
+// the top and the shake swings it out of the pads, 38-62 mm of slip, measured; robust ε is
+// quasi-static and does not see that.)
+TEST(grasp_RunGraspTrial, BestPlannedGraspLiftsAYcbMesh) {
+  const std::filesystem::path dir = std::filesystem::path(S2G_SHARED_DIR) / "data" / "ycb";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no YCB meshes at " << dir << " (../shared/data absent)";
+  // Masses from the YCB object set (Calli et al. 2015).
+  for (const auto& [name, mass] : {std::pair{"tomato_soup_can", 0.349}}) {
+    auto read = core::ReadMesh(dir / (std::string(name) + ".obj"));
+    ASSERT_TRUE(read.ok()) << read.status().message();
+    core::TriangleMesh mesh = read.value();
+    const Eigen::Vector3d lo = mesh.vertices.rowwise().minCoeff(), hi = mesh.vertices.rowwise().maxCoeff();
+    mesh.vertices.colwise() -= Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z());
+    core::Rng rng(1);
+    const GraspPlan plan = PlanGrasps(mesh, kTable, GripperModel::Panda(), GraspPlanOptions{}, rng);
+    ASSERT_TRUE(plan.status.ok()) << name << ": " << plan.status.message();
+    const TrialResult r = RunGraspTrial(mesh, mass, kTable, GripperModel::Panda(), plan.grasps.front(), {}, 1);
+    ASSERT_TRUE(r.status.ok()) << r.status.message();
+    std::cout << name << ": robust eps " << plan.grasps.front().robust_epsilon << ", " << r.message << "\n";
+    EXPECT_TRUE(r.success) << name << ": " << r.message;
+    EXPECT_GT(r.object_lift_m, 0.09) << name;
+    EXPECT_LT(r.slip_m, 0.002) << name;  // measured 0.64 mm
+  }
 }
 
 TEST(grasp_RunGraspTrial, ConcaveMugIsLiftedByARimPinch) {

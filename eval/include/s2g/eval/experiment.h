@@ -77,8 +77,14 @@ struct GraspRun {
   std::vector<GraspPlanSummary> plans;
   std::vector<GraspOutcome> outcomes;
 };
+/// The ground-truth world a grasp on object `target_label` runs in: every object of the scene
+/// (terrains static, the rest dynamic with their masses), the support and shelves as static boxes
+/// of their real extent, and, when the target stands on no board (placed freely), a 4 m ground slab
+/// under its plane. Throws core::Error when no object has that label.
+grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_t target_label);
 /// Plans grasps on every modeled object matched to a ground-truth object (planes excepted) and runs
-/// the best `grasps_per_object` of each on the ground-truth object in Bullet.
+/// the best `grasps_per_object` of each in Bullet, on the ground-truth object in the whole
+/// ground-truth scene (GroundTruthTrialScene), the trials in parallel.
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world,
                           const GraspRunOptions& options);
 /// grasps.json: plans and executed grasps (world frame, metres).

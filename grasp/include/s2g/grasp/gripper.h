@@ -11,6 +11,10 @@
 
 namespace s2g::grasp {
 
+/// How far back along the approach a grasp starts (the trial's pre-grasp pose, and the approach the
+/// planner checks): 5 cm, issue 8's protocol.
+constexpr double kPreGraspM = 0.05;
+
 /// Dimensions of a two-finger parallel-jaw gripper, in metres (and newtons, kilograms).
 /// Each finger is a box: `finger_thickness_m` along x, `finger_width_m` along y, `finger_length_m`
 /// along z; its pad is the inner face's last `pad_length_m` towards the tip. The pad centre is the

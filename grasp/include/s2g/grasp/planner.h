@@ -25,7 +25,7 @@ struct Grasp {
   /// Smallest μ of MinFrictionLadder() (0.2 … 1.2) at which the contacts are force-closed; < 0 when
   /// none is.
   double min_friction = -1.0;
-  bool collision_free = false;  ///< open gripper, closing fingers and palm clear of object and support
+  bool collision_free = false;  ///< approach, closing fingers and palm clear of the planning world
 };
 
 struct GraspPlanOptions {
@@ -48,6 +48,9 @@ struct GraspPlanOptions {
   /// How far in front of its contact a closing finger may first touch the object and still count
   /// as a pad contact (the rest of the finger must not hit anything before the pad does).
   double closing_tolerance_m = 0.002;
+  /// The open gripper's approach, from this far back along G's z, must be clear too (the trial's
+  /// pre-grasp distance, TrialOptions::pre_grasp_m).
+  double approach_m = kPreGraspM;
   core::Status Validate() const;
 };
 
@@ -71,6 +74,13 @@ struct GraspPlan {
 /// Throws core::Error on invalid options/gripper or an empty mesh.
 GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
                      const GripperModel& gripper, const GraspPlanOptions& options, core::Rng& rng);
+
+/// The same, with the rest of the planning world: `obstacles` are the other modelled objects (closed
+/// meshes, world frame). The open gripper on its approach, the closing fingers and the palm must be
+/// clear of them too.
+GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
+                     const std::vector<const core::TriangleMesh*>& obstacles, const GripperModel& gripper,
+                     const GraspPlanOptions& options, core::Rng& rng);
 
 /// FCL check of the gripper posed at X_WG with the given pad opening against the object and the
 /// solid below `support` (shrunk by `support_clearance_m`). True when anything collides, or a
