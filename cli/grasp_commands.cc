@@ -8,9 +8,9 @@
 namespace s2g::cli {
 
 void AddGraspCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("grasp", "Plan Panda grasps on a world model and run the best on the ground truth in Bullet");
+  auto* cmd = app.add_subcommand("grasp", "Plan grasps on a world model and run the best on the ground truth in Bullet, in the whole ground-truth scene");
   struct Args {
-    std::string world, scene, out;
+    std::string world, scene, out, gripper = "panda";
     int trials = 2;
     std::uint64_t seed = 0;
   };
@@ -19,11 +19,14 @@ void AddGraspCommand(CLI::App& app) {
   cmd->add_option("--scene", a.scene, "the ground-truth scene (built-in name or scene file)")->required();
   cmd->add_option("--trials", a.trials, "best grasps per object to execute in Bullet")->default_val(2)->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a.seed, "seed of grasp sampling and trials")->default_val(0);
+  cmd->add_option("--gripper", a.gripper, "gripper: built-in name (panda, robotiq_2f85) or gripper file (YAML)")->default_val("panda");
   cmd->add_option("-o,--output", a.out, "output grasps JSON")->required();
   cmd->callback([] {
+    const grasp::GripperModel gripper = Take(grasp::LoadGripper(a.gripper));
     const auto world = Take(modeling::ReadWorldModel(a.world));
     const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
     eval::GraspRunOptions o;
+    o.gripper = gripper;
     o.grasps_per_object = a.trials;
     o.seed = a.seed;
     const auto run = eval::PlanAndRunGrasps(scene, world, o);
@@ -31,12 +34,14 @@ void AddGraspCommand(CLI::App& app) {
     for (const auto& p : run.plans)
       std::cout << "  model label " << p.model_label << " (" << (p.object_name.empty() ? "unmatched" : p.object_name)
                 << "): " << p.sampled << " sampled, " << p.collision_free << " collision-free, " << p.force_closed
-                << " force-closed\n";
+                << " force-closed, robust eps 10/50/90% " << p.robust_epsilon_p10 << " / " << p.robust_epsilon_p50 << " / "
+                << p.robust_epsilon_p90 << "\n";
     int ok = 0;
     for (const auto& g : run.outcomes) {
       ok += g.trial.success;
-      std::cout << "  " << g.object_name << " grasp " << g.rank << ": eps " << g.grasp.epsilon << ", "
-                << (g.trial.success ? "held" : "dropped") << " (lift " << g.trial.object_lift_m * 100 << " cm)\n";
+      std::cout << "  " << g.object_name << " grasp " << g.rank << ": eps " << g.grasp.epsilon << ", robust eps "
+                << g.grasp.robust_epsilon << ", " << grasp::TrialFailureName(g.trial.failure) << " (lift "
+                << g.trial.object_lift_m * 100 << " cm, slip " << g.trial.slip_m * 1e3 << " mm)\n";
     }
     std::cout << ok << " of " << run.outcomes.size() << " grasps succeeded -> " << a.out << "\n";
   });

@@ -21,6 +21,7 @@ s2g_module(grasp
     src/robust.cc
     src/trial.cc
   PUBLIC_DEPS s2g::core Eigen3::Eigen
-  PRIVATE_DEPS fcl TBB::tbb ${S2G_BULLET_F64_LIBS} ${QHULL_R_LIB})
+  PRIVATE_DEPS fcl TBB::tbb yaml-cpp ${S2G_BULLET_F64_LIBS} ${QHULL_R_LIB})
 target_include_directories(s2g_grasp SYSTEM PRIVATE ${S2G_BULLET_INCLUDE_DIR})
-target_compile_definitions(s2g_grasp PRIVATE BT_USE_DOUBLE_PRECISION)
+target_compile_definitions(s2g_grasp PRIVATE BT_USE_DOUBLE_PRECISION
+  S2G_GRIPPER_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/grippers")

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -77,12 +78,12 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     const YAML::Node root = YAML::Load(text.value());
     if (!root.IsMap()) return Status::Fail(src + ": expected a mapping of keys");
     const std::set<std::string> keys = {"name", "scenes", "sensors", "seeds", "method", "methods", "views",
-                                        "grasps_per_object", "metric_samples", "sensor_page_scene"};
+                                        "grasps_per_object", "gripper", "metric_samples", "sensor_page_scene"};
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k))
         return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k +
-                            "' (expected name, scenes, sensors, seeds, method, methods, grasps_per_object, metric_samples, "
+                            "' (expected name, scenes, sensors, seeds, method, methods, views, grasps_per_object, gripper, metric_samples, "
                             "sensor_page_scene)");
     }
     auto list = [&](const char* key, auto& out) -> Status {
@@ -101,6 +102,13 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     if (Status s = list("methods", e.methods); !s) return s;
     if (root["views"]) e.views = root["views"].as<std::string>();
     if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
+    if (root["gripper"]) {
+      e.gripper = root["gripper"].as<std::string>();
+      const std::filesystem::path beside = path.parent_path() / e.gripper;
+      if (!grasp::LoadGripper(e.gripper).ok() && std::filesystem::exists(beside)) e.gripper = beside.string();
+      if (auto g = grasp::LoadGripper(e.gripper); !g.ok())
+        return Status::Fail(src + ":" + std::to_string(root["gripper"].Mark().line + 1) + ": gripper: " + g.status().message());
+    }
     if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
     if (root["sensor_page_scene"]) e.sensor_page_scene = root["sensor_page_scene"].as<std::string>();
   } catch (const YAML::Exception& ex) {
@@ -153,6 +161,7 @@ grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_
 
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world, const GraspRunOptions& o) {
   GraspRun run;
+  run.gripper = o.gripper.name;
   if (world.support_planes.empty()) return run;
   const auto match = MatchObjects(scene, world, 0.03);
   for (std::size_t i = 0; i < world.objects.size(); ++i) {
@@ -173,6 +182,15 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
     summary.sampled = plan.sampled;
     summary.collision_free = plan.collision_free;
     summary.force_closed = plan.force_closed;
+    if (plan.force_closed > 0) {
+      std::vector<double> robust;
+      for (int k = 0; k < plan.force_closed; ++k) robust.push_back(plan.grasps[static_cast<std::size_t>(k)].robust_epsilon);
+      std::sort(robust.begin(), robust.end());
+      auto at = [&](double q) { return robust[static_cast<std::size_t>(std::lround(q * static_cast<double>(robust.size() - 1)))]; };
+      summary.robust_epsilon_p10 = at(0.1);
+      summary.robust_epsilon_p50 = at(0.5);
+      summary.robust_epsilon_p90 = at(0.9);
+    }
     summary.status = plan.status.message();
     run.plans.push_back(summary);
     if (!gt || !plan.status.ok()) continue;
@@ -205,7 +223,9 @@ std::string GraspRunToJson(const GraspRun& run) {
   json plans = json::array(), grasps = json::array();
   for (const auto& p : run.plans)
     plans.push_back({{"model_label", p.model_label}, {"object", p.object_name}, {"sampled", p.sampled},
-                     {"collision_free", p.collision_free}, {"force_closed", p.force_closed}, {"status", p.status}});
+                     {"collision_free", p.collision_free}, {"force_closed", p.force_closed},
+                     {"robust_epsilon_p10_p50_p90", {p.robust_epsilon_p10, p.robust_epsilon_p50, p.robust_epsilon_p90}},
+                     {"status", p.status}});
   for (const auto& g : run.outcomes) {
     const Eigen::Quaterniond q(g.grasp.X_WG.linear());
     grasps.push_back({{"object", g.object_name},
@@ -226,7 +246,7 @@ std::string GraspRunToJson(const GraspRun& run) {
                       {"friction", g.trial.friction},
                       {"message", g.trial.message}});
   }
-  return json({{"format", "s2g-grasps/1"}, {"gripper", "panda"}, {"plans", plans}, {"grasps", grasps}}).dump(2) + "\n";
+  return json({{"format", "s2g-grasps/1"}, {"gripper", run.gripper}, {"plans", plans}, {"grasps", grasps}}).dump(2) + "\n";
 }
 
 // ------------------------------------------------------------------------------------------ trials
@@ -289,6 +309,12 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
   t0 = std::chrono::steady_clock::now();
   GraspRunOptions go;
   go.grasps_per_object = e.grasps_per_object;
+  if (auto g = grasp::LoadGripper(e.gripper); g.ok()) {
+    go.gripper = g.value();
+  } else {
+    out.status = g.status();
+    return out;
+  }
   go.seed = t.seed;
   out.grasps = PlanAndRunGrasps(out.scene, out.model.world, go);
   out.seconds_grasp = Since(t0);

@@ -1,26 +1,79 @@
 #include "s2g/grasp/gripper.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+
+#include "s2g/core/yaml_reader.h"
+
+#ifndef S2G_GRIPPER_LIBRARY
+#error "S2G_GRIPPER_LIBRARY must name the built-in gripper folder"
+#endif
 
 namespace s2g::grasp {
 
 GripperModel GripperModel::Panda() {
-  // Franka Emika Panda hand. Sources (approximate; the real fingers are not boxes):
-  // - Franka datasheet: stroke 80 mm (40 mm per finger), continuous grip force 70 N.
-  // - franka_description (panda_hand URDF): finger joints 0.0584 m below the hand flange, TCP
-  //   0.1034 m below it, i.e. the pad centre ~0.045 m beyond the palm; fingers ~0.02 m wide.
-  // - Hand body ~0.20 m across the closing direction, ~0.06 m deep and 0.0584 m tall.
-  GripperModel g;
-  g.max_opening_m = 0.08;
-  g.finger_thickness_m = 0.012;
-  g.finger_width_m = 0.02;
-  g.pad_length_m = 0.02;
-  g.finger_length_m = 0.045 + 0.5 * g.pad_length_m;
-  g.palm_size_m = Eigen::Vector3d(0.20, 0.06, 0.0584);
-  g.max_grip_force_n = 70.0;
-  g.finger_mass_kg = 0.05;
-  return g;
+  static const GripperModel panda = LoadGripper("panda").value();
+  return panda;
+}
+
+core::Result<GripperModel> ParseGripper(const std::string& text, const std::string& source) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root || root.IsNull()) return core::Status::Fail(source + ": empty gripper file");
+    const core::YamlReader r(source);
+    r.CheckKeys(root, "gripper", {"name", "max_opening_m", "max_grip_force_n", "palm_size_m", "finger"});
+    GripperModel g;
+    g.name = r.NonEmptyString(r.Required(root, "name", "gripper"), "name");
+    g.max_opening_m = r.Positive(r.Required(root, "max_opening_m", "gripper"), "max_opening_m");
+    g.max_grip_force_n = r.Positive(r.Required(root, "max_grip_force_n", "gripper"), "max_grip_force_n");
+    const YAML::Node palm = r.Required(root, "palm_size_m", "gripper");
+    g.palm_size_m = r.Vector(palm, "palm_size_m", 3);
+    for (int i = 0; i < 3; ++i)
+      if (!(g.palm_size_m[i] > 0)) r.Fail(palm[i], "palm_size_m[" + std::to_string(i) + "]", "must be positive, got " + palm[i].Scalar());
+    const YAML::Node f = r.Required(root, "finger", "gripper");
+    r.CheckKeys(f, "finger", {"thickness_m", "width_m", "length_m", "pad_length_m", "mass_kg"});
+    g.finger_thickness_m = r.Positive(r.Required(f, "thickness_m", "finger"), "finger.thickness_m");
+    g.finger_width_m = r.Positive(r.Required(f, "width_m", "finger"), "finger.width_m");
+    g.finger_length_m = r.Positive(r.Required(f, "length_m", "finger"), "finger.length_m");
+    g.pad_length_m = r.Positive(r.Required(f, "pad_length_m", "finger"), "finger.pad_length_m");
+    g.finger_mass_kg = r.Positive(r.Required(f, "mass_kg", "finger"), "finger.mass_kg");
+    if (auto st = g.Validate(); !st.ok()) return core::Status::Fail(source + ": " + st.message());
+    return g;
+  } catch (const core::YamlError& e) {
+    return core::Status::Fail(e.message);
+  } catch (const YAML::Exception& e) {
+    return core::Status::Fail(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+std::filesystem::path BuiltinGripperDir() { return std::filesystem::path(S2G_GRIPPER_LIBRARY); }
+
+std::vector<std::string> BuiltinGripperNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(BuiltinGripperDir(), ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+core::Result<GripperModel> LoadGripper(const std::string& name_or_path) {
+  std::filesystem::path file = name_or_path;
+  const std::filesystem::path builtin = BuiltinGripperDir() / (name_or_path + ".yaml");
+  if (!std::filesystem::exists(file) && std::filesystem::exists(builtin)) file = builtin;
+  if (!std::filesystem::exists(file)) {
+    std::string list;
+    for (const auto& n : BuiltinGripperNames()) list += (list.empty() ? "" : ", ") + n;
+    return core::Status::Fail("gripper '" + name_or_path + "': no such file nor built-in gripper (built-in: " + list + ")");
+  }
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) return core::Status::Fail(file.string() + ": cannot read the gripper file");
+  return ParseGripper(text.str(), file.string());
 }
 
 core::Status GripperModel::Validate() const {

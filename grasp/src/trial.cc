@@ -27,7 +27,8 @@ namespace {
 
 constexpr double kMargin = 0.001;  // Bullet's default 0.04 m would swallow a 12 mm finger.
 constexpr double kTouchM = 0.0005;  // a finger touches the object at a contact closer than this
-constexpr double kHoldTouchM = 0.002;  // at the end, a finger still holds the object within this
+constexpr double kHoldTouchM = 0.002;
+constexpr double kContactM = 1e-9;  // in contact: a contact point at distance <= 0 (a 1 nm tolerance)  // at the end, a finger still holds the object within this
 /// Per-trial friction draws are truncated to this range (as the robust ε's, robust.h).
 constexpr double kMinFriction = 0.1, kMaxFriction = 1.0;
 /// A convex hull whose volume the mesh fills to this fraction makes the body a convex hull shape.
@@ -304,11 +305,12 @@ SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const 
   return g;
 }
 
-/// The first world body a gripper part touches, as "<body> (<part>)", or "".
+/// The first world body a gripper part is in contact with (a contact point at distance <= 0, not
+/// merely within the margin), as "<body> (<part>)", or "".
 std::string GripperContact(PhysicsWorld& physics, const SimGripper& g, const std::vector<NamedBody>& world) {
   for (const auto& [part, part_name] : g.Parts())
     for (const NamedBody& b : world)
-      if (physics.Touching(part, b.body, kTouchM)) return b.name + " (" + part_name + ")";
+      if (physics.Touching(part, b.body, kContactM)) return b.name + " (" + part_name + ")";
   return "";
 }
 

@@ -9,6 +9,7 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/core/yaml_reader.h"
 #include "s2g/scenes/generate.h"
 
 #ifndef S2G_SCENE_LIBRARY
@@ -35,72 +36,9 @@ std::string ShapeName(Shape s) {
 
 namespace {
 
-// A parse failure; caught at the top of ParseSceneSpec and turned into a Status.
-struct ParseError {
-  std::string message;
-};
-
-class Parser {
+class Parser : public core::YamlReader {
  public:
-  Parser(std::string source, fs::path base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& where, const std::string& what) const {
-    std::ostringstream ss;
-    ss << source_;
-    if (node.Mark().line >= 0) ss << ':' << node.Mark().line + 1;
-    ss << ": " << where << ": " << what;
-    throw ParseError{ss.str()};
-  }
-
-  void CheckKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) Fail(node, where, "expected a mapping of keys");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (!seen.insert(key).second) Fail(kv.first, where, "key '" + key + "' given twice");
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(kv.first, where, "unknown key '" + key + "' (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  double Number(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsScalar()) Fail(node, where, "expected a number");
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) Fail(node, where, "expected a finite number, got '" + node.Scalar() + "'");
-      return v;
-    } catch (const YAML::Exception&) {
-      Fail(node, where, "expected a number, got '" + node.Scalar() + "'");
-    }
-  }
-
-  double Positive(const YAML::Node& node, const std::string& where) const {
-    const double v = Number(node, where);
-    if (v <= 0) Fail(node, where, "must be positive, got " + node.Scalar());
-    return v;
-  }
-
-  std::string String(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsScalar()) Fail(node, where, "expected a string");
-    return node.Scalar();
-  }
-
-  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& where, int n) const {
-    if (!node.IsSequence() || static_cast<int>(node.size()) != n)
-      Fail(node, where, "expected a list of " + std::to_string(n) + " numbers");
-    Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v[i] = Number(node[i], where + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  const YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    const YAML::Node n = map[key];
-    if (!n) Fail(map, where, "missing required key '" + key + "'");
-    return n;
-  }
+  Parser(std::string source, fs::path base_dir) : core::YamlReader(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   Material ParseMaterial(const YAML::Node& node, const std::string& where) const {
     CheckKeys(node, where, {"reflectivity", "specular", "textureless"});
@@ -272,7 +210,7 @@ class Parser {
   SceneSpec Scene(const YAML::Node& root) const {
     CheckKeys(root, "scene", {"name", "support", "shelves", "objects", "sensor"});
     SceneSpec spec;
-    spec.source = source_;
+    spec.source = source();
     spec.name = String(Required(root, "name", "scene"), "name");
     if (root["support"]) spec.support = Board(root["support"], "support", true);
     if (const YAML::Node sh = root["shelves"]) {
@@ -323,14 +261,13 @@ class Parser {
         if (!seen.insert(key).second) Fail(kv.first, "sensor", "key '" + key + "' given twice");
         if (key == "model" || key == "position" || key == "look_at" || key == "views") continue;
         if (!kv.second.IsScalar()) Fail(kv.second, "sensor." + key, "expected a single value");
-        spec.sensor.params.push_back({key, kv.second.Scalar(), source_ + ":" + std::to_string(kv.first.Mark().line + 1)});
+        spec.sensor.params.push_back({key, kv.second.Scalar(), Line(kv.first)});
       }
     }
     return spec;
   }
 
  private:
-  std::string source_;
   fs::path base_dir_;
 };
 
@@ -341,7 +278,7 @@ Result<SceneSpec> ParseSceneSpec(const std::string& text, const std::string& sou
     const YAML::Node root = YAML::Load(text);
     if (!root || root.IsNull()) return Status::Fail(source + ": empty scene file");
     return Parser(source, base_dir).Scene(root);
-  } catch (const ParseError& e) {
+  } catch (const core::YamlError& e) {
     return Status::Fail(e.message);
   } catch (const YAML::Exception& e) {
     return Status::Fail(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);

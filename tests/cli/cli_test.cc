@@ -253,6 +253,30 @@ TEST_F(cli_EndToEnd, BadMultiViewOptionsNameTheOptionAndExit2) {
   }
 }
 
+// A gripper file with an unknown key or a negative width: one message naming the file, the line and
+// the key, exit 2, nothing written; the same from an experiment file's `gripper:`.
+TEST_F(cli_EndToEnd, BadGripperFilesNameFileLineAndKeyAndExit2) {
+  const std::string good =
+      "name: mine\nmax_opening_m: 0.08\nmax_grip_force_n: 70\npalm_size_m: [0.2, 0.06, 0.06]\n"
+      "finger: {thickness_m: 0.012, width_m: 0.02, length_m: 0.055, pad_length_m: 0.02, mass_kg: 0.05}\n";
+  Write("unknown.yaml", good + "colour: red\n");
+  std::string negative = good;
+  negative.replace(negative.find("width_m: 0.02"), 13, "width_m: -0.02");
+  Write("negative.yaml", negative);
+  for (const auto& [file, expected] : {std::pair{"unknown.yaml", "unknown.yaml:6: gripper: unknown key 'colour'"},
+                                       {"negative.yaml", "negative.yaml:5: finger.width_m: must be positive, got -0.02"}}) {
+    const Ran r = S2g(std::string("grasp world.json --scene tabletop/box_can --gripper ") + file + " -o grasps.json");
+    EXPECT_EQ(r.status, 2) << file;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+  }
+  const Ran e = RunTinyExperiment("bad_gripper", "gripper: negative.yaml\n");
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("exp.yaml:7: gripper: "), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("finger.width_m: must be positive"), std::string::npos) << e.err;
+  ExpectOnly({"unknown.yaml", "negative.yaml", "exp.yaml"});
+}
+
 TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   ASSERT_EQ(S2g("scan tabletop/box_can --seed 2 -o scan.pcd").status, 0);
   const Ran mr = S2g("model scan.pcd -o model --timings");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "s2g/core/io.h"
+#include "s2g/core/yaml_reader.h"
 #include "s2g/modeling/supervised.h"
 
 namespace s2g::modeling {
@@ -31,52 +32,11 @@ const std::map<std::string, SeedOpKind>& Kinds() {
   return kinds;
 }
 
-struct ParseError {
-  std::string message;
-};
-
-class Parser {
+class Parser : public core::YamlReader {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+  using core::YamlReader::YamlReader;
 
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& where, const std::string& what) const {
-    std::ostringstream ss;
-    ss << source_;
-    if (node.Mark().line >= 0) ss << ':' << node.Mark().line + 1;
-    ss << ": " << where << ": " << what;
-    throw ParseError{ss.str()};
-  }
-  std::string Line(const YAML::Node& node) const {
-    return source_ + (node.Mark().line >= 0 ? ":" + std::to_string(node.Mark().line + 1) : "");
-  }
-
-  void CheckKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) Fail(node, where, "expected a mapping of keys");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (allowed.count(key)) continue;
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(kv.first, where, "unknown key '" + key + "' (expected one of: " + list + ")");
-    }
-  }
-  std::string String(const YAML::Node& node, const std::string& where) const {
-    if (!node || !node.IsScalar() || node.Scalar().empty()) Fail(node, where, "expected a non-empty string");
-    return node.Scalar();
-  }
-  Eigen::Vector3d Point(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsSequence() || node.size() != 3) Fail(node, where, "expected [x, y, z]");
-    Eigen::Vector3d p;
-    for (int i = 0; i < 3; ++i) {
-      try {
-        p[i] = node[i].as<double>();
-      } catch (const YAML::Exception&) {
-        Fail(node[i], where, "expected a number, got '" + node[i].Scalar() + "'");
-      }
-      if (!std::isfinite(p[i])) Fail(node[i], where, "expected a finite number");
-    }
-    return p;
-  }
+  Eigen::Vector3d Point(const YAML::Node& node, const std::string& where) const { return Vector(node, where, 3); }
   std::vector<Eigen::Vector3d> Points(const YAML::Node& node, const std::string& where) const {
     if (!node.IsSequence() || node.size() == 0) Fail(node, where, "expected a list of [x, y, z] points");
     std::vector<Eigen::Vector3d> out;
@@ -89,7 +49,7 @@ class Parser {
     SeedOp op;
     op.where = Line(node);
     if (!node["op"]) Fail(node, where0, "missing required key 'op'");
-    const std::string name = String(node["op"], where0 + ".op");
+    const std::string name = NonEmptyString(node["op"], where0 + ".op");
     const auto kind = Kinds().find(name);
     if (kind == Kinds().end()) {
       std::string list;
@@ -98,12 +58,12 @@ class Parser {
     }
     op.kind = kind->second;
     if (!node["id"]) Fail(node, where0 + " (" + name + ")", "missing required key 'id'");
-    op.id = String(node["id"], where0 + ".id");
+    op.id = NonEmptyString(node["id"], where0 + ".id");
     const std::string where = where0 + " (" + name + " '" + op.id + "')";
     if (earlier.count(op.id)) Fail(node["id"], where, "id '" + op.id + "' is used by an earlier operation");
 
     auto ref = [&](const YAML::Node& n, const std::string& field, std::initializer_list<SeedOpKind> kinds) {
-      const std::string id = String(n, where + "." + field);
+      const std::string id = NonEmptyString(n, where + "." + field);
       const auto it = earlier.find(id);
       if (it == earlier.end()) Fail(n, where + "." + field, "'" + id + "' is no earlier operation's id");
       bool fits = false;
@@ -203,9 +163,6 @@ class Parser {
     }
     return op;
   }
-
- private:
-  std::string source_;
 };
 
 std::string Num(double v) {
@@ -241,7 +198,7 @@ core::Result<SeedFile> ParseSeedFile(const std::string& yaml_text, const std::st
       earlier[file.ops.back().id] = file.ops.back().kind;
     }
     return file;
-  } catch (const ParseError& e) {
+  } catch (const core::YamlError& e) {
     return Status::Fail(e.message);
   } catch (const YAML::Exception& e) {
     return Status::Fail(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);

@@ -35,6 +35,9 @@ struct ExperimentSpec {
   /// supervised-modeling paper's scans are; a scene without views is scanned from its one pose).
   std::string views = "first";
   int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
+  /// The gripper: a built-in name (grasp/grippers/: panda, robotiq_2f85) or a gripper file (a relative
+  /// path is read against the experiment file's folder).
+  std::string gripper = "panda";
   std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances
   /// The scene that the report's sensor page scans with every sensor preset (built-in name or file).
   std::string sensor_page_scene = "tabletop/mixed";
@@ -47,7 +50,7 @@ struct ExperimentSpec {
 /// modeled by both methods.
 ExperimentSpec DefaultExperiment();
 /// Reads an experiment file (YAML: name, scenes, sensors, seeds, method or methods, views,
-/// grasps_per_object, metric_samples, sensor_page_scene).
+/// grasps_per_object, gripper, metric_samples, sensor_page_scene).
 core::Result<ExperimentSpec> LoadExperiment(const std::filesystem::path& path);
 
 /// One executed grasp: planned on the model, run on the ground truth.
@@ -63,6 +66,9 @@ struct GraspPlanSummary {
   std::uint32_t model_label = 0;
   std::string object_name;  ///< matched ground-truth object ("" if none)
   int sampled = 0, collision_free = 0, force_closed = 0;
+  /// The spread of the robust ε over the collision-free, force-closed grasps: 10th, 50th and 90th
+  /// percentiles (0 when there are none).
+  double robust_epsilon_p10 = 0.0, robust_epsilon_p50 = 0.0, robust_epsilon_p90 = 0.0;
   std::string status;
 };
 
@@ -74,6 +80,7 @@ struct GraspRunOptions {
   std::uint64_t seed = 0;
 };
 struct GraspRun {
+  std::string gripper;  ///< its name
   std::vector<GraspPlanSummary> plans;
   std::vector<GraspOutcome> outcomes;
 };
