@@ -33,6 +33,9 @@ bench: deps $(RELEASE_DIR)/build.ninja
 	$(RELEASE_DIR)/bench/s2g_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	$(RELEASE_DIR)/s2g bench scan sphere160k tabletop/mixed
 	$(RELEASE_DIR)/s2g bench fit-cylinder
+	$(RELEASE_DIR)/s2g bench grasp
+	$(RELEASE_DIR)/s2g bench grasp $(wildcard ../shared/data/ycb/tomato_soup_can.obj)
+	$(RELEASE_DIR)/s2g bench grasp-transfer tabletop/mixed --seeds 3
 
 clean:
 	rm -rf $(BUILD_DIR) $(RELEASE_DIR)

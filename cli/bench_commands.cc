@@ -1,10 +1,13 @@
 // s2g bench scan: a sensor's full scan rate beside two bare Embree references (issue 5, "Speed").
 // s2g bench fit-cylinder: the cylinder fit beside PCL's and CGAL's (issue 6, "Speed and accuracy").
 // s2g bench grasp: ε evaluations beside Qhull's hull, and parallel Bullet trials (issue 8, "Speed").
+// s2g bench grasp-transfer: grasps planned on the ground truth, the model, the raw partial view and the
+// visible points' hull, executed on the ground truth in Bullet (issue 8, "Grasp-transfer benchmark").
 #include <iostream>
 
 #include "commands.h"
 #include "s2g/bench/fit_cylinder.h"
+#include "s2g/eval/grasp_transfer.h"
 #include "s2g/grasp/grasp_bench.h"
 #include "s2g/sim/scan_bench.h"
 
@@ -87,6 +90,34 @@ void AddBenchCommand(CLI::App& app) {
   grasp->callback([] {
     Check(g.Validate());
     std::cout << grasp::BenchGrasp(grasp_mesh, g).Line() << std::endl;
+  });
+
+  auto* transfer = cmd->add_subcommand(
+      "grasp-transfer",
+      "Plan the top-k grasps of every object the scan sees on the ground-truth mesh, the model, the raw "
+      "partial view (triangulated as seen) and the convex hull of the visible points; run each on the "
+      "ground truth in Bullet in the whole scene; one line per planner: success rate with its Wilson 95% "
+      "interval, the planned grasps' epsilon on the ground truth, planned-to-touched contact distance");
+  static std::string transfer_scene;
+  static eval::GraspTransferOptions t;
+  static bool transfer_attempts = false;
+  transfer->add_flag("--attempts", transfer_attempts, "also print one line per attempt (planner, seed, object, rank, outcome)");
+  transfer->add_option("SCENE", transfer_scene, "scene (built-in name or scene file)")->required();
+  transfer->add_option("--seeds", t.seeds, "seeds 1..N (one scan and model each)")->default_val(t.seeds);
+  transfer->add_option("--top-k", t.top_k, "best grasps per planner and object")->default_val(t.top_k);
+  transfer->add_option("--method", t.method, "modeling method of the model planner (autonomous, supervised)")->default_val(t.method);
+  transfer->add_option("--sensor", t.sensor, "sensor preset")->default_val(t.sensor);
+  transfer->add_option("--gripper", t.gripper, "gripper: built-in name or gripper file")->default_val(t.gripper);
+  transfer->callback([] {
+    Check(t.Validate());
+    Take(scenes::LoadSceneSpec(transfer_scene));  // an unknown scene fails before any work
+    Take(grasp::LoadGripper(t.gripper));
+    const auto r = eval::BenchGraspTransfer(transfer_scene, t);
+    if (transfer_attempts)
+      for (const auto& a : r.attempts)
+        std::cout << "attempt planner=" << a.planner << " seed=" << a.seed << " object=" << a.object << " rank=" << a.rank
+                  << " outcome=\"" << a.outcome << "\" eps_on_gt=" << a.eps_on_gt << " trial=\"" << a.message << "\"" << std::endl;
+    for (const auto& row : r.rows) std::cout << row.Line() << std::endl;
   });
 }
 

@@ -6,6 +6,7 @@ s2g_module(eval
     src/results_store.cc
     src/scene_eval.cc
     src/experiment.cc
+    src/grasp_transfer.cc
     src/segmentation_iou.cc
     src/supervisor.cc
   PUBLIC_DEPS s2g::core s2g::scenes s2g::sim s2g::modeling s2g::grasp

@@ -31,7 +31,7 @@ fcl::Transform3d BoxTransform(const core::Box& box) {
 
 /// A closed mesh for FCL (OBBRSS BVH) with its AABB tree for containment.
 struct MeshCollider {
-  explicit MeshCollider(const core::TriangleMesh& mesh) : tree(mesh) {
+  explicit MeshCollider(const core::TriangleMesh& mesh) : tree(mesh), closed(mesh.IsWatertight()) {
     auto model = std::make_shared<BvhModel>();
     std::vector<fcl::Vector3d> vertices(mesh.num_vertices());
     for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = mesh.vertices.col(i);
@@ -44,8 +44,29 @@ struct MeshCollider {
     object = std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity());
   }
   core::AabbTree tree;
+  bool closed = true;  ///< an open mesh (a partial view) has no inside
   std::unique_ptr<fcl::CollisionObjectd> object;
 };
+
+/// The centre and torque scale of ε: a closed mesh's centroid and max radius; for an open one (a
+/// surface seen from one side) the area-weighted centroid of its surface and the largest vertex
+/// distance from it.
+internal::MassProperties QualityFrame(const core::TriangleMesh& mesh) {
+  if (mesh.IsWatertight()) return internal::ComputeMassProperties(mesh);
+  internal::MassProperties mp;
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),
+                          c = mesh.vertices.col(mesh.faces(2, f));
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    area += w;
+    mp.centroid += w * (a + b + c) / 3.0;
+  }
+  if (!(area > 0)) throw core::Error("PlanGrasps: the mesh has no area");
+  mp.centroid /= area;
+  mp.max_radius = (mesh.vertices.colwise() - mp.centroid).colwise().norm().maxCoeff();
+  return mp;
+}
 
 /// FCL scene of the planning world: the object, the other modelled objects and the support;
 /// checks boxes against them.
@@ -73,7 +94,7 @@ class CollisionScene {
  private:
   static bool Hits(const MeshCollider& m, const core::Box& box) {
     // A box wholly inside the mesh touches no triangle: test containment of its centre too.
-    if (m.tree.Contains(box.center)) return true;
+    if (m.closed && m.tree.Contains(box.center)) return true;
     return Collide(*m.object, box);
   }
   static bool Collide(const fcl::CollisionObjectd& a, const core::Box& box) {
@@ -157,6 +178,20 @@ core::Status GraspPlanOptions::Validate() const {
   return s.empty() ? core::Status::Ok() : core::Status::Fail("GraspPlanOptions: " + s);
 }
 
+double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const GripperModel& gripper,
+                 const GraspPlanOptions& options) {
+  if (object.empty()) throw core::Error("EpsilonOn: empty object mesh");
+  const internal::MassProperties mass = QualityFrame(object);
+  const core::AabbTree tree(object);
+  const auto jaws = CloseJaws(tree, grasp.X_WG, gripper.max_opening_m, options.pad_contact_radius_m);
+  if (!jaws) return 0.0;
+  QualityOptions quality;
+  quality.friction = options.friction;
+  quality.cone_edges = options.cone_edges;
+  quality.model = options.contact_model;
+  return FerrariCannyL1({(*jaws)[0], (*jaws)[1]}, mass.centroid, mass.max_radius, quality).epsilon;
+}
+
 bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& support,
                         const GripperModel& gripper, const core::Pose& X_WG, double opening_m,
                         double support_clearance_m) {
@@ -181,7 +216,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   if (object.empty()) throw core::Error("PlanGrasps: empty object mesh");
   object.CheckConsistent();
 
-  const internal::MassProperties mass = internal::ComputeMassProperties(object);
+  const internal::MassProperties mass = QualityFrame(object);
   const core::AabbTree tree(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
   const double cos_cone = std::cos(std::atan(options.friction));

@@ -1,5 +1,7 @@
 #include "qhull_util.h"
 
+#include "s2g/grasp/convex_hull.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -11,7 +13,6 @@ extern "C" {
 }
 
 namespace s2g::grasp::internal {
-namespace {
 
 /// Runs Qhull on the columns of `points` with `flags` and calls `visit(qh)` on success; returns
 /// Qhull's own message on failure.
@@ -42,8 +43,6 @@ core::Status RunQhull(const Eigen::MatrixXd& points, const char* flags, Visit&& 
     return core::Status::Fail("Qhull failed (exit code " + std::to_string(exit_code) + "): " + message.substr(0, 400));
   return core::Status::Ok();
 }
-
-}  // namespace
 
 HullSummary ComputeHull(const Eigen::MatrixXd& points, bool volume) {
   HullSummary out;
@@ -82,3 +81,42 @@ Hull3Facets ComputeHull3Facets(const Eigen::Matrix3Xd& points) {
 }
 
 }  // namespace s2g::grasp::internal
+
+namespace s2g::grasp {
+
+core::Result<core::TriangleMesh> ConvexHullMesh(const Eigen::Matrix3Xd& points) {
+  core::TriangleMesh mesh;
+  std::vector<Eigen::Vector3i> faces;
+  std::map<int, int> index;  // Qhull point id -> mesh vertex
+  std::vector<Eigen::Vector3d> vertices;
+  const core::Status st = internal::RunQhull(points, "qhull Qt", [&](qhT* qh) {
+    facetT* facet;
+    FORALLfacets {
+      int v[3], k = 0;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        const int id = qh_pointid(qh, vertex->point);
+        auto it = index.find(id);
+        if (it == index.end()) {
+          it = index.emplace(id, static_cast<int>(vertices.size())).first;
+          vertices.push_back(points.col(id));
+        }
+        if (k < 3) v[k] = it->second;
+        ++k;
+      }
+      if (k != 3) continue;
+      // Outward: the triangle's normal along the facet's.
+      const Eigen::Vector3d n(facet->normal[0], facet->normal[1], facet->normal[2]);
+      if ((vertices[v[1]] - vertices[v[0]]).cross(vertices[v[2]] - vertices[v[0]]).dot(n) < 0) std::swap(v[1], v[2]);
+      faces.emplace_back(v[0], v[1], v[2]);
+    }
+  });
+  if (!st.ok()) return st;
+  mesh.vertices.resize(3, static_cast<Eigen::Index>(vertices.size()));
+  for (std::size_t i = 0; i < vertices.size(); ++i) mesh.vertices.col(static_cast<Eigen::Index>(i)) = vertices[i];
+  mesh.faces.resize(3, static_cast<Eigen::Index>(faces.size()));
+  for (std::size_t f = 0; f < faces.size(); ++f) mesh.faces.col(static_cast<Eigen::Index>(f)) = faces[f];
+  return mesh;
+}
+
+}  // namespace s2g::grasp

@@ -64,7 +64,8 @@ struct GraspPlan {
   core::Status status;      ///< fails when no collision-free, force-closed grasp was found
 };
 
-/// Samples antipodal contact pairs on `object` (closed mesh, world frame), scores them by ε, the
+/// Samples antipodal contact pairs on `object` (world frame; closed, or open such as a partial view
+/// triangulated as seen, whose ε is taken about its surface's centroid), scores them by ε, the
 /// robust ε (computed once per pair, on pairs with a collision-free approach: its perturbations are
 /// isotropic, so the approach about the grasp axis does not change it), the wrench-space volume and
 /// the minimum friction, tries
@@ -81,6 +82,12 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
 GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
                      const std::vector<const core::TriangleMesh*>& obstacles, const GripperModel& gripper,
                      const GraspPlanOptions& options, core::Rng& rng);
+
+/// ε of a planned grasp re-evaluated on another mesh (the ground truth): the jaws close at X_WG
+/// (CloseJaws, robust.h) on `object` and ε is taken with `object`'s own centroid and max radius.
+/// 0 when the jaws meet nothing or start inside it.
+double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const GripperModel& gripper,
+                 const GraspPlanOptions& options);
 
 /// FCL check of the gripper posed at X_WG with the given pad opening against the object and the
 /// solid below `support` (shrunk by `support_clearance_m`). True when anything collides, or a

@@ -58,9 +58,11 @@ struct TrialOptions {
   double placement_noise_rad = 0.0;  ///< σ of a random gripper rotation error, per axis (seeded)
   /// Success needs the object to have risen at least this fraction of lift_m...
   double min_lift_fraction = 0.5;
-  /// ...and to have moved less than this relative to the gripper from the end of closing to the
-  /// end of the hold.
-  double max_slip_m = 0.01;
+  /// ...and its centre of mass to have moved less than this relative to the gripper from the end of
+  /// closing to the end of the hold. A rim pinch lets a mug or a bowl swing about the grasp axis in
+  /// the shake, moving its centre of mass 10-17 mm while it stays held (measured on tabletop/mixed);
+  /// 2 cm keeps those, while objects sliding out of the pads move 40-100 mm.
+  double max_slip_m = 0.02;
   core::Status Validate() const;
 };
 
