@@ -203,7 +203,7 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
       grasps.push_back(g);
       seeds.push_back(o.seed * 7919 + m.label * 31 + r);
     }
-    const auto trials = grasp::RunGraspTrials(world_gt, o.gripper, grasps, o.trial, seeds);
+    const auto trials = grasp::RunGraspTrials(world_gt, o.gripper, grasps, o.trial, seeds, o.threads);
     for (std::size_t r = 0; r < grasps.size(); ++r) {
       GraspOutcome out;
       out.object_name = gt->name;

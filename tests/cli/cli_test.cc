@@ -289,6 +289,14 @@ TEST_F(cli_EndToEnd, ModelGraspEvalChain) {
   const Ran g = S2g("grasp model/world.json --scene tabletop/box_can --trials 2 -o grasps.json");
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_NE(Slurp(dir_ / "grasps.json").find("\"success\": true"), std::string::npos);
+  // The same seed gives the same grasps and outcomes in a fresh process, with 1 and with 2 threads;
+  // another seed other grasps.
+  ASSERT_EQ(S2g("grasp model/world.json --scene tabletop/box_can --trials 2 --threads 1 -o one.json").status, 0);
+  ASSERT_EQ(S2g("grasp model/world.json --scene tabletop/box_can --trials 2 --threads 2 -o two.json").status, 0);
+  ASSERT_EQ(S2g("grasp model/world.json --scene tabletop/box_can --trials 2 --seed 1 -o other.json").status, 0);
+  EXPECT_EQ(Slurp(dir_ / "one.json"), Slurp(dir_ / "grasps.json"));
+  EXPECT_EQ(Slurp(dir_ / "two.json"), Slurp(dir_ / "grasps.json"));
+  EXPECT_NE(Slurp(dir_ / "other.json"), Slurp(dir_ / "grasps.json"));
   const Ran e = S2g("eval --scene tabletop/box_can --model model --scan scan.pcd -o metrics.json");
   ASSERT_EQ(e.status, 0) << e.err;
   const std::string m = Slurp(dir_ / "metrics.json");

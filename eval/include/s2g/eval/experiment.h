@@ -78,6 +78,7 @@ struct GraspRunOptions {
   grasp::GraspPlanOptions plan;
   grasp::TrialOptions trial;
   std::uint64_t seed = 0;
+  int threads = 0;  ///< threads of the parallel trials (0 = all cores); the results do not depend on it
 };
 struct GraspRun {
   std::string gripper;  ///< its name
