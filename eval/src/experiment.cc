@@ -129,6 +129,10 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
 }
 
 // ------------------------------------------------------------------------------------------ grasps
+std::uint64_t GraspTrialSeed(std::uint64_t seed, std::uint32_t label, std::size_t rank) {
+  return seed * 7919 + label * 31 + rank;
+}
+
 grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_t target_label) {
   grasp::TrialScene world;
   bool found = false;
@@ -201,7 +205,7 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
       const grasp::Grasp& g = plan.grasps[r];
       if (!g.collision_free || g.epsilon <= 0) break;  // sorted: the rest are worse
       grasps.push_back(g);
-      seeds.push_back(o.seed * 7919 + m.label * 31 + r);
+      seeds.push_back(GraspTrialSeed(o.seed, m.label, r));
     }
     const auto trials = grasp::RunGraspTrials(world_gt, o.gripper, grasps, o.trial, seeds, o.threads);
     for (std::size_t r = 0; r < grasps.size(); ++r) {

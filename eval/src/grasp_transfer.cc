@@ -14,11 +14,6 @@ namespace {
 
 const char* const kPlanners[] = {"gt", "model", "partial", "hull"};
 
-/// Trial seeds as the experiment runner draws them (PlanAndRunGrasps), keyed by the object's label.
-std::uint64_t TrialSeed(std::uint64_t seed, std::uint32_t label, std::size_t rank) {
-  return seed * 7919 + label * 31 + rank;
-}
-
 /// Mean distance from the planned contacts to where the pads first touched (< 0 if one did not).
 double ContactError(const grasp::Grasp& g, const grasp::TrialResult& t) {
   if (!t.pad_a_at_touch || !t.pad_b_at_touch) return -1.0;
@@ -132,8 +127,8 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
     {
       std::map<std::uint32_t, std::vector<Eigen::Vector3d>> pts;
       const core::PointCloud& cloud = trial.scan.cloud;
-      for (std::size_t i = 0; i < cloud.size(); ++i)
-        if (cloud.valid(i) && cloud.has_labels()) pts[cloud.label[i]].push_back(cloud.xyz.col(static_cast<Eigen::Index>(i)).cast<double>());
+      for (std::size_t i = 0; i < cloud.size() && cloud.has_labels(); ++i)
+        if (cloud.valid(i)) pts[cloud.label[i]].push_back(cloud.xyz.col(static_cast<Eigen::Index>(i)).cast<double>());
       for (const scenes::SceneObject& o : scene.objects) {
         const auto it = pts.find(o.label);
         if (o.shape == scenes::Shape::kTerrain || it == pts.end() ||
@@ -179,7 +174,7 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
           for (std::size_t r = 0; r < plan.grasps.size() && static_cast<int>(grasps.size()) < options.top_k; ++r) {
             if (!plan.grasps[r].collision_free || plan.grasps[r].epsilon <= 0) break;
             grasps.push_back(plan.grasps[r]);
-            seeds.push_back(TrialSeed(seed, o.label, r));
+            seeds.push_back(GraspTrialSeed(seed, o.label, r));
           }
           trials = grasp::RunGraspTrials(world, run.gripper, grasps, run.trial, seeds);
         }

@@ -48,6 +48,15 @@ struct MeshCollider {
   std::unique_ptr<fcl::CollisionObjectd> object;
 };
 
+/// The quality options a plan's ε is taken with.
+QualityOptions PlanQuality(const GraspPlanOptions& options) {
+  QualityOptions q;
+  q.friction = options.friction;
+  q.cone_edges = options.cone_edges;
+  q.model = options.contact_model;
+  return q;
+}
+
 /// The centre and torque scale of ε: a closed mesh's centroid and max radius; for an open one (a
 /// surface seen from one side) the area-weighted centroid of its surface and the largest vertex
 /// distance from it.
@@ -83,6 +92,7 @@ class CollisionScene {
   }
 
   bool HitsObject(const core::Box& box) const { return Hits(object_, box); }
+  const core::AabbTree& object_tree() const { return object_.tree; }
   /// The support or any other modelled object.
   bool HitsWorld(const core::Box& box) const {
     if (Collide(*support_, box)) return true;
@@ -185,11 +195,7 @@ double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const Gri
   const core::AabbTree tree(object);
   const auto jaws = CloseJaws(tree, grasp.X_WG, gripper.max_opening_m, options.pad_contact_radius_m);
   if (!jaws) return 0.0;
-  QualityOptions quality;
-  quality.friction = options.friction;
-  quality.cone_edges = options.cone_edges;
-  quality.model = options.contact_model;
-  return FerrariCannyL1({(*jaws)[0], (*jaws)[1]}, mass.centroid, mass.max_radius, quality).epsilon;
+  return FerrariCannyL1({(*jaws)[0], (*jaws)[1]}, mass.centroid, mass.max_radius, PlanQuality(options)).epsilon;
 }
 
 bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& support,
@@ -217,13 +223,10 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   object.CheckConsistent();
 
   const internal::MassProperties mass = QualityFrame(object);
-  const core::AabbTree tree(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
+  const core::AabbTree& tree = scene.object_tree();
   const double cos_cone = std::cos(std::atan(options.friction));
-  QualityOptions quality;
-  quality.friction = options.friction;
-  quality.cone_edges = options.cone_edges;
-  quality.model = options.contact_model;
+  const QualityOptions quality = PlanQuality(options);
   QualityOptions with_volume = quality;
   with_volume.volume = true;
   // The robust ε of pair k draws from its own stream of a seed taken from a copy of rng (the

@@ -75,15 +75,6 @@ const Hull3Facets& SoftTemplateFacets(int cone_edges) {
   return it->second;
 }
 
-int PrimitivesPerContact(const QualityOptions& o) {
-  switch (o.model) {
-    case ContactModel::kPoint: return o.cone_edges;
-    case ContactModel::kSoft: return o.cone_edges + 2 * (o.cone_edges / 2 + 2) + 2;
-    case ContactModel::kPad: return o.pad_points * o.cone_edges;
-  }
-  return 0;
-}
-
 void CheckContact(const Contact& c) {
   const double norm = c.normal.norm();
   if (!(std::abs(norm - 1.0) < 1e-6))
@@ -209,7 +200,11 @@ Eigen::MatrixXd PrimitiveWrenches(const std::vector<Contact>& contacts, const Ei
   CheckArguments(contacts, torque_scale_m, options);
 
   const double mu = options.friction;
-  Eigen::MatrixXd wrenches(6, PrimitivesPerContact(options) * static_cast<int>(contacts.size()));
+  const Eigen::Matrix3Xd soft = options.model == ContactModel::kSoft ? SoftTemplate(options.cone_edges) : Eigen::Matrix3Xd();
+  const Eigen::Index per_contact = options.model == ContactModel::kSoft ? soft.cols()
+                                  : options.model == ContactModel::kPad ? options.pad_points * options.cone_edges
+                                                                        : options.cone_edges;
+  Eigen::MatrixXd wrenches(6, per_contact * static_cast<Eigen::Index>(contacts.size()));
   int col = 0;
   for (const Contact& c : contacts) {
     CheckContact(c);
@@ -231,8 +226,7 @@ Eigen::MatrixXd PrimitiveWrenches(const std::vector<Contact>& contacts, const Ei
         break;
       case ContactModel::kSoft: {
         const SoftMap m = MakeSoftMap(c, center, torque_scale_m, mu);
-        const Eigen::Matrix3Xd s = SoftTemplate(options.cone_edges);
-        for (Eigen::Index j = 0; j < s.cols(); ++j) wrenches.col(col++) = m.origin + m.map * s.col(j);
+        for (Eigen::Index j = 0; j < soft.cols(); ++j) wrenches.col(col++) = m.origin + m.map * soft.col(j);
         break;
       }
       case ContactModel::kPad:

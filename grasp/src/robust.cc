@@ -7,10 +7,11 @@
 namespace s2g::grasp {
 namespace {
 
-constexpr int kMaxFrictionDraws = 100;
+constexpr int kMaxTruncatedDraws = 100;
 
-/// A rigid motion drawn with isotropic Gaussian translation (σ_t) and rotation vector (σ_r).
-core::Pose DrawMotion(double sigma_m, double sigma_rad, core::Rng& rng) {
+}  // namespace
+
+core::Pose DrawRigidMotion(double sigma_m, double sigma_rad, core::Rng& rng) {
   Eigen::Vector3d t, w;
   for (int i = 0; i < 3; ++i) t[i] = sigma_m * rng.Normal();
   for (int i = 0; i < 3; ++i) w[i] = sigma_rad * rng.Normal();
@@ -20,7 +21,14 @@ core::Pose DrawMotion(double sigma_m, double sigma_rad, core::Rng& rng) {
   return X;
 }
 
-}  // namespace
+double TruncatedNormal(double mean, double sigma, double lo, double hi, core::Rng& rng) {
+  double v = mean;
+  for (int k = 0; k < kMaxTruncatedDraws; ++k) {
+    v = mean + sigma * rng.Normal();
+    if (v >= lo && v <= hi) break;
+  }
+  return std::clamp(v, lo, hi);
+}
 
 core::Status RobustQualityOptions::Validate() const {
   std::ostringstream err;
@@ -58,16 +66,10 @@ double RobustEpsilon(const core::AabbTree& object, const Eigen::Vector3d& center
   q.volume = false;
   double sum = 0.0;
   for (int s = 0; s < robust.samples; ++s) {
-    const core::Pose gripper_error = DrawMotion(robust.gripper_sigma_m, robust.gripper_sigma_rad, rng);
-    const core::Pose object_error = DrawMotion(robust.object_sigma_m, robust.object_sigma_rad, rng);
-    // μ from the normal truncated to [friction_min, friction_max], by rejection (bounded: after
-    // kMaxFrictionDraws misses, e.g. a range far in the tail, the last draw is clamped).
-    double mu = 0.0;
-    for (int k = 0; k < kMaxFrictionDraws; ++k) {
-      mu = robust.friction_mean + robust.friction_sigma * rng.Normal();
-      if (mu >= robust.friction_min && mu <= robust.friction_max) break;
-    }
-    mu = std::clamp(mu, robust.friction_min, robust.friction_max);
+    const core::Pose gripper_error = DrawRigidMotion(robust.gripper_sigma_m, robust.gripper_sigma_rad, rng);
+    const core::Pose object_error = DrawRigidMotion(robust.object_sigma_m, robust.object_sigma_rad, rng);
+    const double mu =
+        TruncatedNormal(robust.friction_mean, robust.friction_sigma, robust.friction_min, robust.friction_max, rng);
     // The object moved by object_error about its centre is the gripper moved by its inverse.
     core::Pose about_center = core::Pose::Identity();
     about_center.translation() = center;

@@ -18,6 +18,7 @@
 #include "mass_properties.h"
 #include "qhull_util.h"
 #include "s2g/core/rng.h"
+#include "s2g/grasp/robust.h"
 
 static_assert(sizeof(btScalar) == sizeof(double),
               "s2g_grasp must be built against Bullet's double-precision (-float64) libraries");
@@ -29,8 +30,8 @@ constexpr double kMargin = 0.001;  // Bullet's default 0.04 m would swallow a 12
 constexpr double kTouchM = 0.0005;  // a finger touches the object at a contact closer than this
 constexpr double kHoldTouchM = 0.002;
 constexpr double kContactM = 1e-9;  // in contact: a contact point at distance <= 0 (a 1 nm tolerance)  // at the end, a finger still holds the object within this
-/// Per-trial friction draws are truncated to this range (as the robust ε's, robust.h).
-constexpr double kMinFriction = 0.1, kMaxFriction = 1.0;
+/// Per-trial friction draws are truncated to the robust ε's range (robust.h).
+constexpr double kMinFriction = kMinSampledFriction, kMaxFriction = kMaxSampledFriction;
 /// A convex hull whose volume the mesh fills to this fraction makes the body a convex hull shape.
 constexpr double kConvexVolumeFraction = 0.99;
 /// Stalled fingers: closing at less than this fraction of the commanded speed for kStallSteps steps.
@@ -101,12 +102,17 @@ class PhysicsWorld {
     return raw;
   }
   void Step(double dt) { world_.stepSimulation(dt, 0); }
-  /// The first body in `others` that `a` touches closer than `distance`, or nullptr.
-  const btCollisionObject* TouchingAny(const btCollisionObject* a, const std::vector<const btCollisionObject*>& others,
-                                       double distance) {
-    for (const btCollisionObject* b : others)
-      if (Touching(a, b, distance)) return b;
-    return nullptr;
+  /// Calls f(body0, body1) for each pair of bodies with a contact point closer than `distance`.
+  template <class F>
+  void ForEachTouch(double distance, F&& f) {
+    for (int i = 0; i < dispatcher_.getNumManifolds(); ++i) {
+      const btPersistentManifold* m = dispatcher_.getManifoldByIndexInternal(i);
+      for (int k = 0; k < m->getNumContacts(); ++k)
+        if (m->getContactPoint(k).getDistance() < distance) {
+          f(m->getBody0(), m->getBody1());
+          break;
+        }
+    }
   }
   /// True when the two bodies have a contact point closer than `distance`.
   bool Touching(const btCollisionObject* a, const btCollisionObject* b, double distance) {
@@ -137,7 +143,21 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
-/// Collision shape of the object in its principal body frame B (origin at the centroid).
+/// Bullet's view of a triangle mesh, its buffers owned by the world (they must outlive the shape).
+btTriangleIndexVertexArray* TriangleArray(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices,
+                                          const Eigen::Matrix3Xi& faces) {
+  auto indices = std::make_unique<std::vector<int>>(faces.data(), faces.data() + faces.size());
+  auto coords = std::make_unique<std::vector<btScalar>>(vertices.data(), vertices.data() + vertices.size());
+  auto array = std::make_unique<btTriangleIndexVertexArray>(
+      static_cast<int>(faces.cols()), indices->data(), 3 * static_cast<int>(sizeof(int)),
+      static_cast<int>(vertices.cols()), coords->data(), 3 * static_cast<int>(sizeof(btScalar)));
+  physics.index_buffers.push_back(std::move(indices));
+  physics.vertex_buffers.push_back(std::move(coords));
+  physics.triangle_arrays.push_back(std::move(array));
+  return physics.triangle_arrays.back().get();
+}
+
+/// Collision shape of a dynamic object in its principal body frame B (origin at the centroid).
 btCollisionShape* MakeObjectShape(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices_B,
                                   const Eigen::Matrix3Xi& faces, bool convex) {
   if (convex) {
@@ -151,33 +171,16 @@ btCollisionShape* MakeObjectShape(PhysicsWorld& physics, const Eigen::Matrix3Xd&
     hull->initializePolyhedralFeatures();
     return physics.Own(std::move(hull));
   }
-  auto indices = std::make_unique<std::vector<int>>(faces.data(), faces.data() + faces.size());
-  auto coords = std::make_unique<std::vector<btScalar>>(vertices_B.data(),
-                                                        vertices_B.data() + vertices_B.size());
-  auto array = std::make_unique<btTriangleIndexVertexArray>(
-      static_cast<int>(faces.cols()), indices->data(), 3 * static_cast<int>(sizeof(int)),
-      static_cast<int>(vertices_B.cols()), coords->data(), 3 * static_cast<int>(sizeof(btScalar)));
-  auto shape = std::make_unique<btGImpactMeshShape>(array.get());
+  auto shape = std::make_unique<btGImpactMeshShape>(TriangleArray(physics, vertices_B, faces));
   shape->setMargin(kMargin);
   shape->updateBound();
-  physics.index_buffers.push_back(std::move(indices));
-  physics.vertex_buffers.push_back(std::move(coords));
-  physics.triangle_arrays.push_back(std::move(array));
   return physics.Own(std::move(shape));
 }
 
 /// A static concave mesh: Bullet's BVH triangle mesh (world frame).
 btCollisionShape* MakeStaticMeshShape(PhysicsWorld& physics, const core::TriangleMesh& mesh) {
-  auto indices = std::make_unique<std::vector<int>>(mesh.faces.data(), mesh.faces.data() + mesh.faces.size());
-  auto coords = std::make_unique<std::vector<btScalar>>(mesh.vertices.data(), mesh.vertices.data() + mesh.vertices.size());
-  auto array = std::make_unique<btTriangleIndexVertexArray>(
-      static_cast<int>(mesh.faces.cols()), indices->data(), 3 * static_cast<int>(sizeof(int)),
-      static_cast<int>(mesh.vertices.cols()), coords->data(), 3 * static_cast<int>(sizeof(btScalar)));
-  auto shape = std::make_unique<btBvhTriangleMeshShape>(array.get(), true);
+  auto shape = std::make_unique<btBvhTriangleMeshShape>(TriangleArray(physics, mesh.vertices, mesh.faces), true);
   shape->setMargin(kMargin);
-  physics.index_buffers.push_back(std::move(indices));
-  physics.vertex_buffers.push_back(std::move(coords));
-  physics.triangle_arrays.push_back(std::move(array));
   return physics.Own(std::move(shape));
 }
 
@@ -306,12 +309,17 @@ SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const 
 }
 
 /// The first world body a gripper part is in contact with (a contact point at distance <= 0, not
-/// merely within the margin), as "<body> (<part>)", or "".
+/// merely within the margin), as "<body> (<part>)", or "". One pass over the contact manifolds.
 std::string GripperContact(PhysicsWorld& physics, const SimGripper& g, const std::vector<NamedBody>& world) {
-  for (const auto& [part, part_name] : g.Parts())
-    for (const NamedBody& b : world)
-      if (physics.Touching(part, b.body, kContactM)) return b.name + " (" + part_name + ")";
-  return "";
+  const auto parts = g.Parts();
+  std::string hit;
+  physics.ForEachTouch(kContactM, [&](const btCollisionObject* a, const btCollisionObject* b) {
+    if (!hit.empty()) return;
+    for (const auto& [part, part_name] : parts)
+      for (const NamedBody& w : world)
+        if ((a == part && b == w.body) || (b == part && a == w.body)) hit = w.name + " (" + part_name + ")";
+  });
+  return hit;
 }
 
 }  // namespace
@@ -410,14 +418,10 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
 
   // The trial's draws: placement error, then friction.
   core::Rng rng(seed);
-  Eigen::Vector3d dp, dw;
-  for (int i = 0; i < 3; ++i) dp[i] = options.placement_noise_m * rng.Normal();
-  for (int i = 0; i < 3; ++i) dw[i] = options.placement_noise_rad * rng.Normal();
-  result.friction = options.friction;
-  if (options.friction_sigma > 0) {
-    do result.friction = options.friction + options.friction_sigma * rng.Normal();
-    while (result.friction < kMinFriction || result.friction > kMaxFriction);
-  }
+  const core::Pose placement_error = DrawRigidMotion(options.placement_noise_m, options.placement_noise_rad, rng);
+  result.friction = options.friction_sigma > 0
+                        ? TruncatedNormal(options.friction, options.friction_sigma, kMinFriction, kMaxFriction, rng)
+                        : options.friction;
 
   // World: static boxes, then the bodies (the target's model kept for the report).
   PhysicsWorld physics(-9.81 * up, options.solver_iterations);
@@ -453,9 +457,10 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   const double start_height = com_height();
 
   // The (perturbed) grasp pose; the gripper appears open at the pre-grasp pose.
+  // The error is applied in the world frame, about the grasp pose's origin.
   core::Pose X_WG = grasp.X_WG;
-  X_WG.translation() += dp;
-  if (dw.norm() > 0) X_WG.linear() = Eigen::AngleAxisd(dw.norm(), dw.normalized()) * X_WG.linear();
+  X_WG.translation() += placement_error.translation();
+  X_WG.linear() = placement_error.linear() * X_WG.linear();
   const Eigen::Vector3d approach = X_WG.linear().col(2), across = X_WG.linear().col(1);
   SimGripper g = AddGripper(physics, gripper, X_WG, -options.pre_grasp_m * approach, grip_force);
 

@@ -70,6 +70,17 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   EXPECT_EQ(partial.planned, 0);
   EXPECT_EQ(partial.successes, 0);
   EXPECT_NEAR(hull.successes, 9, 2);
+  // The model's failures are the thin-walled lathes': it plans 20 of 24 (the 4 missing are mug and
+  // bowl rim pinches) and holds 11 of 12 on the box and the can (measured).
+  EXPECT_NEAR(model.planned, 20, 1);
+  int box_can = 0, box_can_held = 0;
+  for (const TransferAttempt& a : r.attempts)
+    if (a.planner == "model" && (a.object == "box" || a.object == "can")) {
+      ++box_can;
+      box_can_held += a.success;
+    }
+  EXPECT_EQ(box_can, 12);
+  EXPECT_NEAR(box_can_held, 11, 1);
   EXPECT_LT(partial.success_rate, model.success_rate);
   EXPECT_LT(hull.success_rate, model.success_rate);
   // The planned grasps' ε on the ground truth (measured 0.0133 gt, 0.0120 model) and the distance

@@ -85,6 +85,9 @@ struct GraspRun {
   std::vector<GraspPlanSummary> plans;
   std::vector<GraspOutcome> outcomes;
 };
+/// The seed of the Bullet trial of the rank-th grasp on the object labelled `label` in a run of
+/// seed `seed` (PlanAndRunGrasps and the grasp-transfer benchmark draw the same).
+std::uint64_t GraspTrialSeed(std::uint64_t seed, std::uint32_t label, std::size_t rank);
 /// The ground-truth world a grasp on object `target_label` runs in: every object of the scene
 /// (terrains static, the rest dynamic with their masses), the support and shelves as static boxes
 /// of their real extent, and, when the target stands on no board (placed freely), a 4 m ground slab

@@ -13,6 +13,10 @@
 
 namespace s2g::grasp {
 
+/// The range sampled friction coefficients are truncated to (Dex-Net's, for μ ~ N(0.5, 0.1)); the
+/// trials draw theirs from it too.
+constexpr double kMinSampledFriction = 0.1, kMaxSampledFriction = 1.0;
+
 /// Perturbation model of the robust ε. Defaults are Dex-Net's: gripper pose σ 5 mm / 0.05 rad,
 /// object pose σ 10 mm / 0.05 rad, μ ~ N(0.5, 0.1) truncated to [0.1, 1], 25 samples.
 struct RobustQualityOptions {
@@ -23,10 +27,18 @@ struct RobustQualityOptions {
   double object_sigma_rad = 0.05;
   double friction_mean = 0.5;
   double friction_sigma = 0.1;
-  double friction_min = 0.1;
-  double friction_max = 1.0;
+  double friction_min = kMinSampledFriction;
+  double friction_max = kMaxSampledFriction;
   core::Status Validate() const;
 };
+
+/// A rigid motion with Gaussian translation (σ per axis, metres) and rotation vector (σ per axis,
+/// radians), drawn in that order: three normals each.
+core::Pose DrawRigidMotion(double sigma_m, double sigma_rad, core::Rng& rng);
+
+/// N(mean, σ) truncated to [lo, hi], by rejection; after 100 misses (a range far in the tail) the
+/// last draw is clamped.
+double TruncatedNormal(double mean, double sigma, double lo, double hi, core::Rng& rng);
 
 /// The contacts two parallel jaws make when they close along G's x axis from `opening_m` apart:
 /// a line from each jaw's pad centre, (∓opening/2, 0, 0) in G, towards the other jaw; the first
