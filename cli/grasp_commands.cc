@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "s2g/core/io.h"
 #include "s2g/eval/experiment.h"
+#include "s2g/grasp/gripper.h"
 
 namespace s2g::cli {
 
@@ -20,7 +21,9 @@ void AddGraspCommand(CLI::App& app) {
   cmd->add_option("--trials", a.trials, "best grasps per object to execute in Bullet")->default_val(2)->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a.seed, "seed of grasp sampling and trials")->default_val(0);
   cmd->add_option("--threads", a.threads, "threads of the Bullet trials (0 = all cores; the results do not depend on it)")->default_val(0)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--gripper", a.gripper, "gripper: built-in name (panda, robotiq_2f85) or gripper file (YAML)")->default_val("panda");
+  std::string builtin;
+  for (const std::string& n : grasp::BuiltinGripperNames()) builtin += (builtin.empty() ? "" : ", ") + n;
+  cmd->add_option("--gripper", a.gripper, "gripper: built-in name (" + builtin + ") or gripper file (YAML)")->default_val("panda");
   cmd->add_option("-o,--output", a.out, "output grasps JSON")->required();
   cmd->callback([] {
     const grasp::GripperModel gripper = Take(grasp::LoadGripper(a.gripper));

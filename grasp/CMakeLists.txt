@@ -12,7 +12,9 @@ find_path(S2G_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet R
 
 s2g_module(grasp
   SOURCES
+    src/collision_scene.cc
     src/grasp_bench.cc
+    src/hand.cc
     src/gripper.cc
     src/mass_properties.cc
     src/planner.cc

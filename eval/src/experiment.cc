@@ -232,7 +232,13 @@ std::string GraspRunToJson(const GraspRun& run) {
                      {"status", p.status}});
   for (const auto& g : run.outcomes) {
     const Eigen::Quaterniond q(g.grasp.X_WG.linear());
-    grasps.push_back({{"object", g.object_name},
+    // Hands of flexing fingers: every finger's contact, the spread and the fingers' flex angles.
+    json contacts = {v3(g.grasp.contact_a), v3(g.grasp.contact_b)};
+    if (!g.grasp.contacts.empty()) {
+      contacts = json::array();
+      for (const grasp::Contact& c : g.grasp.contacts) contacts.push_back(v3(c.position));
+    }
+    json entry = {{"object", g.object_name},
                       {"model_label", g.model_label},
                       {"rank", g.rank},
                       {"epsilon", g.grasp.epsilon},
@@ -240,7 +246,7 @@ std::string GraspRunToJson(const GraspRun& run) {
                       {"min_friction", g.grasp.min_friction},
                       {"width_m", g.grasp.width_m},
                       {"X_WG", {{"position", v3(g.grasp.X_WG.translation())}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
-                      {"contacts", {v3(g.grasp.contact_a), v3(g.grasp.contact_b)}},
+                      {"contacts", contacts},
                       {"success", g.trial.success},
                       {"object_lift_m", g.trial.object_lift_m},
                       {"outcome", grasp::TrialFailureName(g.trial.failure)},
@@ -248,7 +254,13 @@ std::string GraspRunToJson(const GraspRun& run) {
                       {"slip_m", g.trial.slip_m},
                       {"drop_time_s", g.trial.drop_time_s ? json(*g.trial.drop_time_s) : json(nullptr)},
                       {"friction", g.trial.friction},
-                      {"message", g.trial.message}});
+                      {"message", g.trial.message}};
+    if (!g.grasp.flex_rad.empty()) {
+      entry["spread_rad"] = g.grasp.spread_rad;
+      entry["flex_rad"] = g.grasp.flex_rad;
+      entry["fingers_touching"] = g.trial.fingers_touching;
+    }
+    grasps.push_back(entry);
   }
   return json({{"format", "s2g-grasps/1"}, {"gripper", run.gripper}, {"plans", plans}, {"grasps", grasps}}).dump(2) + "\n";
 }

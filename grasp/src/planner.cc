@@ -6,13 +6,8 @@
 #include <numeric>
 #include <sstream>
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/halfspace.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-
+#include "collision_scene.h"
+#include "hand.h"
 #include "mass_properties.h"
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/quality.h"
@@ -20,116 +15,9 @@
 namespace s2g::grasp {
 namespace {
 
-using BvhModel = fcl::BVHModel<fcl::OBBRSSd>;
-
-fcl::Transform3d BoxTransform(const core::Box& box) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = box.rotation;
-  T.translation() = box.center;
-  return T;
-}
-
-/// A closed mesh for FCL (OBBRSS BVH) with its AABB tree for containment.
-struct MeshCollider {
-  explicit MeshCollider(const core::TriangleMesh& mesh) : tree(mesh), closed(mesh.IsWatertight()) {
-    auto model = std::make_shared<BvhModel>();
-    std::vector<fcl::Vector3d> vertices(mesh.num_vertices());
-    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = mesh.vertices.col(i);
-    std::vector<fcl::Triangle> triangles(mesh.num_faces());
-    for (std::size_t f = 0; f < triangles.size(); ++f)
-      triangles[f] = fcl::Triangle(mesh.faces(0, f), mesh.faces(1, f), mesh.faces(2, f));
-    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    model->addSubModel(vertices, triangles);
-    model->endModel();
-    object = std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity());
-  }
-  core::AabbTree tree;
-  bool closed = true;  ///< an open mesh (a partial view) has no inside
-  std::unique_ptr<fcl::CollisionObjectd> object;
-};
-
-/// The quality options a plan's ε is taken with.
-QualityOptions PlanQuality(const GraspPlanOptions& options) {
-  QualityOptions q;
-  q.friction = options.friction;
-  q.cone_edges = options.cone_edges;
-  q.model = options.contact_model;
-  return q;
-}
-
-/// The centre and torque scale of ε: a closed mesh's centroid and max radius; for an open one (a
-/// surface seen from one side) the area-weighted centroid of its surface and the largest vertex
-/// distance from it.
-internal::MassProperties QualityFrame(const core::TriangleMesh& mesh) {
-  if (mesh.IsWatertight()) return internal::ComputeMassProperties(mesh);
-  internal::MassProperties mp;
-  double area = 0.0;
-  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
-    const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),
-                          c = mesh.vertices.col(mesh.faces(2, f));
-    const double w = 0.5 * (b - a).cross(c - a).norm();
-    area += w;
-    mp.centroid += w * (a + b + c) / 3.0;
-  }
-  if (!(area > 0)) throw core::Error("PlanGrasps: the mesh has no area");
-  mp.centroid /= area;
-  mp.max_radius = (mesh.vertices.colwise() - mp.centroid).colwise().norm().maxCoeff();
-  return mp;
-}
-
-/// FCL scene of the planning world: the object, the other modelled objects and the support;
-/// checks boxes against them.
-class CollisionScene {
- public:
-  CollisionScene(const core::TriangleMesh& object, const core::Plane& support,
-                 const std::vector<const core::TriangleMesh*>& obstacles, double clearance)
-      : object_(object) {
-    for (const core::TriangleMesh* m : obstacles)
-      if (m && !m->empty()) obstacles_.push_back(std::make_unique<MeshCollider>(*m));
-    // The solid below the support, raised by the clearance: n·p + d <= clearance.
-    auto half = std::make_shared<fcl::Halfspaced>(support.normal, clearance - support.d);
-    support_ = std::make_unique<fcl::CollisionObjectd>(half, fcl::Transform3d::Identity());
-  }
-
-  bool HitsObject(const core::Box& box) const { return Hits(object_, box); }
-  const core::AabbTree& object_tree() const { return object_.tree; }
-  /// The support or any other modelled object.
-  bool HitsWorld(const core::Box& box) const {
-    if (Collide(*support_, box)) return true;
-    for (const auto& o : obstacles_)
-      if (Hits(*o, box)) return true;
-    return false;
-  }
-
- private:
-  static bool Hits(const MeshCollider& m, const core::Box& box) {
-    // A box wholly inside the mesh touches no triangle: test containment of its centre too.
-    if (m.closed && m.tree.Contains(box.center)) return true;
-    return Collide(*m.object, box);
-  }
-  static bool Collide(const fcl::CollisionObjectd& a, const core::Box& box) {
-    fcl::CollisionObjectd b(std::make_shared<fcl::Boxd>(box.size), BoxTransform(box));
-    // Only a yes/no answer is needed here, so the default request (1 contact, no contact info)
-    // is enough; friction-cone normals come from the object's own surface, not from FCL.
-    fcl::CollisionRequestd request;
-    fcl::CollisionResultd result;
-    fcl::collide(&a, &b, request, result);
-    return result.isCollision();
-  }
-
-  MeshCollider object_;
-  std::vector<std::unique_ptr<MeshCollider>> obstacles_;
-  std::unique_ptr<fcl::CollisionObjectd> support_;
-};
-
-/// `box` (axis-aligned in G) stretched back along G's z by `back`: the volume it sweeps on an
-/// approach from `back` behind.
-core::Box SweptBack(const core::Box& box, const core::Pose& X_WG, double back) {
-  core::Box swept = box;
-  swept.size.z() += back;
-  swept.center -= 0.5 * back * X_WG.linear().col(2);
-  return swept;
-}
+using internal::CollisionScene;
+using internal::PlanQuality;
+using internal::QualityFrame;
 
 /// The volume a finger sweeps while closing from `open_m` to `closed_m` (pad openings), in W.
 core::Box SweptFinger(const GripperModel& gripper, const core::Pose& X_WG, double side,
@@ -150,7 +38,7 @@ bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
   const double open = gripper.max_opening_m;
   // The open gripper on its approach from approach_m back must meet nothing.
   for (const core::Box& box : GripperBoxes(gripper, open, X_WG)) {
-    const core::Box swept = SweptBack(box, X_WG, approach_m);
+    const core::Box swept = internal::SweptBack(box, X_WG.linear().col(2), approach_m);
     if (scene.HitsWorld(swept) || scene.HitsObject(swept)) return true;
   }
   for (double side : {-1.0, 1.0}) {
@@ -161,6 +49,29 @@ bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
       return true;
   }
   return false;
+}
+
+/// Sorts a plan's grasps (GraspPlan::grasps) and counts them; fails it when none is good.
+void FinishPlan(GraspPlan& plan, const core::Plane& support, const std::string& what) {
+  auto good = [](const Grasp& g) { return g.collision_free && g.epsilon > 0; };
+  const Eigen::Vector3d down = -support.normal;
+  std::stable_sort(plan.grasps.begin(), plan.grasps.end(), [&](const Grasp& a, const Grasp& b) {
+    if (good(a) != good(b)) return good(a);
+    if (a.robust_epsilon != b.robust_epsilon) return a.robust_epsilon > b.robust_epsilon;
+    if (a.epsilon != b.epsilon) return a.epsilon > b.epsilon;
+    return a.X_WG.linear().col(2).dot(down) > b.X_WG.linear().col(2).dot(down);
+  });
+  plan.sampled = static_cast<int>(plan.grasps.size());
+  for (const Grasp& g : plan.grasps) {
+    plan.collision_free += g.collision_free ? 1 : 0;
+    plan.force_closed += good(g) ? 1 : 0;
+  }
+  if (plan.force_closed == 0) {
+    plan.status = core::Status::Fail(
+        "no collision-free, force-closed grasp among " + std::to_string(plan.sampled) +
+        " candidates (" + what + ", " +
+        std::to_string(plan.collision_free) + " collision-free)");
+  }
 }
 
 }  // namespace
@@ -182,6 +93,10 @@ core::Status GraspPlanOptions::Validate() const {
     err << "support_clearance_m must be >= 0 (got " << support_clearance_m << "); ";
   if (!(closing_tolerance_m >= 0))
     err << "closing_tolerance_m must be >= 0 (got " << closing_tolerance_m << "); ";
+  if (!(hand_standoff_m >= 0)) err << "hand_standoff_m must be >= 0 (got " << hand_standoff_m << "); ";
+  if (hand_spread_fractions.empty()) err << "hand_spread_fractions must not be empty; ";
+  for (double f : hand_spread_fractions)
+    if (!(f >= 0 && f <= 1)) err << "hand_spread_fractions must lie in [0, 1] (got " << f << "); ";
   if (!(approach_m >= 0) || !std::isfinite(approach_m)) err << "approach_m must be finite and >= 0 (got " << approach_m << "); ";
   if (auto st = robust.Validate(); !st.ok()) err << st.message() << "; ";
   const std::string s = err.str();
@@ -191,6 +106,7 @@ core::Status GraspPlanOptions::Validate() const {
 double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const GripperModel& gripper,
                  const GraspPlanOptions& options) {
   if (object.empty()) throw core::Error("EpsilonOn: empty object mesh");
+  if (gripper.kind == GripperKind::kFlexingFingers) return internal::HandEpsilonOn(object, grasp, gripper, options);
   const internal::MassProperties mass = QualityFrame(object);
   const core::AabbTree tree(object);
   const auto jaws = CloseJaws(tree, grasp.X_WG, gripper.max_opening_m, options.pad_contact_radius_m);
@@ -221,6 +137,11 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
   if (object.empty()) throw core::Error("PlanGrasps: empty object mesh");
   object.CheckConsistent();
+  if (gripper.kind == GripperKind::kFlexingFingers) {
+    GraspPlan plan = internal::PlanHandGrasps(object, support, obstacles, gripper, options, rng);
+    FinishPlan(plan, support, std::to_string(plan.grasps.size()) + " hand poses touching the object");
+    return plan;
+  }
 
   const internal::MassProperties mass = QualityFrame(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
@@ -302,25 +223,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
     }
   }
 
-  auto good = [](const Grasp& g) { return g.collision_free && g.epsilon > 0; };
-  const Eigen::Vector3d down = -support.normal;
-  std::stable_sort(plan.grasps.begin(), plan.grasps.end(), [&](const Grasp& a, const Grasp& b) {
-    if (good(a) != good(b)) return good(a);
-    if (a.robust_epsilon != b.robust_epsilon) return a.robust_epsilon > b.robust_epsilon;
-    if (a.epsilon != b.epsilon) return a.epsilon > b.epsilon;
-    return a.X_WG.linear().col(2).dot(down) > b.X_WG.linear().col(2).dot(down);
-  });
-  plan.sampled = static_cast<int>(plan.grasps.size());
-  for (const Grasp& g : plan.grasps) {
-    plan.collision_free += g.collision_free ? 1 : 0;
-    plan.force_closed += good(g) ? 1 : 0;
-  }
-  if (plan.force_closed == 0) {
-    plan.status = core::Status::Fail(
-        "no collision-free, force-closed grasp among " + std::to_string(plan.sampled) +
-        " candidates (" + std::to_string(pairs) + " antipodal pairs, " +
-        std::to_string(plan.collision_free) + " collision-free)");
-  }
+  FinishPlan(plan, support, std::to_string(pairs) + " antipodal pairs");
   return plan;
 }
 

@@ -58,9 +58,9 @@ std::optional<std::array<Contact, 2>> CloseJaws(const core::AabbTree& object, co
   return contacts;
 }
 
-double RobustEpsilon(const core::AabbTree& object, const Eigen::Vector3d& center, double torque_scale_m,
-                     const core::Pose& X_WG, double opening_m, double patch_radius_m,
-                     const QualityOptions& quality, const RobustQualityOptions& robust, core::Rng& rng) {
+double RobustEpsilon(const CloseGripper& close, const Eigen::Vector3d& center, double torque_scale_m,
+                     const core::Pose& X_WG, const QualityOptions& quality, const RobustQualityOptions& robust,
+                     core::Rng& rng) {
   if (auto st = robust.Validate(); !st.ok()) throw core::Error(st.message());
   QualityOptions q = quality;
   q.volume = false;
@@ -74,13 +74,23 @@ double RobustEpsilon(const core::AabbTree& object, const Eigen::Vector3d& center
     core::Pose about_center = core::Pose::Identity();
     about_center.translation() = center;
     const core::Pose X_object = about_center * object_error * about_center.inverse();
-    const core::Pose X_WG_seen = X_object.inverse() * X_WG * gripper_error;
-    const auto contacts = CloseJaws(object, X_WG_seen, opening_m, patch_radius_m);
+    const auto contacts = close(X_object.inverse() * X_WG * gripper_error);
     if (!contacts) continue;
     q.friction = mu;
-    sum += FerrariCannyL1({(*contacts)[0], (*contacts)[1]}, center, torque_scale_m, q).epsilon;
+    sum += FerrariCannyL1(*contacts, center, torque_scale_m, q).epsilon;
   }
   return sum / robust.samples;
+}
+
+double RobustEpsilon(const core::AabbTree& object, const Eigen::Vector3d& center, double torque_scale_m,
+                     const core::Pose& X_WG, double opening_m, double patch_radius_m,
+                     const QualityOptions& quality, const RobustQualityOptions& robust, core::Rng& rng) {
+  const CloseGripper jaws = [&](const core::Pose& X) -> std::optional<std::vector<Contact>> {
+    const auto c = CloseJaws(object, X, opening_m, patch_radius_m);
+    if (!c) return std::nullopt;
+    return std::vector<Contact>{(*c)[0], (*c)[1]};
+  };
+  return RobustEpsilon(jaws, center, torque_scale_m, X_WG, quality, robust, rng);
 }
 
 }  // namespace s2g::grasp

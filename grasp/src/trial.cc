@@ -222,15 +222,21 @@ BodyModel ModelBody(const TrialBody& body) {
   return m;
 }
 
-/// The gripper in Bullet: a kinematic palm and two fingers on motorised sliders.
+/// The gripper in Bullet: a kinematic palm and its fingers, two on motorised sliders (parallel
+/// jaws) or N on motorised hinges (flexing fingers).
 struct SimGripper {
+  GripperKind kind = GripperKind::kParallelJaw;
   btRigidBody* palm = nullptr;
-  btRigidBody* fingers[2] = {nullptr, nullptr};
-  btSliderConstraint* sliders[2] = {nullptr, nullptr};
-  Eigen::Vector3d p_FPad[2];  ///< each finger's pad centre in its body frame (axes of G)
+  std::vector<btRigidBody*> fingers;
+  std::vector<Eigen::Vector3d> p_FPad;  ///< each finger's pad centre in its body frame
+  std::vector<btSliderConstraint*> sliders;  ///< parallel jaws
+  std::vector<btHingeConstraint*> hinges;    ///< flexing fingers
   core::Pose X_WG = core::Pose::Identity();  ///< the (perturbed) grasp pose
   Eigen::Vector3d palm_center_at_grasp = Eigen::Vector3d::Zero();
-  double half_thickness = 0.0;
+  double half_thickness = 0.0;  ///< parallel jaws
+  double lever = 0.0;           ///< flexing fingers: hinge to pad centre
+  double max_flex = 0.0;
+  double last_asym = 0.0;
 
   /// Moves the palm to the grasp pose offset by `offset` (world).
   void MovePalm(const Eigen::Vector3d& offset) const {
@@ -239,17 +245,38 @@ struct SimGripper {
     palm->setWorldTransform(X);
   }
   double Position(int i) const {
-    btSliderConstraint* s = sliders[i];
+    btSliderConstraint* s = sliders[static_cast<std::size_t>(i)];
     s->calculateTransforms(s->getRigidBodyA().getCenterOfMassTransform(), s->getRigidBodyB().getCenterOfMassTransform());
     return s->getLinearPos() - half_thickness;
   }
-  double Opening() const { return Position(0) + Position(1); }
-  /// Drives both fingers inwards at `speed` under the squeeze force `force`, mirrored as the
-  /// Panda's and the Robotiq's fingers are (one drive): a PD term on the asymmetry shifts force
-  /// from the inner finger to the outer one, so a pinched object is held at the centre. (Two equal
-  /// force-limited motors alone leave it free to drift along the closing axis: 14 mm in a shake,
-  /// measured.)
+  Eigen::Vector3d Pad(std::size_t i) const { return ToEigen(fingers[i]->getCenterOfMassTransform() * ToBt(p_FPad[i])); }
+  /// The distance between the pads: the jaws' opening; for a hand the largest pad-to-pad distance.
+  double Opening() const {
+    if (kind == GripperKind::kParallelJaw) return Position(0) + Position(1);
+    double widest = 0.0;
+    for (std::size_t i = 0; i < fingers.size(); ++i)
+      for (std::size_t j = i + 1; j < fingers.size(); ++j) widest = std::max(widest, (Pad(i) - Pad(j)).norm());
+    return widest;
+  }
+  /// The pads' remaining closing travel, summed over the fingers (metres): it shrinks by
+  /// fingers × speed × dt per step while every finger closes freely.
+  double Travel() const {
+    if (kind == GripperKind::kParallelJaw) return Opening();
+    double left = 0.0;
+    for (btHingeConstraint* h : hinges) left += lever * (max_flex - h->getHingeAngle());
+    return left;
+  }
+  /// Drives the fingers closed at pad speed `speed` under the pad force `force`.
+  /// Parallel jaws are mirrored as the Panda's and the Robotiq's fingers are (one drive): a PD
+  /// term on the asymmetry shifts force from the inner finger to the outer one, so a pinched object
+  /// is held at the centre. (Two equal force-limited motors alone leave it free to drift along the
+  /// closing axis: 14 mm in a shake, measured.) Flexing fingers each have their own motor (the
+  /// BH8's), torque-limited to force × lever.
   void Drive(double speed, double force, double dt) {
+    if (kind == GripperKind::kFlexingFingers) {
+      for (btHingeConstraint* h : hinges) h->enableAngularMotor(true, speed / lever, force * lever * dt);
+      return;
+    }
     const double asym = 0.5 * (Position(0) - Position(1));
     const double rate = (asym - last_asym) / dt;
     last_asym = asym;
@@ -259,15 +286,18 @@ struct SimGripper {
     sliders[0]->setMaxLinMotorForce(force + shift);
     sliders[1]->setMaxLinMotorForce(force - shift);
   }
-  double last_asym = 0.0;
   std::vector<std::pair<const btCollisionObject*, std::string>> Parts() const {
-    return {{palm, "palm"}, {fingers[0], "finger a"}, {fingers[1], "finger b"}};
+    std::vector<std::pair<const btCollisionObject*, std::string>> parts{{palm, "palm"}};
+    for (std::size_t i = 0; i < fingers.size(); ++i)
+      parts.push_back({fingers[i], kind == GripperKind::kParallelJaw ? (i == 0 ? "finger a" : "finger b")
+                                                                      : "finger " + std::to_string(i + 1)});
+    return parts;
   }
 };
 
-/// Adds the gripper open at `X_WG` shifted by `offset` (world), its sliders' motors idle.
-SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const core::Pose& X_WG,
-                      const Eigen::Vector3d& offset, double grip_force) {
+/// Adds parallel jaws open at `X_WG` shifted by `offset` (world), their sliders' motors idle.
+SimGripper AddJaws(PhysicsWorld& physics, const GripperModel& gripper, const core::Pose& X_WG,
+                   const Eigen::Vector3d& offset, double grip_force) {
   SimGripper g;
   g.X_WG = X_WG;
   g.half_thickness = 0.5 * gripper.finger_thickness_m;
@@ -282,10 +312,11 @@ SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const 
   finger_shape->calculateLocalInertia(gripper.finger_mass_kg, finger_inertia);
   for (int i = 0; i < 2; ++i) {
     const Eigen::Vector3d p_GFinger = X_WG.inverse() * boxes[1 + i].center;
-    g.p_FPad[i] = Eigen::Vector3d(i == 0 ? g.half_thickness : -g.half_thickness, 0.0, 0.0) -
-                  Eigen::Vector3d(0.0, p_GFinger.y(), p_GFinger.z());
-    g.fingers[i] = physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
-                                   ToBt(R_WG, boxes[1 + i].center + offset), 1.0);
+    const Eigen::Vector3d p_FPad = Eigen::Vector3d(i == 0 ? g.half_thickness : -g.half_thickness, 0.0, 0.0) -
+                                   Eigen::Vector3d(0.0, p_GFinger.y(), p_GFinger.z());
+    g.p_FPad.push_back(p_FPad);
+    g.fingers.push_back(physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
+                                        ToBt(R_WG, boxes[1 + i].center + offset), 1.0));
     // Slider frames: x along the finger's outward direction, on G's x axis: at G's origin on the
     // palm and at the finger's centre line level with its pad centre on the finger (a slider holds
     // its two frames on one line; with the finger's own centre there, 17 mm behind the pad along
@@ -294,8 +325,8 @@ SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const 
     const Eigen::Matrix3d R_out = i == 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()))
                                          : Eigen::Matrix3d::Identity();
     const btTransform frame_palm = ToBt(R_out, -p_GPalm);
-    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d(0.0, g.p_FPad[i].y(), g.p_FPad[i].z()));
-    auto slider = std::make_unique<btSliderConstraint>(*g.palm, *g.fingers[i], frame_palm, frame_finger, true);
+    const btTransform frame_finger = ToBt(R_out, Eigen::Vector3d(0.0, p_FPad.y(), p_FPad.z()));
+    auto slider = std::make_unique<btSliderConstraint>(*g.palm, *g.fingers.back(), frame_palm, frame_finger, true);
     slider->setLowerLinLimit(g.half_thickness + 0.0005);
     slider->setUpperLinLimit(0.5 * gripper.max_opening_m + g.half_thickness);
     slider->setLowerAngLimit(0.0);
@@ -303,7 +334,52 @@ SimGripper AddGripper(PhysicsWorld& physics, const GripperModel& gripper, const 
     slider->setPoweredLinMotor(true);
     slider->setTargetLinMotorVelocity(0.0);
     slider->setMaxLinMotorForce(grip_force);
-    g.sliders[i] = physics.AddConstraint(std::move(slider));
+    g.sliders.push_back(physics.AddConstraint(std::move(slider)));
+  }
+  return g;
+}
+
+/// Adds a hand of flexing fingers, straight, at `X_WG` shifted by `offset` (world); each finger on
+/// a hinge at its base (limits 0 … max flex), its motor holding it straight.
+SimGripper AddHand(PhysicsWorld& physics, const GripperModel& gripper, const core::Pose& X_WG,
+                   const Eigen::Vector3d& offset, double spread, double grip_force, double dt) {
+  SimGripper g;
+  g.kind = GripperKind::kFlexingFingers;
+  g.X_WG = X_WG;
+  g.lever = PadLever(gripper);
+  g.max_flex = gripper.max_flex_rad;
+  const core::Box palm = PalmBox(gripper, X_WG);
+  g.palm_center_at_grasp = palm.center;
+  g.palm = physics.AddBody(MakeBox(physics, palm.size), 0.0, btVector3(0, 0, 0), ToBt(palm.rotation, palm.center + offset), 1.0);
+  g.palm->setCollisionFlags(g.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  const double t = gripper.finger_thickness_m, L = gripper.finger_length_m;
+  btBoxShape* finger_shape = MakeBox(physics, Eigen::Vector3d(t, gripper.finger_width_m, L));
+  btVector3 finger_inertia;
+  finger_shape->calculateLocalInertia(gripper.finger_mass_kg, finger_inertia);
+  // Finger body frame: its box's axes (inner normal d, hinge axis h = z × d, link z) at flex 0.
+  // Hinge frames (x = d, y = z, z = -h): on the palm at the finger's base, on the finger at the
+  // same point. Bullet's hinge angle is minus the rotation about the frames' z (atan2 of B's y on
+  // A's x and y) and its motor drives that angle up, so with z = -h a positive angle and motor
+  // turn the link's tip towards d.
+  Eigen::Matrix3d R_FHinge;
+  R_FHinge << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  for (std::size_t i = 0; i < gripper.fingers.size(); ++i) {
+    const core::Box box = FlexFingerBox(gripper, i, spread, 0.0, X_WG);
+    g.fingers.push_back(physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
+                                        ToBt(box.rotation, box.center + offset), 1.0));
+    g.fingers.back()->setIgnoreCollisionCheck(g.palm, true);
+    for (std::size_t j = 0; j < i; ++j) g.fingers.back()->setIgnoreCollisionCheck(g.fingers[j], true);
+    g.p_FPad.push_back(Eigen::Vector3d(0.5 * t, 0.0, 0.5 * L - 0.5 * gripper.pad_length_m));
+    const Eigen::Vector3d d = FingerDirection(gripper, i, spread), h = Eigen::Vector3d::UnitZ().cross(d);
+    Eigen::Matrix3d R_GHinge;
+    R_GHinge << d, Eigen::Vector3d::UnitZ(), -h;
+    const Eigen::Vector3d base_G(gripper.fingers[i].base_m.x(), gripper.fingers[i].base_m.y(), 0.0);
+    const Eigen::Vector3d base_Palm = base_G + Eigen::Vector3d(0, 0, 0.5 * gripper.palm_size_m.z());
+    auto hinge = std::make_unique<btHingeConstraint>(*g.palm, *g.fingers.back(), ToBt(R_GHinge, base_Palm),
+                                                     ToBt(R_FHinge, Eigen::Vector3d(0.5 * t, 0.0, -0.5 * L)));
+    hinge->setLimit(0.0, gripper.max_flex_rad);
+    hinge->enableAngularMotor(true, 0.0, grip_force * g.lever * dt);
+    g.hinges.push_back(physics.AddConstraint(std::move(hinge)));
   }
   return g;
 }
@@ -462,7 +538,10 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   X_WG.translation() += placement_error.translation();
   X_WG.linear() = placement_error.linear() * X_WG.linear();
   const Eigen::Vector3d approach = X_WG.linear().col(2), across = X_WG.linear().col(1);
-  SimGripper g = AddGripper(physics, gripper, X_WG, -options.pre_grasp_m * approach, grip_force);
+  const Eigen::Vector3d pre_grasp = -options.pre_grasp_m * approach;
+  SimGripper g = gripper.kind == GripperKind::kParallelJaw
+                     ? AddJaws(physics, gripper, X_WG, pre_grasp, grip_force)
+                     : AddHand(physics, gripper, X_WG, pre_grasp, grasp.spread_rad, grip_force, dt);
 
   std::ostringstream msg;
   auto finish = [&](TrialFailure failure) {
@@ -495,26 +574,32 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
     }
   }
 
-  // Close under the force limit until both fingers stall.
-  double last_opening = g.Opening();
+  // Close under the force limit until the fingers stall.
+  const std::size_t n_fingers = g.fingers.size();
+  double last_travel = g.Travel();
   for (int i = 0, still = 0, n = static_cast<int>(std::ceil(options.max_close_s / dt)); i < n && still < kStallSteps; ++i) {
     g.Drive(options.close_speed_mps, grip_force, dt);
     g.MovePalm(Eigen::Vector3d::Zero());
     physics.Step(dt);
-    for (int f = 0; f < 2; ++f) {
+    for (std::size_t f = 0; f < 2; ++f) {
       auto& at = f == 0 ? result.pad_a_at_touch : result.pad_b_at_touch;
-      if (!at && physics.Touching(object, g.fingers[f], kTouchM))
-        at = ToEigen(g.fingers[f]->getCenterOfMassTransform() * ToBt(g.p_FPad[f]));
+      if (!at && physics.Touching(object, g.fingers[f], kTouchM)) at = g.Pad(f);
     }
-    const double o = g.Opening();
-    still = std::abs(o - last_opening) < kStallFraction * 2.0 * options.close_speed_mps * dt ? still + 1 : 0;
-    last_opening = o;
+    const double travel = g.Travel();
+    still = std::abs(travel - last_travel) < kStallFraction * n_fingers * options.close_speed_mps * dt ? still + 1 : 0;
+    last_travel = travel;
   }
   msg << "closed to " << g.Opening() * 1e3 << " mm; ";
+  // Held: at least two fingers on the object (both jaws).
   auto touching = [&](double d) {
-    result.touching_a = physics.Touching(object, g.fingers[0], d);
-    result.touching_b = physics.Touching(object, g.fingers[1], d);
-    return result.touching_a && result.touching_b;
+    result.fingers_touching = 0;
+    for (std::size_t f = 0; f < n_fingers; ++f) {
+      const bool on = physics.Touching(object, g.fingers[f], d);
+      result.fingers_touching += on ? 1 : 0;
+      if (f == 0) result.touching_a = on;
+      if (f == 1) result.touching_b = on;
+    }
+    return result.fingers_touching >= 2;
   };
   if (!touching(kHoldTouchM)) return finish(TrialFailure::kMissed);
   auto object_in_palm = [&] {
@@ -532,7 +617,8 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
     g.MovePalm(offset);
     physics.Step(dt);
     t += dt;
-    const bool held = physics.Touching(object, g.fingers[0], kHoldTouchM) || physics.Touching(object, g.fingers[1], kHoldTouchM);
+    const bool held = std::any_of(g.fingers.begin(), g.fingers.end(),
+                                  [&](const btRigidBody* f) { return physics.Touching(object, f, kHoldTouchM); });
     if (held) {
       lost = 0;
       return;

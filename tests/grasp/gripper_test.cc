@@ -6,7 +6,7 @@ namespace s2g::grasp {
 namespace {
 
 TEST(grasp_Gripper, BuiltInFilesLoadWithTheirDatasheetFigures) {
-  EXPECT_EQ(BuiltinGripperNames(), (std::vector<std::string>{"panda", "robotiq_2f85"}));
+  EXPECT_EQ(BuiltinGripperNames(), (std::vector<std::string>{"barrett_bh8", "panda", "robotiq_2f85"}));
   const GripperModel panda = GripperModel::Panda();
   EXPECT_EQ(panda.name, "panda");
   EXPECT_DOUBLE_EQ(panda.max_opening_m, 0.08);  // Franka datasheet: 80 mm stroke
@@ -56,7 +56,7 @@ TEST(grasp_Gripper, BadFilesAreRejectedWithFileLineAndKey) {
   ASSERT_FALSE(narrow.ok());
   EXPECT_NE(narrow.status().message().find("must span the open fingers"), std::string::npos);
   EXPECT_FALSE(LoadGripper("no_such_gripper").ok());
-  EXPECT_NE(LoadGripper("no_such_gripper").status().message().find("built-in: panda, robotiq_2f85"), std::string::npos);
+  EXPECT_NE(LoadGripper("no_such_gripper").status().message().find("built-in: barrett_bh8, panda, robotiq_2f85"), std::string::npos);
 }
 
 }  // namespace

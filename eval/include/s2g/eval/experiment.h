@@ -35,7 +35,7 @@ struct ExperimentSpec {
   /// supervised-modeling paper's scans are; a scene without views is scanned from its one pose).
   std::string views = "first";
   int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
-  /// The gripper: a built-in name (grasp/grippers/: panda, robotiq_2f85) or a gripper file (a relative
+  /// The gripper: a built-in name (grasp/grippers/: barrett_bh8, panda, robotiq_2f85) or a gripper file (a relative
   /// path is read against the experiment file's folder).
   std::string gripper = "panda";
   std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances

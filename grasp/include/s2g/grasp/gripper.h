@@ -1,9 +1,12 @@
 #pragma once
-/// Parallel-jaw gripper geometry.
+/// Gripper geometry: parallel jaws (two mirrored prismatic fingers) or a hand of N fingers hinged
+/// on the palm that flex towards it (a three-finger hand in the manner of the Barrett BH8).
 ///
-/// Gripper frame G: origin midway between the two finger-pad centres, x = closing direction (finger
-/// a sits at -x, finger b at +x and they move towards each other along x), z = approach direction
-/// (from the palm towards the object), y = z × x. Metres throughout.
+/// Parallel jaws, gripper frame G: origin midway between the two finger-pad centres, x = closing
+/// direction (finger a sits at -x, finger b at +x and they move towards each other along x), z =
+/// approach direction (from the palm towards the object), y = z × x.
+/// Flexing fingers, gripper frame G: origin at the centre of the palm's face, z = approach (out of
+/// the palm, along the straight fingers), x and y in the palm face. Metres throughout.
 #include <array>
 #include <string>
 #include <vector>
@@ -17,7 +20,23 @@ namespace s2g::grasp {
 /// planner checks): 5 cm, issue 8's protocol.
 constexpr double kPreGraspM = 0.05;
 
-/// Dimensions of a two-finger parallel-jaw gripper, in metres (and newtons, kilograms), as a
+enum class GripperKind { kParallelJaw, kFlexingFingers };
+
+/// A finger of a flexing-finger hand: one rigid link (a box finger_thickness × finger_width ×
+/// finger_length) hinged on the palm face. Straight (flex 0) it points along G's z; flexing by θ
+/// turns its tip towards `direction` (a unit vector of the palm plane), so the link's axis is
+/// cos θ z + sin θ d. Its inner face (towards d) passes through the hinge line; the pad is the
+/// inner face's last pad_length_m towards the tip. (Simplified kinematics: the BH8's two coupled
+/// links per finger are one link here.)
+struct FlexFinger {
+  Eigen::Vector2d base_m = Eigen::Vector2d::Zero();  ///< hinge centre in the palm face (G's x, y)
+  double direction_rad = 0.0;  ///< flex direction at spread 0, angle from G's x about z
+  /// The spread turns the finger about the palm normal through its base by spread_sign × spread
+  /// (-1, 0 or +1; 0 = a fixed finger, the BH8's F3).
+  int spread_sign = 0;
+};
+
+/// Dimensions of a gripper, in metres (and newtons, kilograms), as a
 /// gripper file gives them (grasp/grippers/*.yaml; LoadGripper).
 /// Each finger is a box: `finger_thickness_m` along x, `finger_width_m` along y, `finger_length_m`
 /// along z; its pad is the inner face's last `pad_length_m` towards the tip. The pad centre is the
@@ -26,15 +45,21 @@ constexpr double kPreGraspM = 0.05;
 /// the object lies at z = pad_length/2 - finger_length. The two fingers are mirrored (one drive).
 struct GripperModel {
   std::string name;
-  double max_opening_m = 0.0;      ///< largest distance between the pads
+  GripperKind kind = GripperKind::kParallelJaw;
+  double max_opening_m = 0.0;      ///< parallel jaws: largest distance between the pads
   double finger_thickness_m = 0.0;
   double finger_width_m = 0.0;     ///< along y
   double finger_length_m = 0.0;    ///< along z, palm face to finger tip
   double pad_length_m = 0.0;       ///< along z, the part of the inner face that grasps
   Eigen::Vector3d palm_size_m = Eigen::Vector3d::Zero();  ///< x (closing), y, z (approach) extents
-  /// Continuous grip force: the squeeze between the pads.
+  /// Continuous grip force: the squeeze between the pads (flexing fingers: each finger's force at
+  /// its pad centre; its hinge torque is this × the hinge-to-pad-centre distance).
   double max_grip_force_n = 0.0;
   double finger_mass_kg = 0.0;
+  // Flexing fingers only:
+  std::vector<FlexFinger> fingers;
+  double max_spread_rad = 0.0;
+  double max_flex_rad = 0.0;
 
   /// The Franka Emika Panda hand: LoadGripper("panda") (grasp/grippers/panda.yaml, with its sources).
   static GripperModel Panda();
@@ -54,6 +79,17 @@ std::vector<std::string> BuiltinGripperNames();
 /// world by X_WG: [0] palm, [1] finger a (at -x), [2] finger b (at +x).
 std::array<core::Box, 3> GripperBoxes(const GripperModel& gripper, double opening_m,
                                       const core::Pose& X_WG);
+
+/// Flexing fingers: the unit flex direction of finger `i` at the given spread, in G.
+Eigen::Vector3d FingerDirection(const GripperModel& gripper, std::size_t i, double spread_rad);
+/// Flexing fingers: finger `i`'s link at spread and flex angle θ, posed in the world by X_WG (box
+/// axes: inner normal, hinge axis z × d, link axis).
+core::Box FlexFingerBox(const GripperModel& gripper, std::size_t i, double spread_rad, double flex_rad,
+                        const core::Pose& X_WG);
+/// Flexing fingers: the palm box, behind the palm face.
+core::Box PalmBox(const GripperModel& gripper, const core::Pose& X_WG);
+/// Flexing fingers: the hinge-to-pad-centre distance along a finger.
+double PadLever(const GripperModel& gripper);
 
 /// The 8 corners of a box, world frame.
 std::array<Eigen::Vector3d, 8> BoxCorners(const core::Box& box);

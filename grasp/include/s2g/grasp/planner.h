@@ -1,5 +1,6 @@
 #pragma once
-/// Antipodal grasp planning on a triangle mesh for a parallel-jaw gripper.
+/// Grasp planning on a triangle mesh: antipodal contact pairs for parallel jaws; approach to
+/// contact and close-until-contact for hands of flexing fingers.
 #include <vector>
 
 #include "s2g/core/rng.h"
@@ -26,6 +27,12 @@ struct Grasp {
   /// none is.
   double min_friction = -1.0;
   bool collision_free = false;  ///< approach, closing fingers and palm clear of the planning world
+  /// Flexing-finger hands: the spread; per finger the flex angle at which it met the object
+  /// (max_flex when it met nothing); the contacts of the fingers that met it, in finger order
+  /// (contact_a/b and normal_a/b repeat the first two).
+  double spread_rad = 0.0;
+  std::vector<double> flex_rad;
+  std::vector<Contact> contacts;
 };
 
 struct GraspPlanOptions {
@@ -51,6 +58,12 @@ struct GraspPlanOptions {
   /// The open gripper's approach, from this far back along G's z, must be clear too (the trial's
   /// pre-grasp distance, TrialOptions::pre_grasp_m).
   double approach_m = kPreGraspM;
+  /// Flexing-finger hands: the open hand moves in along the approach until it touches the object
+  /// or the world, then backs off this much before the fingers close.
+  double hand_standoff_m = 0.002;
+  /// Flexing-finger hands: the spreads tried, as fractions of the gripper's max spread (a BH8 at
+  /// 0 wraps two fingers against the thumb; at 1/3 of 180° the three are 120° apart).
+  std::vector<double> hand_spread_fractions = {0.0, 1.0 / 6.0, 1.0 / 3.0, 0.5};
   core::Status Validate() const;
 };
 
@@ -64,7 +77,7 @@ struct GraspPlan {
   core::Status status;      ///< fails when no collision-free, force-closed grasp was found
 };
 
-/// Samples antipodal contact pairs on `object` (world frame; closed, or open such as a partial view
+/// Parallel jaws: samples antipodal contact pairs on `object` (world frame; closed, or open such as a partial view
 /// triangulated as seen, whose ε is taken about its surface's centroid), scores them by ε, the
 /// robust ε (computed once per pair, on pairs with a collision-free approach: its perturbations are
 /// isotropic, so the approach about the grasp axis does not change it), the wrench-space volume and
@@ -72,6 +85,12 @@ struct GraspPlan {
 /// `approach_samples` approach directions each and checks the gripper with FCL against the object
 /// and the support. `support` is the table plane (normal up, the object above it); no part of the
 /// gripper may go below it. Same rng state and inputs give identical plans.
+/// Flexing-finger hands (GraspIt's approach-to-contact): `num_candidates` poses, each an approach
+/// against the normal of a surface sample (tilted by up to axis_cone_fraction × atan μ), a random
+/// roll and a spread of hand_spread_fractions; the open hand moves in to contact and backs off
+/// hand_standoff_m, each finger flexes until it meets the object (FCL, 3° steps refined to 0.1°),
+/// and ε is taken over the contacts (Qhull, soft contacts). A finger that meets the world first,
+/// or an approach that is not clear, makes the grasp not collision-free.
 /// Throws core::Error on invalid options/gripper or an empty mesh.
 GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& support,
                      const GripperModel& gripper, const GraspPlanOptions& options, core::Rng& rng);
@@ -84,7 +103,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
                      const GraspPlanOptions& options, core::Rng& rng);
 
 /// ε of a planned grasp re-evaluated on another mesh (the ground truth): the jaws close at X_WG
-/// (CloseJaws, robust.h) on `object` and ε is taken with `object`'s own centroid and max radius.
+/// (CloseJaws, robust.h), or the hand's fingers flex at its spread, on `object` and ε is taken with `object`'s own centroid and max radius.
 /// 0 when the jaws meet nothing or start inside it.
 double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const GripperModel& gripper,
                  const GraspPlanOptions& options);

@@ -3,7 +3,9 @@
 /// manner of Dex-Net (Mahler et al. 2016/2017): the grasp is perturbed, the jaws close again on
 /// the object, and ε is evaluated on the contacts found, with a sampled friction coefficient.
 #include <array>
+#include <functional>
 #include <optional>
+#include <vector>
 
 #include "s2g/core/mesh.h"
 #include "s2g/core/rng.h"
@@ -47,7 +49,18 @@ double TruncatedNormal(double mean, double sigma, double lo, double hi, core::Rn
 std::optional<std::array<Contact, 2>> CloseJaws(const core::AabbTree& object, const core::Pose& X_WG,
                                                 double opening_m, double patch_radius_m);
 
+/// The contacts a gripper makes when it closes at X_WG on the object (empty: none, or it starts
+/// inside it).
+using CloseGripper = std::function<std::optional<std::vector<Contact>>(const core::Pose& X_WG)>;
+
 /// Mean ε over `robust.samples` draws: each perturbs the gripper pose X_WG (in G) and the object's
+/// pose (about `center`), closes the gripper with `close` and evaluates FerrariCannyL1 with a drawn
+/// μ (`quality.friction` is replaced). A draw that finds no contacts scores 0.
+double RobustEpsilon(const CloseGripper& close, const Eigen::Vector3d& center, double torque_scale_m,
+                     const core::Pose& X_WG, const QualityOptions& quality, const RobustQualityOptions& robust,
+                     core::Rng& rng);
+
+/// Parallel jaws: mean ε over `robust.samples` draws: each perturbs the gripper pose X_WG (in G) and the object's
 /// pose (about `center`), closes the jaws (CloseJaws) and evaluates FerrariCannyL1 with a drawn μ
 /// (`quality.friction` is replaced). A draw whose jaws find no contact scores 0. The torque scale
 /// and centre are the object's. The same rng state and inputs give the same value.

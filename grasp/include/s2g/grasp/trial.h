@@ -77,7 +77,8 @@ struct TrialResult {
   std::string collided_with;     ///< the body (or "palm"/"finger" side) hit before closing, if any
   double object_lift_m = 0.0;    ///< rise of the target's centre of mass along `up`
   double final_opening_m = 0.0;  ///< distance between the pads at the end
-  bool touching_a = false, touching_b = false;  ///< the target touches finger a / b at the end
+  bool touching_a = false, touching_b = false;  ///< the target touches finger a / b (the first two) at the end
+  int fingers_touching = 0;  ///< fingers touching the target at the end (held needs >= 2)
   /// World-frame pad centre of finger a / b at the step it first touched the target while closing
   /// (a contact closer than 0.5 mm), if it did: where the simulated grasp met the object.
   std::optional<Eigen::Vector3d> pad_a_at_touch, pad_b_at_touch;
