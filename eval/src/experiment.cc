@@ -1,5 +1,7 @@
 #include "s2g/eval/experiment.h"
 
+#include "s2g/eval/grasp_transfer.h"
+
 #include "s2g/eval/supervisor.h"
 #include "s2g/modeling/supervised.h"
 
@@ -163,6 +165,12 @@ grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_
   return world;
 }
 
+std::optional<double> PlannedContactError(const grasp::Grasp& g, const grasp::TrialResult& t) {
+  if (!t.pad_a_at_touch || !t.pad_b_at_touch) return std::nullopt;
+  if (!g.flex_rad.empty() && g.contacts.size() != g.flex_rad.size()) return std::nullopt;
+  return 0.5 * ((*t.pad_a_at_touch - g.contact_a).norm() + (*t.pad_b_at_touch - g.contact_b).norm());
+}
+
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world, const GraspRunOptions& o) {
   GraspRun run;
   run.gripper = o.gripper.name;
@@ -215,10 +223,32 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
       out.rank = static_cast<int>(r);
       out.grasp = grasps[r];
       out.trial = trials[r];
+      out.eps_on_gt = grasp::EpsilonOn(gt->mesh, grasps[r], o.gripper, plan_options);
+      out.contact_error_m = PlannedContactError(grasps[r], trials[r]);
       run.outcomes.push_back(out);
     }
   }
   return run;
+}
+
+GraspRunFigures SummarizeGrasps(const GraspRun& run) {
+  GraspRunFigures f;
+  double eps = 0.0, contact = 0.0;
+  int touched = 0;
+  for (const GraspOutcome& g : run.outcomes) {
+    ++f.trials;
+    f.successes += g.trial.success;
+    eps += g.eps_on_gt;
+    if (g.contact_error_m) {
+      contact += *g.contact_error_m;
+      ++touched;
+    }
+  }
+  if (f.trials == 0) return f;
+  std::tie(f.ci95_lo, f.ci95_hi) = WilsonInterval(f.successes, f.trials);
+  f.mean_eps_on_gt = eps / f.trials;
+  if (touched > 0) f.mean_contact_error_m = contact / touched;
+  return f;
 }
 
 std::string GraspRunToJson(const GraspRun& run) {
@@ -254,6 +284,8 @@ std::string GraspRunToJson(const GraspRun& run) {
                       {"slip_m", g.trial.slip_m},
                       {"drop_time_s", g.trial.drop_time_s ? json(*g.trial.drop_time_s) : json(nullptr)},
                       {"friction", g.trial.friction},
+                      {"epsilon_on_gt", g.eps_on_gt},
+                      {"contact_error_m", g.contact_error_m ? json(*g.contact_error_m) : json(nullptr)},
                       {"message", g.trial.message}};
     if (!g.grasp.flex_rad.empty()) {
       entry["spread_rad"] = g.grasp.spread_rad;
@@ -373,6 +405,11 @@ TrialRow ToTrialRow(const TrialOutcome& o, const std::string& run_id, std::int64
   r.mean_fscore = o.metrics.mean_fscore;
   r.grasp_trials = static_cast<std::int64_t>(o.grasps.outcomes.size());
   for (const auto& g : o.grasps.outcomes) r.grasp_successes += g.trial.success;
+  const GraspRunFigures f = SummarizeGrasps(o.grasps);
+  r.grasp_success_ci95_lo = f.ci95_lo;
+  r.grasp_success_ci95_hi = f.ci95_hi;
+  r.mean_epsilon_on_gt = f.mean_eps_on_gt;
+  if (f.mean_contact_error_m) r.mean_contact_error_mm = 1000.0 * *f.mean_contact_error_m;
   r.seconds_scan = o.seconds_scan;
   r.seconds_model = o.seconds_model;
   r.seconds_grasp = o.seconds_grasp;
@@ -425,7 +462,9 @@ std::vector<GraspRow> GraspRows(const TrialOutcome& o, const std::string& run_id
   std::map<std::string, std::int64_t> next;
   for (const auto& g : o.grasps.outcomes)
     rows.push_back({run_id, trial_id, g.object_name, next[g.object_name]++, g.grasp.epsilon, g.trial.success,
-                    g.trial.object_lift_m});
+                    g.trial.object_lift_m, g.eps_on_gt,
+                    g.contact_error_m ? std::optional<double>(1000.0 * *g.contact_error_m) : std::nullopt,
+                    grasp::TrialFailureName(g.trial.failure)});
   return rows;
 }
 }  // namespace

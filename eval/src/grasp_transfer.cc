@@ -14,11 +14,6 @@ namespace {
 
 const char* const kPlanners[] = {"gt", "model", "partial", "hull"};
 
-/// Mean distance from the planned contacts to where the pads first touched (< 0 if one did not).
-double ContactError(const grasp::Grasp& g, const grasp::TrialResult& t) {
-  if (!t.pad_a_at_touch || !t.pad_b_at_touch) return -1.0;
-  return 0.5 * ((*t.pad_a_at_touch - g.contact_a).norm() + (*t.pad_b_at_touch - g.contact_b).norm());
-}
 
 }  // namespace
 
@@ -191,7 +186,8 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
             a.outcome = grasp::TrialFailureName(trials[static_cast<std::size_t>(r)].failure);
             a.message = trials[static_cast<std::size_t>(r)].message;
             a.eps_on_gt = grasp::EpsilonOn(o.mesh, grasps[static_cast<std::size_t>(r)], run.gripper, run.plan);
-            a.contact_error_m = ContactError(grasps[static_cast<std::size_t>(r)], trials[static_cast<std::size_t>(r)]);
+            a.contact_error_m = PlannedContactError(grasps[static_cast<std::size_t>(r)], trials[static_cast<std::size_t>(r)])
+                                    .value_or(-1.0);
           }
           result.attempts.push_back(a);
         }

@@ -11,7 +11,7 @@
 namespace s2g::eval {
 namespace {
 
-constexpr int kSchemaVersion = 2;  // 2: object_metrics.profile_rms_mm
+constexpr int kSchemaVersion = 3;  // 2: object_metrics.profile_rms_mm; 3: grasp transfer figures
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS runs(
@@ -35,6 +35,10 @@ CREATE TABLE IF NOT EXISTS trials(
   mean_fscore REAL,
   grasp_trials INTEGER,
   grasp_successes INTEGER,
+  grasp_success_ci95_lo REAL,
+  grasp_success_ci95_hi REAL,
+  mean_epsilon_on_gt REAL,
+  mean_contact_error_mm REAL,
   seconds_scan REAL,
   seconds_model REAL,
   seconds_grasp REAL,
@@ -70,6 +74,9 @@ CREATE TABLE IF NOT EXISTS grasp_trials(
   epsilon REAL,
   success INTEGER NOT NULL,
   lift_m REAL,
+  epsilon_on_gt REAL,
+  contact_error_mm REAL,
+  outcome TEXT,
   PRIMARY KEY(run_id, trial_id, object_name, grasp_index),
   FOREIGN KEY(run_id, trial_id) REFERENCES trials(run_id, trial_id));
 )sql";
@@ -80,8 +87,9 @@ constexpr const char* kInsertRun =
 constexpr const char* kInsertTrial =
     "INSERT INTO trials(run_id, trial_id, scene, sensor, seed, method, status, message, "
     "scan_points, model_objects, mean_chamfer_mm, mean_fscore, grasp_trials, grasp_successes, "
+    "grasp_success_ci95_lo, grasp_success_ci95_hi, mean_epsilon_on_gt, mean_contact_error_mm, "
     "seconds_scan, seconds_model, seconds_grasp, seconds_eval) "
-    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertObject =
     "INSERT INTO object_metrics(run_id, trial_id, object_name, gt_type, model_type, chamfer_mm, "
     "hausdorff_mm, fscore, precision, recall, radius_error_mm, height_error_mm, axis_error_deg, "
@@ -89,8 +97,8 @@ constexpr const char* kInsertObject =
     "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertGrasp =
     "INSERT INTO grasp_trials(run_id, trial_id, object_name, grasp_index, epsilon, success, "
-    "lift_m) "
-    "VALUES(?, ?, ?, ?, ?, ?, ?)";
+    "lift_m, epsilon_on_gt, contact_error_mm, outcome) "
+    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 
 // A prepared statement; finalised on destruction.
 class Statement {
@@ -250,6 +258,10 @@ struct ResultsStore::Impl {
     st.Bind(t.mean_fscore);
     st.Bind(t.grasp_trials);
     st.Bind(t.grasp_successes);
+    st.Bind(t.grasp_success_ci95_lo);
+    st.Bind(t.grasp_success_ci95_hi);
+    st.Bind(t.mean_epsilon_on_gt);
+    st.Bind(t.mean_contact_error_mm);
     st.Bind(t.seconds_scan);
     st.Bind(t.seconds_model);
     st.Bind(t.seconds_grasp);
@@ -293,6 +305,9 @@ struct ResultsStore::Impl {
     st.Bind(g.epsilon);
     st.Bind(std::int64_t{g.success ? 1 : 0});
     st.Bind(g.lift_m);
+    st.Bind(g.epsilon_on_gt);
+    st.Bind(g.contact_error_mm);
+    st.Bind(g.outcome);
     return StepDone(st, "insert grasp " + std::to_string(g.grasp_index) + " of object '" +
                             g.object_name + "' in trial " + std::to_string(g.trial_id) +
                             " of run '" + g.run_id + "'");
@@ -490,7 +505,8 @@ core::Result<std::vector<TrialRow>> ResultsStore::Trials(const std::string& run_
   const core::Status s = im.Query(
       "SELECT run_id, trial_id, scene, sensor, seed, method, status, message, scan_points, "
       "model_objects, mean_chamfer_mm, mean_fscore, grasp_trials, grasp_successes, seconds_scan, "
-      "seconds_model, seconds_grasp, seconds_eval FROM trials WHERE run_id = ? ORDER BY trial_id",
+      "seconds_model, seconds_grasp, seconds_eval, grasp_success_ci95_lo, grasp_success_ci95_hi, "
+      "mean_epsilon_on_gt, mean_contact_error_mm FROM trials WHERE run_id = ? ORDER BY trial_id",
       "read trials of run '" + run_id + "'", [&](Statement& st) { st.Bind(run_id); },
       [&](Statement& st) {
         TrialRow t;
@@ -512,6 +528,10 @@ core::Result<std::vector<TrialRow>> ResultsStore::Trials(const std::string& run_
         t.seconds_model = st.Real(15);
         t.seconds_grasp = st.Real(16);
         t.seconds_eval = st.Real(17);
+        t.grasp_success_ci95_lo = st.OptReal(18);
+        t.grasp_success_ci95_hi = st.OptReal(19);
+        t.mean_epsilon_on_gt = st.OptReal(20);
+        t.mean_contact_error_mm = st.OptReal(21);
         rows.push_back(std::move(t));
       });
   if (!s.ok()) return s;
@@ -560,8 +580,8 @@ core::Result<std::vector<GraspRow>> ResultsStore::Grasps(const std::string& run_
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<GraspRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, trial_id, object_name, grasp_index, epsilon, success, lift_m FROM "
-      "grasp_trials "
+      "SELECT run_id, trial_id, object_name, grasp_index, epsilon, success, lift_m, epsilon_on_gt, "
+      "contact_error_mm, outcome FROM grasp_trials "
       "WHERE run_id = ? ORDER BY trial_id, rowid",
       "read grasp trials of run '" + run_id + "'", [&](Statement& st) { st.Bind(run_id); },
       [&](Statement& st) {
@@ -573,6 +593,9 @@ core::Result<std::vector<GraspRow>> ResultsStore::Grasps(const std::string& run_
         g.epsilon = st.Real(4);
         g.success = st.Int(5) != 0;
         g.lift_m = st.Real(6);
+        g.epsilon_on_gt = st.OptReal(7);
+        g.contact_error_mm = st.OptReal(8);
+        g.outcome = st.Text(9);
         rows.push_back(std::move(g));
       });
   if (!s.ok()) return s;

@@ -89,7 +89,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
   sum << "Run " << r.run_id << ": " << r.trials.size() << " trials (" << spec.scenes.size() << " scenes x "
       << spec.sensors.size() << " sensors x " << spec.seeds.size() << " seeds x " << spec.methods.size() << " methods: " << Join(spec.methods) << "), "
       << Fixed(r.seconds, 1) << " s. Results database: " << r.database.filename().string() << ".\n\n"
-      << "Every trial scans the ground-truth scene with the simulated sensor, models the scan, plans Panda grasps on "
+      << "Every trial scans the ground-truth scene with the simulated sensor, models the scan, plans " << (r.trials.empty() ? spec.gripper : r.trials.front().grasps.gripper) << " grasps on "
          "the model and executes the best " << spec.grasps_per_object << " per object on the ground truth in Bullet. "
       << "Grasps: " << grasp_ok << " of " << grasp_n << " succeeded.\n\n"
       << "Chamfer distance is the mean of both directions between uniform surface samples (" << spec.metric_samples
@@ -97,7 +97,7 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
   rep.summary = sum.str();
 
   ReportTable trials{{"scene", "sensor", "seed", "method", "returns", "objects", "mean Chamfer mm", "mean F@5mm", "segmentation acc.",
-                      "support height err mm", "grasps ok/run", "scan s", "model s", "grasp s", "eval s", "status"},
+                      "support height err mm", "grasps ok/run", "grasp 95% CI", "eps on GT", "contact err mm", "scan s", "model s", "grasp s", "eval s", "status"},
                      {}};
   ReportTable objects{{"scene", "seed", "method", "object", "gt type", "model type", "Chamfer mm", "Hausdorff mm", "F@5mm",
                        "radius err mm", "axis err deg", "profile RMS mm", "box size err mm", "box rot err deg", "visible", "grasp"},
@@ -110,13 +110,14 @@ Status WriteExperimentReport(const fs::path& dir, const eval::ExperimentSpec& sp
   };
   std::map<std::tuple<std::string, std::string, std::string>, Acc> acc;  // (scene, object, method)
   for (const auto& t : r.trials) {
-    int ok = 0;
-    for (const auto& g : t.grasps.outcomes) ok += g.trial.success;
+    const eval::GraspRunFigures f = eval::SummarizeGrasps(t.grasps);
+    const std::string ci = f.ci95_lo ? Fixed(*f.ci95_lo, 2) + "-" + Fixed(*f.ci95_hi, 2) : "–";
     trials.rows.push_back({t.spec.scene, t.scan.sensor.name, std::to_string(t.spec.seed), t.spec.method, std::to_string(t.scan.returns),
                            std::to_string(t.model.world.objects.size()), Opt(t.metrics.mean_chamfer_m, 2, 1000),
                            Opt(t.metrics.mean_fscore, 3), Opt(t.metrics.segmentation_accuracy, 3),
                            Opt(t.metrics.support_height_error_m, 2, 1000),
-                           std::to_string(ok) + "/" + std::to_string(t.grasps.outcomes.size()), Fixed(t.seconds_scan, 2),
+                           std::to_string(f.successes) + "/" + std::to_string(f.trials), ci, Opt(f.mean_eps_on_gt, 4),
+                           Opt(f.mean_contact_error_m, 1, 1000), Fixed(t.seconds_scan, 2),
                            Fixed(t.seconds_model, 2), Fixed(t.seconds_grasp, 2), Fixed(t.seconds_eval, 2),
                            t.status.ok() ? "ok" : t.status.message()});
     for (const auto& m : t.metrics.objects) {

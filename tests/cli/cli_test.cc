@@ -374,6 +374,13 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
   EXPECT_EQ(html.find("http://"), std::string::npos);
   EXPECT_EQ(html.find("https://"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "img" / "tabletop_box_can_kinect_v1_seed4_sensor.png"));
+  // The trial's grasp-transfer figures (those of `s2g bench grasp-transfer`'s model row): both
+  // grasps held, Wilson 95% interval 0.34-1.00, mean ε on the ground truth 0.0178 and 0.7 mm from
+  // the planned contacts to the pads' first touch (measured).
+  EXPECT_NE(html.find("<th scope=\"col\">grasp 95% CI</th><th scope=\"col\">eps on GT</th><th scope=\"col\">contact err mm</th>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td>2/2</td><td>0.34-1.00</td><td class=\"num\">0.0178</td><td class=\"num\">0.7</td>"),
+            std::string::npos);
   // The sensor page, for the experiment's sensor_page_scene, linked from index.html.
   EXPECT_NE(html.find("<a href=\"sensors.html\">"), std::string::npos);
   const std::string sensors = Slurp(dir_ / "out" / "report" / "sensors.html");

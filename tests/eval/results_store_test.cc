@@ -44,6 +44,10 @@ class eval_ResultsStore : public ::testing::Test {
     t.mean_fscore = 0.875;
     t.grasp_trials = 4;
     t.grasp_successes = 3;
+    t.grasp_success_ci95_lo = 0.3006;
+    t.grasp_success_ci95_hi = 0.9544;
+    t.mean_epsilon_on_gt = 0.0125;
+    t.mean_contact_error_mm = 0.75;
     t.seconds_scan = 0.5;
     t.seconds_model = 2.25;
     t.seconds_grasp = 7.0;
@@ -83,6 +87,8 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   failed.mean_chamfer_mm.reset();
   failed.mean_fscore.reset();
   failed.seconds_grasp = std::numeric_limits<double>::quiet_NaN();
+  failed.grasp_success_ci95_lo.reset();
+  failed.mean_contact_error_mm.reset();
   ObjectRow missed = Object(2, "box");
   missed.model_type = "none";
   missed.gt_type = "box";
@@ -90,8 +96,8 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   missed.radius_error_mm.reset();
   missed.size_error_mm = 3.5;
   missed.grasp_success = std::nullopt;
-  const GraspRow grasp{"run-1", 1, "can", 0, 0.0123, true, 0.1};
-  const GraspRow dropped{"run-1", 1, "can", 1, 0.004, false, 0.0};
+  const GraspRow grasp{"run-1", 1, "can", 0, 0.0123, true, 0.1, 0.0118, 0.5, "held"};
+  const GraspRow dropped{"run-1", 1, "can", 1, 0.004, false, 0.0, 0.0, std::nullopt, "dropped"};
   {
     auto store = ResultsStore::Open(path_);
     ASSERT_TRUE(store.ok()) << store.status().message();
@@ -132,6 +138,10 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   EXPECT_EQ(t.mean_fscore, std::optional<double>(0.875));
   EXPECT_EQ(t.grasp_trials, 4);
   EXPECT_EQ(t.grasp_successes, 3);
+  EXPECT_EQ(t.grasp_success_ci95_lo, std::optional<double>(0.3006));
+  EXPECT_EQ(t.grasp_success_ci95_hi, std::optional<double>(0.9544));
+  EXPECT_EQ(t.mean_epsilon_on_gt, std::optional<double>(0.0125));
+  EXPECT_EQ(t.mean_contact_error_mm, std::optional<double>(0.75));
   EXPECT_EQ(t.seconds_scan, 0.5);
   EXPECT_EQ(t.seconds_model, 2.25);
   EXPECT_EQ(t.seconds_grasp, 7.0);
@@ -144,6 +154,8 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   EXPECT_FALSE(f.mean_chamfer_mm.has_value());
   EXPECT_FALSE(f.mean_fscore.has_value());
   EXPECT_TRUE(std::isnan(f.seconds_grasp));
+  EXPECT_FALSE(f.grasp_success_ci95_lo.has_value());
+  EXPECT_FALSE(f.mean_contact_error_mm.has_value());
 
   const auto objects = store.Objects("run-1");
   ASSERT_TRUE(objects.ok()) << objects.status().message();
@@ -184,6 +196,11 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   EXPECT_EQ(grasps.value()[0].epsilon, 0.0123);
   EXPECT_TRUE(grasps.value()[0].success);
   EXPECT_EQ(grasps.value()[0].lift_m, 0.1);
+  EXPECT_EQ(grasps.value()[0].epsilon_on_gt, std::optional<double>(0.0118));
+  EXPECT_EQ(grasps.value()[0].contact_error_mm, std::optional<double>(0.5));
+  EXPECT_EQ(grasps.value()[0].outcome, "held");
+  EXPECT_FALSE(grasps.value()[1].contact_error_mm.has_value());
+  EXPECT_EQ(grasps.value()[1].outcome, "dropped");
   EXPECT_EQ(grasps.value()[1].grasp_index, 1);
   EXPECT_EQ(grasps.value()[1].epsilon, 0.004);
   EXPECT_FALSE(grasps.value()[1].success);
@@ -228,7 +245,7 @@ TEST_F(eval_ResultsStore, FailedTrialInsertIsRolledBackAndNamesTheFile) {
   EXPECT_FALSE(store.InsertTrial(Trial(2, 1)).ok());
   ASSERT_TRUE(store.InsertTrial(Trial(2, 2)).ok());
   ASSERT_TRUE(store.InsertObjects({Object(2, "can"), Object(2, "box")}).ok());
-  ASSERT_TRUE(store.InsertGrasps({{"run-1", 2, "box", 0, 0.02, true, 0.1}}).ok());
+  ASSERT_TRUE(store.InsertGrasps({{"run-1", 2, "box", 0, 0.02, true, 0.1, 0.02, 0.3, "held"}}).ok());
   EXPECT_EQ(store.Trials("run-1").value().size(), 2u);
   EXPECT_EQ(store.Objects("run-1").value().size(), 3u);
   EXPECT_EQ(store.Grasps("run-1").value().size(), 1u);

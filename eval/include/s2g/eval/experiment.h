@@ -60,7 +60,14 @@ struct GraspOutcome {
   int rank = 0;               ///< 0 = the planner's best
   grasp::Grasp grasp;
   grasp::TrialResult trial;
+  double eps_on_gt = 0.0;  ///< ε of the grasp re-closed on the ground-truth object (grasp::EpsilonOn)
+  std::optional<double> contact_error_m;  ///< PlannedContactError
 };
+
+/// Mean distance from a grasp's planned contacts to where the first two fingers' pads first
+/// touched the object in its trial; empty when one did not touch (or, for a hand, when not every
+/// finger had a planned contact).
+std::optional<double> PlannedContactError(const grasp::Grasp& g, const grasp::TrialResult& t);
 /// Per model object: how planning went.
 struct GraspPlanSummary {
   std::uint32_t model_label = 0;
@@ -98,6 +105,17 @@ grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_
 /// ground-truth scene (GroundTruthTrialScene), the trials in parallel.
 GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel& world,
                           const GraspRunOptions& options);
+/// A trial's grasp-transfer figures (those `s2g bench grasp-transfer` prints for the model
+/// planner): the success rate of the executed grasps with its Wilson 95% interval, their mean ε on
+/// the ground truth, their mean planned-to-touched contact distance. Empty when none ran.
+struct GraspRunFigures {
+  int trials = 0, successes = 0;
+  std::optional<double> ci95_lo, ci95_hi;
+  std::optional<double> mean_eps_on_gt;
+  std::optional<double> mean_contact_error_m;
+};
+GraspRunFigures SummarizeGrasps(const GraspRun& run);
+
 /// grasps.json: plans and executed grasps (world frame, metres).
 std::string GraspRunToJson(const GraspRun& run);
 

@@ -47,6 +47,12 @@ struct TrialRow {
   std::optional<double> mean_fscore;
   std::int64_t grasp_trials = 0;
   std::int64_t grasp_successes = 0;
+  /// The grasp-transfer figures of the trial's grasps (planned on the model, run on the ground
+  /// truth): the Wilson 95% interval of their success rate, the mean ε of the planned grasps
+  /// re-evaluated on the ground-truth objects, the mean planned-to-touched contact distance.
+  std::optional<double> grasp_success_ci95_lo, grasp_success_ci95_hi;
+  std::optional<double> mean_epsilon_on_gt;
+  std::optional<double> mean_contact_error_mm;
   double seconds_scan = 0.0;  ///< wall-clock seconds per stage
   double seconds_model = 0.0;
   double seconds_grasp = 0.0;
@@ -87,6 +93,9 @@ struct GraspRow {
   double epsilon = 0.0;          ///< grasp quality (epsilon metric) as planned
   bool success = false;
   double lift_m = 0.0;  ///< height the object was lifted (metres)
+  std::optional<double> epsilon_on_gt;     ///< ε of the planned grasp re-closed on the ground truth
+  std::optional<double> contact_error_mm;  ///< planned contacts to where the pads first touched
+  std::string outcome;                     ///< grasp::TrialFailureName
 };
 
 /// Current time as ISO 8601 UTC with seconds, e.g. "2024-05-01T12:34:56Z".
