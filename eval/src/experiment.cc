@@ -1,6 +1,7 @@
 #include "s2g/eval/experiment.h"
 
 #include "s2g/eval/grasp_transfer.h"
+#include "s2g/modeling/export.h"
 
 #include "s2g/eval/supervisor.h"
 #include "s2g/modeling/supervised.h"
@@ -14,6 +15,7 @@
 #include <set>
 
 #include "s2g/core/io.h"
+#include "s2g/core/mesh.h"
 #include "s2g/sim/multi_view.h"
 
 namespace s2g::eval {
@@ -165,9 +167,34 @@ grasp::TrialScene GroundTruthTrialScene(const scenes::Scene& scene, std::uint32_
   return world;
 }
 
+/// A slab whose face lies in `plane` (within 1 cm): the plane an object stands on.
+bool OnPlane(const core::TriangleMesh& slab, const core::Plane& plane) {
+  const Eigen::VectorXd d = (plane.normal.transpose() * slab.vertices).transpose().array() + plane.d;
+  return d.cwiseAbs().minCoeff() < 0.01 && d.maxCoeff() < 0.01 + 1e-9;
+}
+
+std::vector<core::TriangleMesh> PlanningObstacles(const modeling::WorldModel& world, std::size_t i) {
+  std::vector<core::TriangleMesh> obstacles;
+  const modeling::ModeledObject& object = world.objects.at(i);
+  for (std::size_t j = 0; j < world.objects.size(); ++j) {
+    if (j == i) continue;
+    const modeling::ModeledObject& o = world.objects[j];
+    const auto* plane = std::get_if<modeling::BoundedPlane>(&o.params);
+    if (!plane) {
+      obstacles.push_back(o.mesh);
+      continue;
+    }
+    const auto slab = modeling::PlaneSlab(*plane);
+    if (!slab.ok()) continue;
+    core::TriangleMesh mesh = core::MakeBoxMesh(slab.value());
+    if (!OnPlane(mesh, object.stands_on)) obstacles.push_back(std::move(mesh));
+  }
+  return obstacles;
+}
+
 std::optional<double> PlannedContactError(const grasp::Grasp& g, const grasp::TrialResult& t) {
   if (!t.pad_a_at_touch || !t.pad_b_at_touch) return std::nullopt;
-  if (!g.flex_rad.empty() && g.contacts.size() != g.flex_rad.size()) return std::nullopt;
+  if (!g.flex_rad.empty()) return std::nullopt;
   return 0.5 * ((*t.pad_a_at_touch - g.contact_a).norm() + (*t.pad_b_at_touch - g.contact_b).norm());
 }
 
@@ -184,10 +211,9 @@ GraspRun PlanAndRunGrasps(const scenes::Scene& scene, const modeling::WorldModel
     summary.model_label = m.label;
     summary.object_name = gt ? gt->name : "";
     core::Rng rng(o.seed, 1000 + m.label);
-    // The planning world: every other modelled object (the support is the plane it stands on).
+    const std::vector<core::TriangleMesh> obstacles = PlanningObstacles(world, i);
     std::vector<const core::TriangleMesh*> others;
-    for (std::size_t j = 0; j < world.objects.size(); ++j)
-      if (j != i && world.objects[j].type() != "plane") others.push_back(&world.objects[j].mesh);
+    for (const core::TriangleMesh& o : obstacles) others.push_back(&o);
     grasp::GraspPlanOptions plan_options = o.plan;
     plan_options.approach_m = o.trial.pre_grasp_m;
     const grasp::GraspPlan plan = grasp::PlanGrasps(m.mesh, m.stands_on, others, o.gripper, plan_options, rng);

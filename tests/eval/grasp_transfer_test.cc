@@ -3,6 +3,8 @@
 #include <cmath>
 #include <iostream>
 
+#include "s2g/core/mesh.h"
+#include "s2g/eval/experiment.h"
 #include "s2g/eval/grasp_transfer.h"
 
 namespace s2g::eval {
@@ -89,6 +91,46 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   EXPECT_NEAR(model.eps_on_gt, 0.0120, 0.0015);
   EXPECT_LT(gt.contact_error_mm, 2.0);
   EXPECT_GT(hull.contact_error_mm, gt.contact_error_mm);
+}
+
+
+// The planning world of a modelled object holds the other objects and the modelled walls as slabs,
+// not the board it stands on (the planner's support half-space stands for that).
+TEST(eval_GraspTransfer, PlanningWorldHoldsWallsButNotTheBoardStoodOn) {
+  modeling::WorldModel world;
+  auto object = [&](modeling::ObjectParams params, core::TriangleMesh mesh) {
+    modeling::ModeledObject o;
+    o.label = static_cast<std::uint32_t>(world.objects.size() + 2);
+    o.params = std::move(params);
+    o.mesh = std::move(mesh);
+    o.stands_on = core::Plane{Eigen::Vector3d::UnitZ(), 0.0};
+    world.objects.push_back(o);
+  };
+  core::Box box;
+  box.size = Eigen::Vector3d(0.05, 0.05, 0.08);
+  box.center = Eigen::Vector3d(0, 0, 0.04);
+  object(box, core::MakeBoxMesh(box));
+  // A wall 10 cm beside it, facing it (normal -x), 40 cm wide and tall.
+  modeling::BoundedPlane wall{core::Plane{-Eigen::Vector3d::UnitX(), 0.1},
+                              {{0.1, -0.2, 0.0}, {0.1, 0.2, 0.0}, {0.1, 0.2, 0.4}, {0.1, -0.2, 0.4}}};
+  object(wall, modeling::PlaneMesh(wall));
+  // The board it stands on: the plane z = 0.
+  modeling::BoundedPlane board{core::Plane{Eigen::Vector3d::UnitZ(), 0.0},
+                               {{-0.3, -0.3, 0.0}, {0.3, -0.3, 0.0}, {0.3, 0.3, 0.0}, {-0.3, 0.3, 0.0}}};
+  object(board, modeling::PlaneMesh(board));
+  core::Box other = box;
+  other.center.y() = 0.15;
+  object(other, core::MakeBoxMesh(other));
+
+  const std::vector<core::TriangleMesh> obstacles = PlanningObstacles(world, 0);
+  ASSERT_EQ(obstacles.size(), 2u);  // the wall's slab and the other box
+  const Eigen::Vector3d lo = obstacles[0].vertices.rowwise().minCoeff(), hi = obstacles[0].vertices.rowwise().maxCoeff();
+  // The slab: the wall's rectangle, 1 cm deep behind it (x from 0.10 to 0.11).
+  EXPECT_NEAR(lo.x(), 0.10, 1e-9);
+  EXPECT_NEAR(hi.x(), 0.11, 1e-9);
+  EXPECT_NEAR(hi.y() - lo.y(), 0.4, 1e-9);
+  EXPECT_NEAR(hi.z() - lo.z(), 0.4, 1e-9);
+  EXPECT_NEAR(obstacles[1].vertices.row(1).mean(), 0.15, 1e-9);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 /// with every trial's results stored in SQLite and its artifacts (scan, model, grasps, metrics) on disk.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,9 +65,15 @@ struct GraspOutcome {
   std::optional<double> contact_error_m;  ///< PlannedContactError
 };
 
-/// Mean distance from a grasp's planned contacts to where the first two fingers' pads first
-/// touched the object in its trial; empty when one did not touch (or, for a hand, when not every
-/// finger had a planned contact).
+/// The planning world of the model's object `i` besides its support: every other modelled object,
+/// and the modelled planes (walls, shelf boards) as the slabs the model exports them as
+/// (modeling::PlaneSlab), except the one it stands on (the support, which the planner takes as a
+/// half-space).
+std::vector<core::TriangleMesh> PlanningObstacles(const modeling::WorldModel& world, std::size_t i);
+
+/// Mean distance from a grasp's planned contacts to where the two jaws' pad centres first touched
+/// the object in its trial; empty when one did not touch, and for a hand (its fingers touch
+/// anywhere along their links, not at a pad centre).
 std::optional<double> PlannedContactError(const grasp::Grasp& g, const grasp::TrialResult& t);
 /// Per model object: how planning went.
 struct GraspPlanSummary {
