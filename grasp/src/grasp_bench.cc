@@ -1,7 +1,6 @@
 #include "s2g/grasp/grasp_bench.h"
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -122,13 +121,18 @@ GraspBenchResult BenchGrasp(const std::string& mesh_file, const GraspBenchOption
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
   result.threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   const TrialOptions trial;
+  std::vector<Grasp> grasps;
+  std::vector<std::uint64_t> seeds;
+  for (int i = 0; i < options.trials; ++i) {
+    grasps.push_back(plan.grasps[static_cast<std::size_t>(i % best)]);
+    seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
+  }
+  // As the experiment runs them: one scene prepared once, its trials in parallel.
   const auto t2 = Clock::now();
-  tbb::parallel_for(0, options.trials, [&](int i) {
-    const Grasp& g = plan.grasps[static_cast<std::size_t>(i % best)];
-    held[static_cast<std::size_t>(i)] =
-        RunGraspTrial(mesh, options.object_mass_kg, table, panda, g, trial, options.seed + static_cast<std::uint64_t>(i)).success;
-  });
+  const std::vector<TrialResult> results =
+      RunGraspTrials(SingleObjectScene(mesh, options.object_mass_kg, table), panda, grasps, trial, seeds, options.threads);
   result.trials_per_s = options.trials / Seconds(t2);
+  for (std::size_t i = 0; i < results.size(); ++i) held[i] = results[i].success;
   result.trials = options.trials;
   result.held = static_cast<int>(std::count(held.begin(), held.end(), 1));
   return result;

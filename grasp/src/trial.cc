@@ -203,6 +203,8 @@ struct BodyModel {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  ///< principal moments
   bool convex = true;
+  /// The shape's vertices: in B for a dynamic body, in the world for a static one.
+  Eigen::Matrix3Xd vertices;
 };
 
 BodyModel ModelBody(const TrialBody& body) {
@@ -218,8 +220,27 @@ BodyModel ModelBody(const TrialBody& body) {
     m.R_WB = eig.eigenvectors();
     if (m.R_WB.determinant() < 0) m.R_WB.col(2) *= -1.0;
     m.inertia = eig.eigenvalues();
+    m.vertices = m.R_WB.transpose() * (body.mesh.vertices.colwise() - m.centroid);
+  } else {
+    m.vertices = body.mesh.vertices;
   }
   return m;
+}
+
+/// What the trials of one scene share, computed once (RunGraspTrials) instead of per trial: the
+/// scene checked, and each body's mass properties, convexity test (a Qhull hull) and vertices.
+struct PreparedScene {
+  std::vector<BodyModel> bodies;
+};
+
+PreparedScene PrepareScene(const TrialScene& scene) {
+  if (auto st = scene.Validate(); !st.ok()) throw core::Error(st.message());
+  PreparedScene prepared;
+  for (const TrialBody& b : scene.bodies) {
+    b.mesh.CheckConsistent();
+    prepared.bodies.push_back(ModelBody(b));
+  }
+  return prepared;
 }
 
 /// The gripper in Bullet: a kinematic palm and two fingers on motorised sliders.
@@ -403,12 +424,11 @@ core::Status TrialOptions::Validate() const {
   return s.empty() ? core::Status::Ok() : core::Status::Fail("TrialOptions: " + s);
 }
 
-TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, const Grasp& grasp,
-                          const TrialOptions& options, std::uint64_t seed) {
-  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
-  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
-  if (auto st = scene.Validate(); !st.ok()) throw core::Error(st.message());
-  for (const TrialBody& b : scene.bodies) b.mesh.CheckConsistent();
+namespace {
+
+/// One trial on a scene prepared by PrepareScene; options and gripper already validated.
+TrialResult RunPreparedTrial(const TrialScene& scene, const PreparedScene& prepared, const GripperModel& gripper,
+                             const Grasp& grasp, const TrialOptions& options, std::uint64_t seed) {
 
   TrialResult result;
   const Eigen::Vector3d up = scene.up;
@@ -434,15 +454,14 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   bool target_convex = true;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const TrialBody& body = scene.bodies[i];
-    const BodyModel m = ModelBody(body);
+    const BodyModel& m = prepared.bodies[i];
     btRigidBody* rb = nullptr;
     if (body.mass_kg > 0) {
-      const Eigen::Matrix3Xd vertices_B = m.R_WB.transpose() * (body.mesh.vertices.colwise() - m.centroid);
-      rb = physics.AddBody(MakeObjectShape(physics, vertices_B, body.mesh.faces, m.convex), body.mass_kg,
+      rb = physics.AddBody(MakeObjectShape(physics, m.vertices, body.mesh.faces, m.convex), body.mass_kg,
                            ToBt(m.inertia), ToBt(m.R_WB, m.centroid), result.friction);
       rb->setRollingFriction(0.0);
     } else {
-      btCollisionShape* shape = m.convex ? MakeObjectShape(physics, body.mesh.vertices, body.mesh.faces, true)
+      btCollisionShape* shape = m.convex ? MakeObjectShape(physics, m.vertices, body.mesh.faces, true)
                                          : MakeStaticMeshShape(physics, body.mesh);
       rb = physics.AddBody(shape, 0.0, btVector3(0, 0, 0), btTransform::getIdentity(), result.friction);
     }
@@ -565,6 +584,15 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   return finish(TrialFailure::kNone);
 }
 
+}  // namespace
+
+TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, const Grasp& grasp,
+                          const TrialOptions& options, std::uint64_t seed) {
+  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  return RunPreparedTrial(scene, PrepareScene(scene), gripper, grasp, options, seed);
+}
+
 TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double object_mass_kg,
                           const core::Plane& support, const GripperModel& gripper, const Grasp& grasp,
                           const TrialOptions& options, std::uint64_t seed) {
@@ -579,11 +607,15 @@ std::vector<TrialResult> RunGraspTrials(const TrialScene& scene, const GripperMo
                                         const std::vector<std::uint64_t>& seeds, int threads) {
   if (grasps.size() != seeds.size()) throw core::Error("RunGraspTrials: one seed per grasp is needed");
   if (threads < 0) throw core::Error("RunGraspTrials: threads must be >= 0");
+  if (grasps.empty()) return {};
+  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  const PreparedScene prepared = PrepareScene(scene);
   std::vector<TrialResult> results(grasps.size());
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   tbb::parallel_for(std::size_t{0}, grasps.size(), [&](std::size_t i) {
-    results[i] = RunGraspTrial(scene, gripper, grasps[i], options, seeds[i]);
+    results[i] = RunPreparedTrial(scene, prepared, gripper, grasps[i], options, seeds[i]);
   });
   return results;
 }
