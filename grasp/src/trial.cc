@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
+#include <LinearMath/btConvexHullComputer.h>
 
 #include "mass_properties.h"
 #include "qhull_util.h"
@@ -157,20 +158,28 @@ btTriangleIndexVertexArray* TriangleArray(PhysicsWorld& physics, const Eigen::Ma
   return physics.triangle_arrays.back().get();
 }
 
-/// Collision shape of a dynamic object in its principal body frame B (origin at the centroid).
-btCollisionShape* MakeObjectShape(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices_B,
-                                  const Eigen::Matrix3Xi& faces, bool convex) {
-  if (convex) {
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (Eigen::Index i = 0; i < vertices_B.cols(); ++i)
-      hull->addPoint(ToBt(vertices_B.col(i)), false);
-    hull->recalcLocalAabb();
-    hull->setMargin(kMargin);
-    // Polyhedral features make Bullet clip faces against faces (a contact patch under a finger
-    // pad) instead of accumulating single GJK points, which lets pinched objects slip out.
-    hull->initializePolyhedralFeatures();
-    return physics.Own(std::move(hull));
-  }
+/// The convex hull shape of a set of points, built from the hull's vertices only (Bullet's
+/// btConvexHullComputer): the support mapping GJK calls scans these points, and a mesh has many
+/// more vertices than its hull (every point inside or on a face of the hull is dropped; the
+/// shape is the same).
+std::unique_ptr<btConvexHullShape> MakeHullShape(const Eigen::Matrix3Xd& vertices) {
+  btConvexHullComputer computer;
+  computer.compute(vertices.data(), 3 * static_cast<int>(sizeof(double)), static_cast<int>(vertices.cols()), 0.0, 0.0);
+  auto hull = std::make_unique<btConvexHullShape>();
+  // The input points themselves (the computer's vertices are rounded to its integer grid).
+  for (int i = 0; i < computer.original_vertex_index.size(); ++i)
+    hull->addPoint(ToBt(vertices.col(computer.original_vertex_index[i])), false);
+  hull->recalcLocalAabb();
+  hull->setMargin(kMargin);
+  // Polyhedral features make Bullet clip faces against faces (a contact patch under a finger
+  // pad) instead of accumulating single GJK points, which lets pinched objects slip out.
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
+/// GImpact shape of a concave dynamic object in its principal body frame B.
+btCollisionShape* MakeGImpactShape(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices_B,
+                                   const Eigen::Matrix3Xi& faces) {
   auto shape = std::make_unique<btGImpactMeshShape>(TriangleArray(physics, vertices_B, faces));
   shape->setMargin(kMargin);
   shape->updateBound();
@@ -228,9 +237,12 @@ BodyModel ModelBody(const TrialBody& body) {
 }
 
 /// What the trials of one scene share, computed once (RunGraspTrials) instead of per trial: the
-/// scene checked, and each body's mass properties, convexity test (a Qhull hull) and vertices.
+/// scene checked, each body's mass properties, convexity test (a Qhull hull) and vertices, and
+/// the convex bodies' hull shapes. The trials' worlds (one per thread) share those shapes: Bullet
+/// only reads a convex hull shape and its polyhedron while it simulates.
 struct PreparedScene {
   std::vector<BodyModel> bodies;
+  std::vector<std::unique_ptr<btConvexHullShape>> hulls;  ///< per body; null for a concave one
 };
 
 PreparedScene PrepareScene(const TrialScene& scene) {
@@ -239,6 +251,8 @@ PreparedScene PrepareScene(const TrialScene& scene) {
   for (const TrialBody& b : scene.bodies) {
     b.mesh.CheckConsistent();
     prepared.bodies.push_back(ModelBody(b));
+    const BodyModel& m = prepared.bodies.back();
+    prepared.hulls.push_back(m.convex ? MakeHullShape(m.vertices) : nullptr);
   }
   return prepared;
 }
@@ -457,11 +471,12 @@ TrialResult RunPreparedTrial(const TrialScene& scene, const PreparedScene& prepa
     const BodyModel& m = prepared.bodies[i];
     btRigidBody* rb = nullptr;
     if (body.mass_kg > 0) {
-      rb = physics.AddBody(MakeObjectShape(physics, m.vertices, body.mesh.faces, m.convex), body.mass_kg,
+      btCollisionShape* shape = m.convex ? prepared.hulls[i].get() : MakeGImpactShape(physics, m.vertices, body.mesh.faces);
+      rb = physics.AddBody(shape, body.mass_kg,
                            ToBt(m.inertia), ToBt(m.R_WB, m.centroid), result.friction);
       rb->setRollingFriction(0.0);
     } else {
-      btCollisionShape* shape = m.convex ? MakeObjectShape(physics, m.vertices, body.mesh.faces, true)
+      btCollisionShape* shape = m.convex ? prepared.hulls[i].get()
                                          : MakeStaticMeshShape(physics, body.mesh);
       rb = physics.AddBody(shape, 0.0, btVector3(0, 0, 0), btTransform::getIdentity(), result.friction);
     }
