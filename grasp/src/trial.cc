@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
+#include <LinearMath/btConvexHullComputer.h>
 
 #include "mass_properties.h"
 #include "qhull_util.h"
@@ -157,20 +158,28 @@ btTriangleIndexVertexArray* TriangleArray(PhysicsWorld& physics, const Eigen::Ma
   return physics.triangle_arrays.back().get();
 }
 
-/// Collision shape of a dynamic object in its principal body frame B (origin at the centroid).
-btCollisionShape* MakeObjectShape(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices_B,
-                                  const Eigen::Matrix3Xi& faces, bool convex) {
-  if (convex) {
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (Eigen::Index i = 0; i < vertices_B.cols(); ++i)
-      hull->addPoint(ToBt(vertices_B.col(i)), false);
-    hull->recalcLocalAabb();
-    hull->setMargin(kMargin);
-    // Polyhedral features make Bullet clip faces against faces (a contact patch under a finger
-    // pad) instead of accumulating single GJK points, which lets pinched objects slip out.
-    hull->initializePolyhedralFeatures();
-    return physics.Own(std::move(hull));
-  }
+/// The convex hull shape of a set of points, built from the hull's vertices only (Bullet's
+/// btConvexHullComputer): the support mapping GJK calls scans these points, and a mesh has many
+/// more vertices than its hull (every point inside or on a face of the hull is dropped; the
+/// shape is the same).
+std::unique_ptr<btConvexHullShape> MakeHullShape(const Eigen::Matrix3Xd& vertices) {
+  btConvexHullComputer computer;
+  computer.compute(vertices.data(), 3 * static_cast<int>(sizeof(double)), static_cast<int>(vertices.cols()), 0.0, 0.0);
+  auto hull = std::make_unique<btConvexHullShape>();
+  // The input points themselves (the computer's vertices are rounded to its integer grid).
+  for (int i = 0; i < computer.original_vertex_index.size(); ++i)
+    hull->addPoint(ToBt(vertices.col(computer.original_vertex_index[i])), false);
+  hull->recalcLocalAabb();
+  hull->setMargin(kMargin);
+  // Polyhedral features make Bullet clip faces against faces (a contact patch under a finger
+  // pad) instead of accumulating single GJK points, which lets pinched objects slip out.
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
+/// GImpact shape of a concave dynamic object in its principal body frame B.
+btCollisionShape* MakeGImpactShape(PhysicsWorld& physics, const Eigen::Matrix3Xd& vertices_B,
+                                   const Eigen::Matrix3Xi& faces) {
   auto shape = std::make_unique<btGImpactMeshShape>(TriangleArray(physics, vertices_B, faces));
   shape->setMargin(kMargin);
   shape->updateBound();
@@ -203,6 +212,8 @@ struct BodyModel {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  ///< principal moments
   bool convex = true;
+  /// The shape's vertices: in B for a dynamic body, in the world for a static one.
+  Eigen::Matrix3Xd vertices;
 };
 
 BodyModel ModelBody(const TrialBody& body) {
@@ -218,8 +229,32 @@ BodyModel ModelBody(const TrialBody& body) {
     m.R_WB = eig.eigenvectors();
     if (m.R_WB.determinant() < 0) m.R_WB.col(2) *= -1.0;
     m.inertia = eig.eigenvalues();
+    m.vertices = m.R_WB.transpose() * (body.mesh.vertices.colwise() - m.centroid);
+  } else {
+    m.vertices = body.mesh.vertices;
   }
   return m;
+}
+
+/// What the trials of one scene share, computed once (RunGraspTrials) instead of per trial: the
+/// scene checked, each body's mass properties, convexity test (a Qhull hull) and vertices, and
+/// the convex bodies' hull shapes. The trials' worlds (one per thread) share those shapes: Bullet
+/// only reads a convex hull shape and its polyhedron while it simulates.
+struct PreparedScene {
+  std::vector<BodyModel> bodies;
+  std::vector<std::unique_ptr<btConvexHullShape>> hulls;  ///< per body; null for a concave one
+};
+
+PreparedScene PrepareScene(const TrialScene& scene) {
+  if (auto st = scene.Validate(); !st.ok()) throw core::Error(st.message());
+  PreparedScene prepared;
+  for (const TrialBody& b : scene.bodies) {
+    b.mesh.CheckConsistent();
+    prepared.bodies.push_back(ModelBody(b));
+    const BodyModel& m = prepared.bodies.back();
+    prepared.hulls.push_back(m.convex ? MakeHullShape(m.vertices) : nullptr);
+  }
+  return prepared;
 }
 
 /// The gripper in Bullet: a kinematic palm and its fingers, two on motorised sliders (parallel
@@ -479,12 +514,11 @@ core::Status TrialOptions::Validate() const {
   return s.empty() ? core::Status::Ok() : core::Status::Fail("TrialOptions: " + s);
 }
 
-TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, const Grasp& grasp,
-                          const TrialOptions& options, std::uint64_t seed) {
-  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
-  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
-  if (auto st = scene.Validate(); !st.ok()) throw core::Error(st.message());
-  for (const TrialBody& b : scene.bodies) b.mesh.CheckConsistent();
+namespace {
+
+/// One trial on a scene prepared by PrepareScene; options and gripper already validated.
+TrialResult RunPreparedTrial(const TrialScene& scene, const PreparedScene& prepared, const GripperModel& gripper,
+                             const Grasp& grasp, const TrialOptions& options, std::uint64_t seed) {
 
   TrialResult result;
   const Eigen::Vector3d up = scene.up;
@@ -510,15 +544,15 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   bool target_convex = true;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const TrialBody& body = scene.bodies[i];
-    const BodyModel m = ModelBody(body);
+    const BodyModel& m = prepared.bodies[i];
     btRigidBody* rb = nullptr;
     if (body.mass_kg > 0) {
-      const Eigen::Matrix3Xd vertices_B = m.R_WB.transpose() * (body.mesh.vertices.colwise() - m.centroid);
-      rb = physics.AddBody(MakeObjectShape(physics, vertices_B, body.mesh.faces, m.convex), body.mass_kg,
+      btCollisionShape* shape = m.convex ? prepared.hulls[i].get() : MakeGImpactShape(physics, m.vertices, body.mesh.faces);
+      rb = physics.AddBody(shape, body.mass_kg,
                            ToBt(m.inertia), ToBt(m.R_WB, m.centroid), result.friction);
       rb->setRollingFriction(0.0);
     } else {
-      btCollisionShape* shape = m.convex ? MakeObjectShape(physics, body.mesh.vertices, body.mesh.faces, true)
+      btCollisionShape* shape = m.convex ? prepared.hulls[i].get()
                                          : MakeStaticMeshShape(physics, body.mesh);
       rb = physics.AddBody(shape, 0.0, btVector3(0, 0, 0), btTransform::getIdentity(), result.friction);
     }
@@ -651,6 +685,15 @@ TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, 
   return finish(TrialFailure::kNone);
 }
 
+}  // namespace
+
+TrialResult RunGraspTrial(const TrialScene& scene, const GripperModel& gripper, const Grasp& grasp,
+                          const TrialOptions& options, std::uint64_t seed) {
+  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  return RunPreparedTrial(scene, PrepareScene(scene), gripper, grasp, options, seed);
+}
+
 TrialResult RunGraspTrial(const core::TriangleMesh& ground_truth_object, double object_mass_kg,
                           const core::Plane& support, const GripperModel& gripper, const Grasp& grasp,
                           const TrialOptions& options, std::uint64_t seed) {
@@ -665,11 +708,15 @@ std::vector<TrialResult> RunGraspTrials(const TrialScene& scene, const GripperMo
                                         const std::vector<std::uint64_t>& seeds, int threads) {
   if (grasps.size() != seeds.size()) throw core::Error("RunGraspTrials: one seed per grasp is needed");
   if (threads < 0) throw core::Error("RunGraspTrials: threads must be >= 0");
+  if (grasps.empty()) return {};
+  if (auto st = options.Validate(); !st.ok()) throw core::Error(st.message());
+  if (auto st = gripper.Validate(); !st.ok()) throw core::Error(st.message());
+  const PreparedScene prepared = PrepareScene(scene);
   std::vector<TrialResult> results(grasps.size());
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   tbb::parallel_for(std::size_t{0}, grasps.size(), [&](std::size_t i) {
-    results[i] = RunGraspTrial(scene, gripper, grasps[i], options, seeds[i]);
+    results[i] = RunPreparedTrial(scene, prepared, gripper, grasps[i], options, seeds[i]);
   });
   return results;
 }
