@@ -94,7 +94,10 @@ std::string TransferRow::Line() const {
   o.precision(5);
   o << " eps_on_gt=" << eps_on_gt;
   o.precision(1);
-  o << " contact_error_mm=" << contact_error_mm << " held=" << successes << "/" << attempts << " planned=" << planned;
+  o << " contact_error_mm=";
+  if (contact_error_mm >= 0) o << contact_error_mm;
+  else o << "none";
+  o << " held=" << successes << "/" << attempts << " planned=" << planned;
   return o.str();
 }
 
@@ -215,7 +218,7 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
     row.success_rate = row.attempts ? static_cast<double>(row.successes) / row.attempts : 0.0;
     std::tie(row.ci_lo, row.ci_hi) = WilsonInterval(row.successes, row.attempts);
     row.eps_on_gt = row.planned ? eps / row.planned : 0.0;
-    row.contact_error_mm = touched ? 1e3 * contact / touched : 0.0;
+    row.contact_error_mm = touched ? 1e3 * contact / touched : -1.0;
     result.rows.push_back(row);
   }
   return result;

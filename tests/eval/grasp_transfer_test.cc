@@ -65,15 +65,15 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   EXPECT_EQ(gt.planner, "gt");
   EXPECT_EQ(partial.planner, "partial");
   for (const auto& row : r.rows) EXPECT_EQ(row.attempts, 24);  // 3 seeds x 4 objects seen x top 2
-  // Measured: gt 23/24, model 16/24, partial 0/24 (none planned), hull 9/24.
+  // Measured: gt 23/24, model 17/24, partial 0/24 (none planned), hull 11/24.
   EXPECT_GE(gt.success_rate, 0.9);
   EXPECT_NEAR(gt.successes, 23, 1);
-  EXPECT_NEAR(model.successes, 16, 2);
+  EXPECT_NEAR(model.successes, 17, 1);
   EXPECT_EQ(partial.planned, 0);
   EXPECT_EQ(partial.successes, 0);
-  EXPECT_NEAR(hull.successes, 9, 2);
+  EXPECT_NEAR(hull.successes, 11, 1);
   // The model's failures are the thin-walled lathes': it plans 20 of 24 (the 4 missing are mug and
-  // bowl rim pinches) and holds 11 of 12 on the box and the can (measured).
+  // bowl rim pinches) and holds 12 of 12 on the box and the can (measured).
   EXPECT_NEAR(model.planned, 20, 1);
   int box_can = 0, box_can_held = 0;
   for (const TransferAttempt& a : r.attempts)
@@ -82,14 +82,15 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
       box_can_held += a.success;
     }
   EXPECT_EQ(box_can, 12);
-  EXPECT_NEAR(box_can_held, 11, 1);
+  EXPECT_GE(box_can_held, 11);
   EXPECT_LT(partial.success_rate, model.success_rate);
   EXPECT_LT(hull.success_rate, model.success_rate);
   // The planned grasps' ε on the ground truth (measured 0.0133 gt, 0.0120 model) and the distance
-  // from the planned contacts to the pads' first touch (1.3 mm gt, 1.7 model, 3.3 hull).
+  // from the planned contacts to the pads' first touch (1.3 mm gt, 1.7 model, 3.6 hull).
   EXPECT_NEAR(gt.eps_on_gt, 0.0133, 0.0015);
   EXPECT_NEAR(model.eps_on_gt, 0.0120, 0.0015);
-  EXPECT_LT(gt.contact_error_mm, 2.0);
+  EXPECT_NEAR(gt.contact_error_mm, 1.3, 0.3);
+  EXPECT_LT(partial.contact_error_mm, 0);  // none touched: nothing planned
   EXPECT_GT(hull.contact_error_mm, gt.contact_error_mm);
 }
 

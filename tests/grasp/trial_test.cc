@@ -83,9 +83,9 @@ TEST(grasp_RunGraspTrial, LowFrictionLetsAHeavyBoxSlip) {
   EXPECT_EQ(slips.failure, TrialFailure::kDropped) << slips.message;
   EXPECT_NE(slips.message.find("dropped"), std::string::npos) << slips.message;
   // It stays on the table while the fingers rise along it: they leave it when their pads pass its
-  // top, 40 mm - 10 mm (half a pad) up at 0.1 m/s (measured 0.458 s).
+  // top at the lift's 0.2 m/s (measured 0.229 s; 0.458 s when the lift was 0.1 m/s).
   ASSERT_TRUE(slips.drop_time_s.has_value()) << slips.message;
-  EXPECT_NEAR(*slips.drop_time_s, 0.45, 0.03) << slips.message;
+  EXPECT_NEAR(*slips.drop_time_s, 0.229, 0.015) << slips.message;
   EXPECT_LT(slips.object_lift_m, 0.005) << slips.message;  // measured 0: it stays on the table
   std::cout << "mu 0.1: " << slips.message << "\n";
   const TrialResult holds = RunGraspTrial(Box5x5x8(), 2.0, kTable, GripperModel::Panda(), g, TrialOptions{}, 1);

@@ -60,7 +60,8 @@ struct TransferRow {
   int attempts = 0, planned = 0, successes = 0;
   double success_rate = 0.0, ci_lo = 0.0, ci_hi = 0.0;
   double eps_on_gt = 0.0;         ///< mean over the planned attempts
-  double contact_error_mm = 0.0;  ///< mean over the attempts whose pads touched
+  /// Mean over the attempts whose pads touched; < 0 (printed "none") when none did, or for a hand.
+  double contact_error_mm = -1.0;
   /// `planner=<p> success=<rate> ci95=<lo>-<hi> eps_on_gt=<mean>` and the counts.
   std::string Line() const;
 };

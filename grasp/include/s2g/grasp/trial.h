@@ -36,14 +36,16 @@ TrialScene SingleObjectScene(const core::TriangleMesh& object, double mass_kg, c
 
 struct TrialOptions {
   double pre_grasp_m = kPreGraspM;  ///< the gripper starts this far back along the approach
-  double approach_speed_mps = 0.10;
+  // Durations and speeds are chosen (the issue names the phases, not their pace): a Panda-like
+  // 0.2 m/s, a 1 s shake at 2 Hz; the whole protocol simulates about 2.6 s.
+  double approach_speed_mps = 0.20;
   double lift_m = 0.10;            ///< lift height along `up`
-  double lift_speed_mps = 0.10;
+  double lift_speed_mps = 0.20;
   double shake_amplitude_m = 0.02;  ///< shake: ± this along the gripper's y (across the fingers)
   int shake_cycles = 2;
-  double shake_s = 2.0;            ///< duration of the shake (2 cycles at 1 Hz: peaks of 0.8 m/s²)
-  double hold_s = 1.0;             ///< hold time after the shake
-  double settle_s = 0.3;           ///< the world settles before the gripper appears
+  double shake_s = 1.0;            ///< duration of the shake (2 cycles at 2 Hz: peaks of 3.2 m/s², 0.32 g)
+  double hold_s = 0.5;             ///< hold time after the shake
+  double settle_s = 0.2;           ///< the world settles before the gripper appears
   double close_speed_mps = 0.10;   ///< finger closing speed
   double max_close_s = 0.8;        ///< closing ends when the fingers stall or after this
   double grip_force_n = -1.0;      ///< motor force limit per finger; < 0 uses the gripper's max
