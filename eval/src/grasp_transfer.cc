@@ -153,14 +153,12 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
       if (!seen.count(o.label)) continue;
       const grasp::TrialScene world = GroundTruthTrialScene(scene, o.label);
       for (const char* planner : kPlanners) {
-        std::vector<grasp::Grasp> grasps;
-        std::vector<grasp::TrialResult> trials;
+        // The model's grasps, as the experiment planned, ran and scored them; the other planners'
+        // planned, run and scored here in the same way.
+        std::vector<GraspOutcome> runs;
         if (std::string(planner) == "model") {
           for (const GraspOutcome& g : trial.grasps.outcomes)
-            if (g.object_name == o.name && static_cast<int>(grasps.size()) < options.top_k) {
-              grasps.push_back(g.grasp);
-              trials.push_back(g.trial);
-            }
+            if (g.object_name == o.name && static_cast<int>(runs.size()) < options.top_k) runs.push_back(g);
         } else if (const core::TriangleMesh* mesh = planning_mesh(planner, o)) {
           std::vector<const core::TriangleMesh*> others;
           for (const scenes::SceneObject& other : scene.objects)
@@ -168,13 +166,22 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
               if (const core::TriangleMesh* m = planning_mesh(planner, other)) others.push_back(m);
           core::Rng rng(seed, 2000 + o.label);
           const grasp::GraspPlan plan = grasp::PlanGrasps(*mesh, o.stands_on, others, run.gripper, run.plan, rng);
+          std::vector<grasp::Grasp> grasps;
           std::vector<std::uint64_t> seeds;
           for (std::size_t r = 0; r < plan.grasps.size() && static_cast<int>(grasps.size()) < options.top_k; ++r) {
             if (!plan.grasps[r].collision_free || plan.grasps[r].epsilon <= 0) break;
             grasps.push_back(plan.grasps[r]);
             seeds.push_back(GraspTrialSeed(seed, o.label, r));
           }
-          trials = grasp::RunGraspTrials(world, run.gripper, grasps, run.trial, seeds);
+          const auto trials = grasp::RunGraspTrials(world, run.gripper, grasps, run.trial, seeds);
+          for (std::size_t r = 0; r < grasps.size(); ++r) {
+            GraspOutcome g;
+            g.grasp = grasps[r];
+            g.trial = trials[r];
+            g.eps_on_gt = grasp::EpsilonOn(o.mesh, grasps[r], run.gripper, run.plan);
+            g.contact_error_m = PlannedContactError(grasps[r], trials[r]);
+            runs.push_back(g);
+          }
         }
         for (int r = 0; r < options.top_k; ++r) {
           TransferAttempt a;
@@ -183,14 +190,14 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
           a.seed = seed;
           a.rank = r;
           a.outcome = "no grasp planned";
-          if (r < static_cast<int>(grasps.size())) {
+          if (r < static_cast<int>(runs.size())) {
+            const GraspOutcome& g = runs[static_cast<std::size_t>(r)];
             a.planned = true;
-            a.success = trials[static_cast<std::size_t>(r)].success;
-            a.outcome = grasp::TrialFailureName(trials[static_cast<std::size_t>(r)].failure);
-            a.message = trials[static_cast<std::size_t>(r)].message;
-            a.eps_on_gt = grasp::EpsilonOn(o.mesh, grasps[static_cast<std::size_t>(r)], run.gripper, run.plan);
-            a.contact_error_m = PlannedContactError(grasps[static_cast<std::size_t>(r)], trials[static_cast<std::size_t>(r)])
-                                    .value_or(-1.0);
+            a.success = g.trial.success;
+            a.outcome = grasp::TrialFailureName(g.trial.failure);
+            a.message = g.trial.message;
+            a.eps_on_gt = g.eps_on_gt;
+            a.contact_error_m = g.contact_error_m.value_or(-1.0);
           }
           result.attempts.push_back(a);
         }

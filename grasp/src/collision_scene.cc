@@ -64,12 +64,13 @@ CollisionScene::CollisionScene(const core::TriangleMesh& object, const core::Pla
   auto half = std::make_shared<fcl::Halfspaced>(support.normal, clearance - support.d);
   support_ = std::make_unique<fcl::CollisionObjectd>(half, fcl::Transform3d::Identity());
 }
+CollisionScene::CollisionScene(const core::TriangleMesh& object) : object_(object) {}
 CollisionScene::~CollisionScene() = default;
 
 bool CollisionScene::HitsObject(const core::Box& box) const { return Hits(object_, box); }
 
 bool CollisionScene::HitsWorld(const core::Box& box) const {
-  if (Collide(*support_, box)) return true;
+  if (support_ && Collide(*support_, box)) return true;
   for (const auto& o : obstacles_)
     if (Hits(*o, box)) return true;
   return false;

@@ -33,11 +33,14 @@ class CollisionScene {
   /// `clearance`: the support's solid is raised by this much (n·p + d <= clearance collides).
   CollisionScene(const core::TriangleMesh& object, const core::Plane& support,
                  const std::vector<const core::TriangleMesh*>& obstacles, double clearance);
+  /// The object alone: no support, no obstacles.
+  explicit CollisionScene(const core::TriangleMesh& object);
   ~CollisionScene();
 
   bool HitsObject(const core::Box& box) const;
   /// The support or any other modelled object.
   bool HitsWorld(const core::Box& box) const;
+  bool HitsAny(const core::Box& box) const { return HitsWorld(box) || HitsObject(box); }
   /// The point of the object nearest to the box (FCL distance), when they do not overlap.
   std::optional<Eigen::Vector3d> NearestObjectPoint(const core::Box& box) const;
   const core::AabbTree& object_tree() const { return object_.tree; }
@@ -45,7 +48,7 @@ class CollisionScene {
  private:
   MeshCollider object_;
   std::vector<std::unique_ptr<MeshCollider>> obstacles_;
-  std::unique_ptr<fcl::CollisionObject<double>> support_;
+  std::unique_ptr<fcl::CollisionObject<double>> support_;  ///< null: no support
 };
 
 /// `box`, whose z axis is `approach`, stretched back along it by `back`: the volume it sweeps on

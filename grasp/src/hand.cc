@@ -14,35 +14,44 @@ constexpr int kBisections = 5;                        // 3° / 2^5 ≈ 0.1°
 constexpr double kApproachStepM = 0.002;              // approach-to-contact steps (refined likewise)
 /// The open hand starts its move to contact this far beyond the finger length behind the sample.
 constexpr double kApproachStartM = 0.03;
-/// A plane far below everything, for closing on an object alone (no world).
-const core::Plane kNoSupport{Eigen::Vector3d::UnitZ(), 1e3};
-
-/// The first parameter in [lo, hi] (stepping by `step` from lo) at which hit(t) holds, refined by
-/// bisection to the last free value; nullopt when none does.
+/// Where hit(t) first holds in (lo, hi], stepping by `step` from lo: the last free parameter and the
+/// first hitting one, refined by bisection; nullopt when it holds nowhere.
+struct Bracket {
+  double free, hit;
+};
 template <class Hit>
-std::optional<double> FirstHit(double lo, double hi, double step, Hit&& hit, double& last_free) {
-  double free = lo;
+std::optional<Bracket> FirstHit(double lo, double hi, double step, Hit&& hit) {
+  Bracket b{lo, lo};
   for (double t = lo + step;; t = std::min(hi, t + step)) {
     if (hit(t)) {
-      double a = free, b = t;
+      b.hit = t;
       for (int k = 0; k < kBisections; ++k) {
-        const double m = 0.5 * (a + b);
-        (hit(m) ? b : a) = m;
+        const double m = 0.5 * (b.free + b.hit);
+        (hit(m) ? b.hit : b.free) = m;
       }
-      last_free = a;
       return b;
     }
-    free = t;
-    if (t >= hi) break;
+    b.free = t;
+    if (t >= hi) return std::nullopt;
   }
-  last_free = hi;
-  return std::nullopt;
 }
 
 bool AnyHit(const CollisionScene& scene, const std::vector<core::Box>& boxes) {
-  for (const core::Box& b : boxes)
-    if (scene.HitsWorld(b) || scene.HitsObject(b)) return true;
-  return false;
+  return std::any_of(boxes.begin(), boxes.end(), [&](const core::Box& b) { return scene.HitsAny(b); });
+}
+
+bool HitsObject(const CollisionScene& scene, const std::vector<core::Box>& boxes) {
+  return std::any_of(boxes.begin(), boxes.end(), [&](const core::Box& b) { return scene.HitsObject(b); });
+}
+
+/// The contacts of the hand closed at X_WG on the scene's object alone; empty when the open hand
+/// starts inside it or fewer than two fingers meet it.
+std::optional<std::vector<Contact>> HandContacts(const CollisionScene& scene, const GripperModel& gripper,
+                                                 const core::Pose& X_WG, double spread_rad, double patch_radius_m) {
+  if (HitsObject(scene, OpenHandBoxes(gripper, X_WG, spread_rad))) return std::nullopt;
+  std::vector<Contact> c = CloseHand(scene, gripper, X_WG, spread_rad, patch_radius_m, false).Touching();
+  if (c.size() < 2) return std::nullopt;
+  return c;
 }
 
 }  // namespace
@@ -67,25 +76,21 @@ HandClosure CloseHand(const CollisionScene& scene, const GripperModel& gripper, 
   const core::AabbTree& tree = scene.object_tree();
   for (std::size_t i = 0; i < gripper.fingers.size(); ++i) {
     auto box = [&](double flex) { return FlexFingerBox(gripper, i, spread_rad, flex, X_WG); };
-    double world_free = gripper.max_flex_rad;
-    if (check_world) {
-      double free = 0.0;
-      if (FirstHit(0.0, gripper.max_flex_rad, kFlexStepRad, [&](double t) { return scene.HitsWorld(box(t)); }, free))
-        world_free = free;
-    }
-    double free = 0.0;
-    const auto hit =
-        FirstHit(0.0, world_free, kFlexStepRad, [&](double t) { return scene.HitsObject(box(t)); }, free);
+    // One walk: the finger stops at whatever it meets first, the object or (with check_world) the world.
+    const auto stop = FirstHit(0.0, gripper.max_flex_rad, kFlexStepRad, [&](double t) {
+      const core::Box b = box(t);
+      return scene.HitsObject(b) || (check_world && scene.HitsWorld(b));
+    });
     std::optional<Contact> contact;
-    if (hit) {
-      if (const auto q = scene.NearestObjectPoint(box(free))) {
+    if (stop && scene.HitsObject(box(stop->hit))) {
+      if (const auto q = scene.NearestObjectPoint(box(stop->free))) {
         const core::AabbTree::Closest c = tree.ClosestPoint(*q);
         contact = Contact{c.point, -tree.FaceNormal(c.face), patch_radius_m};
       }
-    } else if (world_free < gripper.max_flex_rad) {
+    } else if (stop) {
       closure.world_hit = true;
     }
-    closure.flex_rad.push_back(hit ? free : world_free);
+    closure.flex_rad.push_back(stop ? stop->free : gripper.max_flex_rad);
     closure.contacts.push_back(contact);
   }
   return closure;
@@ -93,13 +98,11 @@ HandClosure CloseHand(const CollisionScene& scene, const GripperModel& gripper, 
 
 double HandEpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const GripperModel& gripper,
                      const GraspPlanOptions& options) {
+  const CollisionScene scene(object);
+  const auto contacts = HandContacts(scene, gripper, grasp.X_WG, grasp.spread_rad, options.pad_contact_radius_m);
+  if (!contacts) return 0.0;
   const MassProperties mass = QualityFrame(object);
-  const CollisionScene scene(object, kNoSupport, {}, 0.0);
-  if (AnyHit(scene, OpenHandBoxes(gripper, grasp.X_WG, grasp.spread_rad))) return 0.0;
-  const auto contacts =
-      CloseHand(scene, gripper, grasp.X_WG, grasp.spread_rad, options.pad_contact_radius_m, false).Touching();
-  if (contacts.size() < 2) return 0.0;
-  return FerrariCannyL1(contacts, mass.centroid, mass.max_radius, PlanQuality(options)).epsilon;
+  return FerrariCannyL1(*contacts, mass.centroid, mass.max_radius, PlanQuality(options)).epsilon;
 }
 
 GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& support,
@@ -107,7 +110,6 @@ GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& su
                          const GraspPlanOptions& options, core::Rng& rng) {
   const MassProperties mass = QualityFrame(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
-  const CollisionScene object_only(object, kNoSupport, {}, 0.0);
   const core::AabbTree& tree = scene.object_tree();
   const QualityOptions quality = PlanQuality(options);
   QualityOptions with_volume = quality;
@@ -144,12 +146,10 @@ GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& su
     };
     // Approach to contact: the palm face from `reach` behind the sample towards it.
     if (AnyHit(scene, OpenHandBoxes(gripper, at(reach), spread))) continue;
-    double free = 0.0;
-    const auto contact_at = FirstHit(
-        0.0, reach, kApproachStepM,
-        [&](double s) { return AnyHit(scene, OpenHandBoxes(gripper, at(reach - s), spread)); }, free);
-    if (!contact_at) continue;  // the palm reached the sample without touching: not a surface point
-    const double back = std::min(reach, reach - free + options.hand_standoff_m);
+    const auto touch = FirstHit(0.0, reach, kApproachStepM,
+                                [&](double s) { return AnyHit(scene, OpenHandBoxes(gripper, at(reach - s), spread)); });
+    if (!touch) continue;  // the palm reached the sample without touching: not a surface point
+    const double back = std::min(reach, reach - touch->free + options.hand_standoff_m);
 
     Grasp g;
     g.X_WG = at(back);
@@ -157,11 +157,9 @@ GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& su
     const HandClosure closure = CloseHand(scene, gripper, g.X_WG, spread, options.pad_contact_radius_m, true);
     g.flex_rad = closure.flex_rad;
     g.contacts = closure.Touching();
-    bool approach_clear = true;
-    for (const core::Box& b : OpenHandBoxes(gripper, g.X_WG, spread))
-      approach_clear = approach_clear && !scene.HitsWorld(SweptBack(b, z, options.approach_m)) &&
-                       !scene.HitsObject(SweptBack(b, z, options.approach_m));
-    g.collision_free = approach_clear && !closure.world_hit;
+    std::vector<core::Box> swept = OpenHandBoxes(gripper, g.X_WG, spread);
+    for (core::Box& b : swept) b = SweptBack(b, z, options.approach_m);
+    g.collision_free = !closure.world_hit && !AnyHit(scene, swept);
     if (g.contacts.size() >= 2) {
       g.contact_a = g.contacts[0].position;
       g.contact_b = g.contacts[1].position;
@@ -174,11 +172,8 @@ GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& su
       g.wrench_volume = gq.volume;
       g.min_friction = MinForceClosureFriction(g.contacts, mass.centroid, mass.max_radius, quality);
       if (gq.force_closed && g.collision_free) {
-        const CloseGripper close = [&](const core::Pose& Y) -> std::optional<std::vector<Contact>> {
-          if (AnyHit(object_only, OpenHandBoxes(gripper, Y, spread))) return std::nullopt;  // starts inside
-          auto c = CloseHand(object_only, gripper, Y, spread, options.pad_contact_radius_m, false).Touching();
-          if (c.size() < 2) return std::nullopt;
-          return c;
+        const CloseGripper close = [&](const core::Pose& Y) {
+          return HandContacts(scene, gripper, Y, spread, options.pad_contact_radius_m);
         };
         core::Rng pair_rng(robust_seed, static_cast<std::uint64_t>(i));
         g.robust_epsilon = RobustEpsilon(close, mass.centroid, mass.max_radius, g.X_WG, quality, options.robust, pair_rng);

@@ -39,7 +39,7 @@ bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
   // The open gripper on its approach from approach_m back must meet nothing.
   for (const core::Box& box : GripperBoxes(gripper, open, X_WG)) {
     const core::Box swept = internal::SweptBack(box, X_WG.linear().col(2), approach_m);
-    if (scene.HitsWorld(swept) || scene.HitsObject(swept)) return true;
+    if (scene.HitsAny(swept)) return true;
   }
   for (double side : {-1.0, 1.0}) {
     // Nothing but the pad contact may be touched while closing: the sweep up to `tolerance` in
@@ -121,7 +121,7 @@ bool GripperInCollision(const core::TriangleMesh& object, const core::Plane& sup
   if (object.empty()) throw core::Error("GripperInCollision: empty object mesh");
   const CollisionScene scene(object, support, {}, support_clearance_m);
   for (const core::Box& box : GripperBoxes(gripper, opening_m, X_WG))
-    if (scene.HitsWorld(box) || scene.HitsObject(box)) return true;
+    if (scene.HitsAny(box)) return true;
   return false;
 }
 

@@ -330,6 +330,13 @@ struct SimGripper {
   }
 };
 
+/// The gripper's kinematic palm: `box` shifted by `offset` (world).
+btRigidBody* AddPalm(PhysicsWorld& physics, const core::Box& box, const Eigen::Vector3d& offset) {
+  btRigidBody* palm = physics.AddBody(MakeBox(physics, box.size), 0.0, btVector3(0, 0, 0), ToBt(box.rotation, box.center + offset), 1.0);
+  palm->setCollisionFlags(palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  return palm;
+}
+
 /// Adds parallel jaws open at `X_WG` shifted by `offset` (world), their sliders' motors idle.
 SimGripper AddJaws(PhysicsWorld& physics, const GripperModel& gripper, const core::Pose& X_WG,
                    const Eigen::Vector3d& offset, double grip_force) {
@@ -340,8 +347,7 @@ SimGripper AddJaws(PhysicsWorld& physics, const GripperModel& gripper, const cor
   const auto boxes = GripperBoxes(gripper, gripper.max_opening_m, X_WG);
   g.palm_center_at_grasp = boxes[0].center;
   const Eigen::Vector3d p_GPalm = X_WG.inverse() * boxes[0].center;
-  g.palm = physics.AddBody(MakeBox(physics, boxes[0].size), 0.0, btVector3(0, 0, 0), ToBt(R_WG, boxes[0].center + offset), 1.0);
-  g.palm->setCollisionFlags(g.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  g.palm = AddPalm(physics, boxes[0], offset);
   btBoxShape* finger_shape = MakeBox(physics, boxes[1].size);
   btVector3 finger_inertia;
   finger_shape->calculateLocalInertia(gripper.finger_mass_kg, finger_inertia);
@@ -385,8 +391,7 @@ SimGripper AddHand(PhysicsWorld& physics, const GripperModel& gripper, const cor
   g.max_flex = gripper.max_flex_rad;
   const core::Box palm = PalmBox(gripper, X_WG);
   g.palm_center_at_grasp = palm.center;
-  g.palm = physics.AddBody(MakeBox(physics, palm.size), 0.0, btVector3(0, 0, 0), ToBt(palm.rotation, palm.center + offset), 1.0);
-  g.palm->setCollisionFlags(g.palm->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  g.palm = AddPalm(physics, palm, offset);
   const double t = gripper.finger_thickness_m, L = gripper.finger_length_m;
   btBoxShape* finger_shape = MakeBox(physics, Eigen::Vector3d(t, gripper.finger_width_m, L));
   btVector3 finger_inertia;
@@ -402,7 +407,8 @@ SimGripper AddHand(PhysicsWorld& physics, const GripperModel& gripper, const cor
     const core::Box box = FlexFingerBox(gripper, i, spread, 0.0, X_WG);
     g.fingers.push_back(physics.AddBody(finger_shape, gripper.finger_mass_kg, finger_inertia,
                                         ToBt(box.rotation, box.center + offset), 1.0));
-    g.fingers.back()->setIgnoreCollisionCheck(g.palm, true);
+    // The hinge keeps a finger from colliding with the palm; neighbouring fingers may overlap
+    // where they turn about their bases.
     for (std::size_t j = 0; j < i; ++j) g.fingers.back()->setIgnoreCollisionCheck(g.fingers[j], true);
     g.p_FPad.push_back(Eigen::Vector3d(0.5 * t, 0.0, 0.5 * L - 0.5 * gripper.pad_length_m));
     const Eigen::Vector3d d = FingerDirection(gripper, i, spread), h = Eigen::Vector3d::UnitZ().cross(d);

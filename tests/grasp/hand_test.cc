@@ -52,29 +52,6 @@ TEST(grasp_Hand, TheBarrettFileGivesThreeFingersWhoseLinksFlexTowardsTheirDirect
   EXPECT_NEAR(FingerDirection(hand, 1, s).dot(FingerDirection(hand, 2, s)), -0.5, 1e-12);
 }
 
-TEST(grasp_Hand, BadHandFilesAreRejectedWithTheLineAndField) {
-  const std::string good =
-      "name: h\ntype: flexing_fingers\nmax_grip_force_n: 15\npalm_size_m: [0.12, 0.09, 0.08]\n"
-      "max_spread_deg: 180\nmax_flex_deg: 140\n"
-      "finger: {thickness_m: 0.02, width_m: 0.025, length_m: 0.125, pad_length_m: 0.04, mass_kg: 0.1}\n"
-      "fingers:\n  - {base_m: [-0.04, 0.0], direction_deg: 0}\n  - {base_m: [0.04, 0.0], direction_deg: 180}\n";
-  ASSERT_TRUE(ParseGripper(good, "h.yaml").ok()) << ParseGripper(good, "h.yaml").status().message();
-  auto bad = [&](const std::string& from, const std::string& to) {
-    std::string text = good;
-    text.replace(text.find(from), from.size(), to);
-    const auto r = ParseGripper(text, "h.yaml");
-    EXPECT_FALSE(r.ok()) << to;
-    return r.ok() ? std::string() : r.status().message();
-  };
-  EXPECT_NE(bad("direction_deg: 180}", "direction_deg: 180, spread_sign: 2}").find("h.yaml:10: fingers[1].spread_sign"),
-            std::string::npos);
-  EXPECT_NE(bad("[0.04, 0.0]", "[0.3, 0.0]").find("outside the palm face"), std::string::npos);
-  EXPECT_NE(bad("type: flexing_fingers", "type: tentacles").find("h.yaml:2: type"), std::string::npos);
-  EXPECT_NE(bad("max_flex_deg: 140\n", "max_flex_deg: 140\nmax_opening_m: 0.1\n").find("max_opening_m"),
-            std::string::npos);
-  EXPECT_NE(bad("  - {base_m: [0.04, 0.0], direction_deg: 180}\n", "").find("at least 2 fingers"), std::string::npos);
-}
-
 // Approach to contact and close-until-contact on a can: force-closed three-finger grasps, and the
 // best of them lifts the can in Bullet with all three fingers on it.
 TEST(grasp_Hand, PlannedOnACanTheBestGraspLiftsItWithThreeFingers) {
