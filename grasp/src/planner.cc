@@ -51,6 +51,22 @@ bool GraspCollides(const CollisionScene& scene, const GripperModel& gripper,
   return false;
 }
 
+/// True when the object's surface lies under both pads over their length along the approach z: at
+/// each pad's two ends it is within `tolerance` of the contact's plane. A pad hanging over a rim or
+/// an edge holds the object on a strip of itself, which cannot bear the moment of its weight about
+/// the pad's plane: tabletop/mixed's bowls pinched at the top of the modelled rim turned out of
+/// the pads and slipped 20-30 mm in Bullet. ε, quasi-static with point-like soft contacts, does not
+/// see it.
+bool PadsOnSurface(const core::AabbTree& tree, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                   const Eigen::Vector3d& x, const Eigen::Vector3d& z, double pad_length, double tolerance) {
+  for (double end : {-0.5, 0.5}) {
+    const Eigen::Vector3d along = end * pad_length * z;
+    if (!tree.Raycast(p + along - tolerance * x, x, 0.0, 2.0 * tolerance)) return false;
+    if (!tree.Raycast(q + along + tolerance * x, -x, 0.0, 2.0 * tolerance)) return false;
+  }
+  return true;
+}
+
 /// Sorts a plan's grasps (GraspPlan::grasps) and counts them; fails it when none is good.
 void FinishPlan(GraspPlan& plan, const core::Plane& support, const std::string& what) {
   auto good = [](const Grasp& g) { return g.collision_free && g.epsilon > 0; };
@@ -79,6 +95,9 @@ void FinishPlan(GraspPlan& plan, const core::Plane& support, const std::string& 
 core::Status GraspPlanOptions::Validate() const {
   std::ostringstream err;
   if (num_candidates < 1) err << "num_candidates must be >= 1 (got " << num_candidates << "); ";
+  if (min_good_grasps < 0) err << "min_good_grasps must be >= 0 (got " << min_good_grasps << "); ";
+  if (max_candidates < num_candidates)
+    err << "max_candidates must be >= num_candidates (got " << max_candidates << " < " << num_candidates << "); ";
   if (max_surface_samples < 1)
     err << "max_surface_samples must be >= 1 (got " << max_surface_samples << "); ";
   if (!(friction > 0) || !std::isfinite(friction))
@@ -159,7 +178,11 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
   const Eigen::Matrix3Xd samples =
       core::SampleSurface(object, static_cast<std::size_t>(options.max_surface_samples), rng);
   int pairs = 0;
-  for (Eigen::Index i = 0; i < samples.cols() && pairs < options.num_candidates; ++i) {
+  int good = 0;
+  auto more = [&] {
+    return pairs < options.num_candidates || (good < options.min_good_grasps && pairs < options.max_candidates);
+  };
+  for (Eigen::Index i = 0; i < samples.cols() && more(); ++i) {
     // Every sample consumes the same random numbers, accepted or not, so a plan depends only on
     // the rng state and the inputs.
     const double r_offset = options.axis_cone_fraction * options.friction * std::sqrt(rng.Uniform());
@@ -194,6 +217,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
     for (int k = 0; k < options.approach_samples; ++k) {
       const double phi = phi_approach + 2.0 * M_PI * k / options.approach_samples;
       const Eigen::Vector3d z = std::cos(phi) * u + std::sin(phi) * v;
+      if (!PadsOnSurface(tree, p, q, x, z, gripper.pad_length_m, options.closing_tolerance_m)) continue;
       Grasp g;
       g.X_WG.linear().col(0) = x;
       g.X_WG.linear().col(1) = z.cross(x);
@@ -218,8 +242,10 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
       const double robust =
           RobustEpsilon(tree, mass.centroid, mass.max_radius, free->X_WG, gripper.max_opening_m,
                         options.pad_contact_radius_m, quality, options.robust, pair_rng);
-      for (auto it = plan.grasps.begin() + static_cast<std::ptrdiff_t>(first); it != plan.grasps.end(); ++it)
+      for (auto it = plan.grasps.begin() + static_cast<std::ptrdiff_t>(first); it != plan.grasps.end(); ++it) {
         it->robust_epsilon = robust;
+        good += it->collision_free && it->epsilon > 0 ? 1 : 0;
+      }
     }
   }
 

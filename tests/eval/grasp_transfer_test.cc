@@ -50,8 +50,8 @@ TEST(eval_GraspTransfer, PartialViewIsTriangulatedAsSeenAndFacesTheSensor) {
 // The benchmark on tabletop/mixed, seeds 1-3 (the README's table, `s2g bench grasp-transfer
 // tabletop/mixed --seeds 3`): every planner has its row; grasps planned on the ground truth hold at
 // least 90% of the time (issue 8), on the raw partial view (no back side) none is even planned, and
-// the completed models do better than the partial views and the hulls. (Issue 8 also asks the
-// models for 90% of the ground truth's rate; they reach 70%, which this test pins, not the goal.)
+// the completed models do better than the partial views and the hulls and reach at least 90% of the
+// ground truth's rate (issue 8).
 TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   GraspTransferOptions o;
   o.seeds = 3;
@@ -65,16 +65,17 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   EXPECT_EQ(gt.planner, "gt");
   EXPECT_EQ(partial.planner, "partial");
   for (const auto& row : r.rows) EXPECT_EQ(row.attempts, 24);  // 3 seeds x 4 objects seen x top 2
-  // Measured: gt 23/24, model 17/24, partial 0/24 (none planned), hull 11/24.
+  // Measured: gt 24/24, model 23/24, partial 0/24 (none planned), hull 11/24.
   EXPECT_GE(gt.success_rate, 0.9);
-  EXPECT_NEAR(gt.successes, 23, 1);
-  EXPECT_NEAR(model.successes, 17, 1);
+  EXPECT_GE(model.success_rate, 0.9 * gt.success_rate);
+  EXPECT_NEAR(gt.successes, 24, 1);
+  EXPECT_NEAR(model.successes, 23, 1);
   EXPECT_EQ(partial.planned, 0);
   EXPECT_EQ(partial.successes, 0);
   EXPECT_NEAR(hull.successes, 11, 1);
-  // The model's failures are the thin-walled lathes': it plans 20 of 24 (the 4 missing are mug and
-  // bowl rim pinches) and holds 12 of 12 on the box and the can (measured).
-  EXPECT_NEAR(model.planned, 20, 1);
+  // Every grasp the model plans holds: it plans 23 of 24 (the one missing is a second rim pinch on
+  // seed 2's modelled bowl) and holds 12 of 12 on the box and the can (measured).
+  EXPECT_NEAR(model.planned, 23, 1);
   int box_can = 0, box_can_held = 0;
   for (const TransferAttempt& a : r.attempts)
     if (a.planner == "model" && (a.object == "box" || a.object == "can")) {
@@ -85,10 +86,10 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   EXPECT_GE(box_can_held, 11);
   EXPECT_LT(partial.success_rate, model.success_rate);
   EXPECT_LT(hull.success_rate, model.success_rate);
-  // The planned grasps' ε on the ground truth (measured 0.0133 gt, 0.0120 model) and the distance
-  // from the planned contacts to the pads' first touch (1.3 mm gt, 1.7 model, 3.6 hull).
-  EXPECT_NEAR(gt.eps_on_gt, 0.0133, 0.0015);
-  EXPECT_NEAR(model.eps_on_gt, 0.0120, 0.0015);
+  // The planned grasps' ε on the ground truth (measured 0.0132 gt, 0.0123 model) and the distance
+  // from the planned contacts to the pads' first touch (1.3 mm gt, 1.9 model, 3.1 hull).
+  EXPECT_NEAR(gt.eps_on_gt, 0.0132, 0.0015);
+  EXPECT_NEAR(model.eps_on_gt, 0.0123, 0.0015);
   EXPECT_NEAR(gt.contact_error_mm, 1.3, 0.3);
   EXPECT_LT(partial.contact_error_mm, 0);  // none touched: nothing planned
   EXPECT_GT(hull.contact_error_mm, gt.contact_error_mm);

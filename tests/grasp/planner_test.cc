@@ -33,10 +33,18 @@ TEST(grasp_PlanGrasps, CandidatesOnABoxAreAntipodalAndFitTheGripper) {
   core::Rng rng(7);
   const GraspPlan plan = PlanGrasps(mesh, kTable, panda, options, rng);
   ASSERT_TRUE(plan.status.ok()) << plan.status.message();
-  EXPECT_EQ(plan.sampled, options.num_candidates * options.approach_samples);
+  // Every pair gives at most approach_samples grasps: those whose pads lie on the box over their
+  // length (no pad hangs over an edge).
+  EXPECT_GT(plan.sampled, 0);
+  EXPECT_LE(plan.sampled, options.num_candidates * options.approach_samples);
   const double cos_cone = std::cos(std::atan(options.friction));
   for (const Grasp& g : plan.grasps) {
     const Eigen::Vector3d ab = g.contact_b - g.contact_a;
+    // Both pads' ends (half a pad length along the approach z) lie on the box's faces.
+    const Eigen::Vector3d z = g.X_WG.linear().col(2);
+    for (double end : {-0.5, 0.5})
+      for (const Eigen::Vector3d& c : {g.contact_a, g.contact_b})
+        EXPECT_LT(tree.ClosestPoint(c + end * panda.pad_length_m * z).distance, options.closing_tolerance_m);
     EXPECT_LE(g.width_m, panda.max_opening_m);
     EXPECT_NEAR(ab.norm(), g.width_m, 1e-12);
     EXPECT_LT(tree.ClosestPoint(g.contact_a).distance, 1e-9);
@@ -95,10 +103,43 @@ TEST(grasp_PlanGrasps, CollisionFreeGraspsStayAboveTheSupport) {
   std::printf("%d grasps: robust eps 10/50/90%% %.5f %.5f %.5f, nominal eps %.5f %.5f %.5f\n", plan.force_closed,
               quantile(robust, 0.1), quantile(robust, 0.5), quantile(robust, 0.9), quantile(nominal, 0.1),
               quantile(nominal, 0.5), quantile(nominal, 0.9));
-  // Measured (seed 11): 61 grasps, robust 0.0057 / 0.0097 / 0.0161 (90/10 ratio 2.8), nominal
-  // 0.0191 / 0.0217 / 0.0242 (1.27).
-  EXPECT_GT(quantile(robust, 0.9), 2.5 * quantile(robust, 0.1));
-  EXPECT_LT(quantile(nominal, 0.9), 1.35 * quantile(nominal, 0.1));
+  // Measured (seed 11): 37 grasps, robust 0.00815 / 0.01277 / 0.01577 (90/10 ratio 1.93), nominal
+  // 0.02018 / 0.02139 / 0.02288 (1.13). (Before the pads had to lie on the box over their length,
+  // the pinches hanging over its edges made the robust spread 2.8.)
+  EXPECT_EQ(plan.force_closed, 37);
+  EXPECT_NEAR(quantile(robust, 0.9) / quantile(robust, 0.1), 1.93, 0.05);
+  EXPECT_NEAR(quantile(nominal, 0.9) / quantile(nominal, 0.1), 1.13, 0.02);
+}
+
+// tabletop/mixed's bowl (4 mm wall, rim 60 mm up at r 80 mm): only rim pinches fit the Panda, and
+// few of them are clear. Sampling goes on past num_candidates until min_good_grasps are good, and
+// every pad lies on the wall over its length, so no pinch holds the rim's top strip only.
+TEST(grasp_PlanGrasps, ThinRimGetsEnoughGraspsWithWholePadsOnTheWall) {
+  core::Rotational bowl;
+  bowl.profile = {{0.0, 0.0}, {0.045, 0.0}, {0.07, 0.035}, {0.08, 0.06}};
+  const core::TriangleMesh mesh = core::MakeRotationalMesh(bowl, 0.004);
+  const GripperModel panda = GripperModel::Panda();
+  const GraspPlanOptions options;
+  core::Rng rng(5);
+  const GraspPlan plan = PlanGrasps(mesh, kTable, panda, options, rng);
+  ASSERT_TRUE(plan.status.ok()) << plan.status.message();
+  std::printf("bowl: %d sampled, %d collision-free, %d force-closed\n", plan.sampled, plan.collision_free, plan.force_closed);
+  EXPECT_GE(plan.force_closed, options.min_good_grasps);
+  // Each pad's upper end (half a pad length back along the approach) is on the wall, not above the
+  // rim: measured 0.0419-0.0521 m for the contacts, the ends up to the rim within the tolerance.
+  for (int i = 0; i < plan.force_closed; ++i) {
+    const Grasp& g = plan.grasps[static_cast<std::size_t>(i)];
+    const double rise = 0.5 * panda.pad_length_m * std::abs(g.X_WG.linear().col(2).z());
+    for (const Eigen::Vector3d& c : {g.contact_a, g.contact_b}) EXPECT_LE(c.z() + rise, 0.06 + options.closing_tolerance_m);
+  }
+  // Without going on past num_candidates, the same draws give fewer.
+  GraspPlanOptions first_only = options;
+  first_only.max_candidates = options.num_candidates;
+  core::Rng rng2(5);
+  const GraspPlan fewer = PlanGrasps(mesh, kTable, panda, first_only, rng2);
+  std::printf("first %d pairs only: %d sampled, %d force-closed\n", options.num_candidates, fewer.sampled, fewer.force_closed);
+  EXPECT_EQ(plan.force_closed, 4);
+  EXPECT_EQ(fewer.force_closed, 3);
 }
 
 // A 12 cm tall neighbour 3 cm beside the box: grasps whose gripper, at the grasp pose or anywhere
@@ -182,6 +223,13 @@ TEST(grasp_PlanGrasps, RejectsInvalidOptions) {
   EXPECT_FALSE(o.Validate().ok());
   EXPECT_THROW(PlanGrasps(TableBox(), kTable, GripperModel::Panda(), o, rng), core::Error);
   EXPECT_THROW(PlanGrasps(core::TriangleMesh{}, kTable, GripperModel::Panda(), {}, rng), core::Error);
+  GraspPlanOptions few;
+  few.max_candidates = few.num_candidates - 1;  // would stop before the pairs it must find
+  EXPECT_NE(few.Validate().message().find("max_candidates must be >= num_candidates (got 99 < 100)"), std::string::npos)
+      << few.Validate().message();
+  GraspPlanOptions negative;
+  negative.min_good_grasps = -1;
+  EXPECT_NE(negative.Validate().message().find("min_good_grasps must be >= 0"), std::string::npos);
 }
 
 }  // namespace

@@ -37,6 +37,13 @@ struct Grasp {
 
 struct GraspPlanOptions {
   int num_candidates = 100;   ///< antipodal contact pairs to find (each gives approach_samples grasps)
+  /// Parallel jaws: past num_candidates pairs, sampling goes on until this many grasps are
+  /// collision-free and force-closed (4: the experiment runs the best 2). A thin rim (a bowl's, a
+  /// mug's) gives few: of 800 candidates on tabletop/mixed's modelled bowl 2 were (the palm meets
+  /// the table or the finger the curved wall on the rest).
+  int min_good_grasps = 4;
+  /// ... but stops at this many pairs (each costs approach_samples FCL checks, about 1 ms each).
+  int max_candidates = 800;
   int max_surface_samples = 4000;  ///< surface points tried before giving up
   /// Coulomb friction μ between pad and object, used for antipodality and ε. 0.5 is a typical
   /// rubber-pad-on-cardboard/plastic value (Dex-Net uses 0.5 as well).
