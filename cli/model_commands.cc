@@ -1,7 +1,10 @@
 // s2g model, s2g eval.
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "s2g/core/io.h"
@@ -107,17 +110,32 @@ void AddModelCommand(CLI::App& app) {
   });
 }
 
+namespace {
+/// The seed a scan was taken with, from its JSON sidecar (`<stem>.json`, DESIGN.md); 0 when the
+/// sidecar or its `seed` is missing (a scan from elsewhere).
+std::uint64_t ScanSeed(const std::string& pcd) {
+  const auto text = core::ReadTextFile(std::filesystem::path(pcd).replace_extension(".json"));
+  if (!text.ok()) return 0;
+  const auto j = nlohmann::json::parse(text.value(), nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("seed") && j["seed"].is_number_unsigned() ? j["seed"].get<std::uint64_t>() : 0;
+}
+}  // namespace
+
 void AddEvalCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "Score a world model against the scene's ground truth; writes metrics JSON");
   struct Args {
     std::string scene, model, scan, out;
     std::size_t samples = 20000;
+    std::optional<std::uint64_t> seed;
   };
   static Args a;
   cmd->add_option("--scene", a.scene, "built-in scene name, generated/tabletop-<seed>, or scene file")->required();
   cmd->add_option("--model", a.model, "model folder written by `s2g model`")->required();
   cmd->add_option("--scan", a.scan, "the scan the model came from (its labels give the segmentation score)");
   cmd->add_option("--samples", a.samples, "surface samples per mesh for the distances")->default_val(20000);
+  cmd->add_option("--seed", a.seed,
+                  "seed of the distances' surface sampling (default: the scan's seed, from its JSON sidecar, as `s2g run` "
+                  "samples with the trial's seed; 0 without --scan)");
   cmd->add_option("-o,--output", a.out, "output metrics JSON")->required();
   cmd->callback([] {
     const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
@@ -129,6 +147,7 @@ void AddEvalCommand(CLI::App& app) {
       scan = Take(core::ReadPcd(a.scan));
       segments = Take(core::ReadPcd(std::filesystem::path(a.model) / "segments.pcd"));
     }
+    o.distances.seed = a.seed ? *a.seed : a.scan.empty() ? 0 : ScanSeed(a.scan);
     const auto t0 = std::chrono::steady_clock::now();
     auto m = eval::EvaluateWorld(scene, world, scan ? &*scan : nullptr, segments ? &*segments : nullptr, o);
     m.timing_s = {{"eval", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};

@@ -381,6 +381,30 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
             std::string::npos);
   EXPECT_NE(html.find("<td>2/2</td><td>0.34-1.00</td><td class=\"num\">0.0178</td><td class=\"num\">0.7</td>"),
             std::string::npos);
+  // The stages one by one reproduce the run: `s2g eval` on the trial's scan and model samples with
+  // the scan's seed (its sidecar's), as `run` does with the trial's, and gives the same distances
+  // (to 1e-5 relative: the model files store float vertices, `run` scores the model in memory).
+  const fs::path trial = dir_ / "out" / "trials" / "tabletop_box_can" / "kinect_v1_seed4";
+  const auto values = [](const std::string& json, const std::string& key) {
+    std::vector<double> v;
+    for (auto at = json.find("\"" + key + "\": "); at != std::string::npos; at = json.find("\"" + key + "\": ", at + 1))
+      v.push_back(std::stod(json.substr(at + key.size() + 4)));
+    return v;
+  };
+  const std::string eval_args = "eval --scene tabletop/box_can --model " + (trial / "model").string() + " --scan " +
+                                (trial / "scan.pcd").string() + " --samples 5000";
+  ASSERT_EQ(S2g(eval_args + " -o again.json").status, 0);
+  ASSERT_EQ(S2g(eval_args + " --seed 5 -o other.json").status, 0);
+  const std::string ran = Slurp(trial / "metrics.json"), again = Slurp(dir_ / "again.json"), other = Slurp(dir_ / "other.json");
+  for (const std::string key : {"chamfer_mm", "hausdorff_mm"}) {
+    const std::vector<double> r = values(ran, key), a = values(again, key), o = values(other, key);
+    ASSERT_EQ(r.size(), 2u) << key;
+    ASSERT_EQ(a.size(), r.size()) << key;
+    ASSERT_EQ(o.size(), r.size()) << key;
+    for (std::size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(a[i], r[i], 1e-5 * r[i]) << key << " " << i;
+  }
+  // Another seed samples other points: the Chamfer distances move by more than that.
+  EXPECT_GT(std::abs(values(other, "chamfer_mm")[0] - values(ran, "chamfer_mm")[0]), 1e-3 * values(ran, "chamfer_mm")[0]);
   // The sensor page, for the experiment's sensor_page_scene, linked from index.html.
   EXPECT_NE(html.find("<a href=\"sensors.html\">"), std::string::npos);
   const std::string sensors = Slurp(dir_ / "out" / "report" / "sensors.html");
