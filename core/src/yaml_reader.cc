@@ -1,9 +1,33 @@
 #include "s2g/core/yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace s2g::core {
+namespace {
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+std::string NearestKey(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& v : valid) {
+    const std::size_t d = EditDistance(key, v);
+    if (d < best_d) best_d = d, best = v;
+  }
+  return best;
+}
 
 void YamlReader::Fail(const YAML::Node& node, const std::string& where, const std::string& what) const {
   throw YamlError{Line(node) + ": " + where + ": " + what};
@@ -22,7 +46,8 @@ void YamlReader::CheckKeys(const YAML::Node& node, const std::string& where, con
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(kv.first, where, "unknown key '" + key + "' (expected one of: " + list + ")");
+      Fail(kv.first, where, "unknown key '" + key + "' (did you mean '" + NearestKey(key, {allowed.begin(), allowed.end()}) +
+                                "'? expected one of: " + list + ")");
     }
   }
 }

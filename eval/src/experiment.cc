@@ -16,6 +16,8 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/core/yaml_reader.h"
+#include "s2g_revision.h"  // generated: S2G_GIT_REVISION
 #include "s2g/sim/multi_view.h"
 
 namespace s2g::eval {
@@ -86,9 +88,10 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k))
-        return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k +
-                            "' (expected name, scenes, sensors, seeds, method, methods, views, grasps_per_object, gripper, metric_samples, "
-                            "sensor_page_scene)");
+        return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k + "' (did you mean '" +
+                            core::NearestKey(k, {keys.begin(), keys.end()}) +
+                            "'? expected name, scenes, sensors, seeds, method, methods, views, grasps_per_object, gripper, "
+                            "metric_samples, sensor_page_scene)");
     }
     auto list = [&](const char* key, auto& out) -> Status {
       if (!root[key]) return Status::Ok();
@@ -528,8 +531,10 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
   }
   nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
                         {"methods", spec.methods}, {"views", spec.views}, {"grasps_per_object", spec.grasps_per_object},
-                        {"metric_samples", spec.metric_samples}};
-  if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, "scan2grasp 0.1.0", cfg.dump()}); !s) {
+                        {"metric_samples", spec.metric_samples}, {"gripper", spec.gripper}};
+  const std::string config = cfg.dump();
+  if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, S2G_GIT_REVISION, config, ConfigHash(config)});
+      !s) {
     res.status = s;
     return res;
   }

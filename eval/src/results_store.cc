@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <limits>
 #include <mutex>
@@ -11,7 +12,7 @@
 namespace s2g::eval {
 namespace {
 
-constexpr int kSchemaVersion = 3;  // 2: object_metrics.profile_rms_mm; 3: grasp transfer figures
+constexpr int kSchemaVersion = 4;  // 2: object_metrics.profile_rms_mm; 3: grasp transfer figures; 4: runs.config_hash
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS runs(
@@ -19,7 +20,8 @@ CREATE TABLE IF NOT EXISTS runs(
   started_utc TEXT NOT NULL,
   experiment TEXT NOT NULL,
   git_describe TEXT NOT NULL,
-  config_json TEXT NOT NULL);
+  config_json TEXT NOT NULL,
+  config_hash TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS trials(
   run_id TEXT NOT NULL REFERENCES runs(run_id),
   trial_id INTEGER NOT NULL,
@@ -82,8 +84,8 @@ CREATE TABLE IF NOT EXISTS grasp_trials(
 )sql";
 
 constexpr const char* kInsertRun =
-    "INSERT INTO runs(run_id, started_utc, experiment, git_describe, config_json) "
-    "VALUES(?, ?, ?, ?, ?)";
+    "INSERT INTO runs(run_id, started_utc, experiment, git_describe, config_json, config_hash) "
+    "VALUES(?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertTrial =
     "INSERT INTO trials(run_id, trial_id, scene, sensor, seed, method, status, message, "
     "scan_points, model_objects, mean_chamfer_mm, mean_fscore, grasp_trials, grasp_successes, "
@@ -382,6 +384,14 @@ Impl& Checked(const std::unique_ptr<Impl>& impl) {
 }
 }  // namespace
 
+std::string ConfigHash(const std::string& config_json) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64: offset basis and prime
+  for (const unsigned char c : config_json) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 const std::string& ResultsStore::path() const { return Checked(impl_).path; }
 
 core::Status ResultsStore::InsertRun(const RunRow& run) {
@@ -395,6 +405,7 @@ core::Status ResultsStore::InsertRun(const RunRow& run) {
     st.Bind(run.experiment);
     st.Bind(run.git_describe);
     st.Bind(run.config_json);
+    st.Bind(run.config_hash);
     return im.StepDone(st, "insert run '" + run.run_id + "'");
   });
 }
@@ -489,10 +500,10 @@ core::Result<std::vector<RunRow>> ResultsStore::Runs() const {
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<RunRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, started_utc, experiment, git_describe, config_json FROM runs ORDER BY rowid",
+      "SELECT run_id, started_utc, experiment, git_describe, config_json, config_hash FROM runs ORDER BY rowid",
       "read runs", [](Statement&) {},
       [&](Statement& st) {
-        rows.push_back({st.Text(0), st.Text(1), st.Text(2), st.Text(3), st.Text(4)});
+        rows.push_back({st.Text(0), st.Text(1), st.Text(2), st.Text(3), st.Text(4), st.Text(5)});
       });
   if (!s.ok()) return s;
   return rows;

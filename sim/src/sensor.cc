@@ -9,6 +9,7 @@
 #include <set>
 
 #include "s2g/core/io.h"
+#include "s2g/core/yaml_reader.h"
 
 #ifndef S2G_SENSOR_LIBRARY
 #error "S2G_SENSOR_LIBRARY must name the sensor preset folder"
@@ -40,29 +41,6 @@ std::string Params::Keys() const {
 }
 
 namespace {
-// Levenshtein distance, for "did you mean".
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string Nearest(const std::string& key, const std::vector<std::string>& valid) {
-  std::string best;
-  std::size_t best_d = std::string::npos;
-  for (const auto& v : valid) {
-    const std::size_t d = EditDistance(key, v);
-    if (d < best_d) best_d = d, best = v;
-  }
-  return best;
-}
-
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -75,7 +53,7 @@ Status Params::Set(const std::string& key, const std::string& value, const std::
   if (it == entries_.end()) {
     std::vector<std::string> keys;
     for (const auto& e : entries_) keys.push_back(e.key);
-    return Status::Fail(where + ": unknown sensor parameter '" + key + "' (did you mean '" + Nearest(key, keys) +
+    return Status::Fail(where + ": unknown sensor parameter '" + key + "' (did you mean '" + core::NearestKey(key, keys) +
                         "'? valid: " + Keys() + ")");
   }
   const std::string what = where + ": sensor parameter '" + key + "'";

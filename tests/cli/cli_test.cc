@@ -410,6 +410,23 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
   const std::string sensors = Slurp(dir_ / "out" / "report" / "sensors.html");
   EXPECT_NE(sensors.find("Scene box_can (tabletop/box_can)"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report" / "img" / "sensors_kinect_v1_common.png"));
+  // The runs table records the code's real git revision (`git describe` of the source tree when it
+  // was built; its --dirty suffix left out here) and the configuration's hash (16 hex digits).
+  const Ran head = RunShell(std::string("git -C '") + S2G_SOURCE_DIR + "' describe --always --tags", dir_);
+  ASSERT_EQ(head.status, 0) << head.err;
+  const Ran row = RunShell("python3 -c 'import sqlite3, sys; print(\"|\".join(sqlite3.connect(sys.argv[1]).execute("
+                           "\"SELECT git_describe, config_hash FROM runs\").fetchone()))' out/results.sqlite",
+                           dir_);
+  ASSERT_EQ(row.status, 0) << row.err;
+  EXPECT_EQ(row.out.rfind(head.out.substr(0, head.out.find('\n')) + "", 0), 0u) << row.out << " vs " << head.out;
+  ASSERT_NE(row.out.find('|'), std::string::npos) << row.out;
+  EXPECT_EQ(row.out.size() - row.out.find('|') - 2, 16u) << row.out;  // 16 hex digits and a newline
+  // A typo'd key is named with the nearest valid one, and nothing is written.
+  Write("typo.yaml", "name: typo\nscenes: [tabletop/box_can]\nseedz: [1]\n");
+  const Ran t = S2g("run typo.yaml -o out_typo");
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("typo.yaml:3: unknown key 'seedz' (did you mean 'seeds'?"), std::string::npos) << t.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out_typo"));
   // A bad experiment file is bad input.
   Write("bad.yaml", "name: bad\nscenes: [nosuch/scene]\n");
   const Ran b = S2g("run bad.yaml -o out2");

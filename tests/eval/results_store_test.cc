@@ -27,8 +27,8 @@ class eval_ResultsStore : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   static RunRow Run() {
-    return {"run-1", "2024-05-01T12:34:56Z", "sweep_kinect", "v0.1-3-gabcdef",
-            R"({"scenes": ["box_can"], "note": "it's \"quoted\"; DROP TABLE runs;"})"};
+    const std::string config = R"({"scenes": ["box_can"], "note": "it's \"quoted\"; DROP TABLE runs;"})";
+    return {"run-1", "2024-05-01T12:34:56Z", "sweep_kinect", "v0.1-3-gabcdef", config, ConfigHash(config)};
   }
   static TrialRow Trial(std::int64_t id, std::uint64_t seed) {
     TrialRow t;
@@ -120,6 +120,7 @@ TEST_F(eval_ResultsStore, RowsSurviveReopening) {
   EXPECT_EQ(runs.value()[0].experiment, "sweep_kinect");
   EXPECT_EQ(runs.value()[0].git_describe, "v0.1-3-gabcdef");
   EXPECT_EQ(runs.value()[0].config_json, Run().config_json);
+  EXPECT_EQ(runs.value()[0].config_hash, Run().config_hash);
 
   const auto trials = store.Trials("run-1");
   ASSERT_TRUE(trials.ok()) << trials.status().message();
@@ -249,6 +250,13 @@ TEST_F(eval_ResultsStore, FailedTrialInsertIsRolledBackAndNamesTheFile) {
   EXPECT_EQ(store.Trials("run-1").value().size(), 2u);
   EXPECT_EQ(store.Objects("run-1").value().size(), 3u);
   EXPECT_EQ(store.Grasps("run-1").value().size(), 1u);
+}
+
+// FNV-1a 64 of the configuration text: the published test vectors.
+TEST(eval_ConfigHash, Fnv1a64OfTheText) {
+  EXPECT_EQ(ConfigHash(""), "cbf29ce484222325");
+  EXPECT_EQ(ConfigHash("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(ConfigHash("foobar"), "85944171f73967e8");
 }
 
 TEST_F(eval_ResultsStore, OpenFailuresNameThePath) {

@@ -139,10 +139,11 @@ TEST(scenes_ParseErrors, UnknownKey) {
                        "    size: [0.1, 0.1, 0.1]\n"
                        "    position: [0.2, 0]\n"
                        "    sizee: [0.1, 0.1, 0.1]\n",  // 9
-                   9, {"sizee", "objects[1] 'box'", "unknown key"});
+                   9, {"sizee", "objects[1] 'box'", "unknown key", "did you mean 'size'?"});
   ExpectParseError(std::string(kHead) + "  - {name: b, shape: box, sizee: [0.1, 0.1, 0.1], position: [0, 0]}\n", 4,
                    {"sizee"});
-  ExpectParseError("name: t\nsupport: {size: [1, 1, 0.1], heigth: 0.7}\nobjects: []\n", 2, {"support", "heigth"});
+  ExpectParseError("name: t\nsupport: {size: [1, 1, 0.1], heigth: 0.7}\nobjects: []\n", 2,
+                   {"support", "heigth", "did you mean 'height'?"});
   ExpectParseError("name: t\nobjects: []\nsensors: {model: kinect_v1}\n", 3, {"sensors"});
   ExpectParseError(std::string(kHead) +
                        "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], pose: {position: [0, 0, 1], yaw: 3}}\n",

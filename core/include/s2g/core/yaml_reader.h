@@ -4,6 +4,7 @@
 /// yaml-cpp; the readers throw YamlError, which the file's entry point turns into a core::Status.
 #include <set>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
@@ -14,6 +15,10 @@ namespace s2g::core {
 struct YamlError {
   std::string message;
 };
+
+/// Of `valid`, the one nearest `key` by edit distance (Levenshtein), for "did you mean"; the first of
+/// the nearest on a tie, empty when `valid` is.
+std::string NearestKey(const std::string& key, const std::vector<std::string>& valid);
 
 class YamlReader {
  public:

@@ -19,9 +19,13 @@ struct RunRow {
   std::string run_id;        ///< unique name of the run
   std::string started_utc;   ///< ISO 8601 UTC, e.g. from CurrentUtcTimestamp()
   std::string experiment;    ///< experiment name or file
-  std::string git_describe;  ///< `git describe` of the code that ran
+  std::string git_describe;  ///< `git describe --always --dirty --tags` of the code that ran (at its build)
   std::string config_json;   ///< the resolved experiment configuration
+  std::string config_hash;   ///< ConfigHash(config_json): runs of one configuration share it
 };
+
+/// 64-bit FNV-1a of a configuration's JSON text, as 16 hex digits.
+std::string ConfigHash(const std::string& config_json);
 
 /// What identifies a trial within a run (used to resume a run).
 struct TrialKey {
