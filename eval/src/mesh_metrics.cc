@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -108,6 +109,67 @@ MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::Triangl
   out.fscore = pr > 0.0 ? 2.0 * out.precision * out.recall / pr : 0.0;
   out.samples = options.samples;
   return out;
+}
+
+namespace {
+// Three directions far from each other and from the axes (grazing an axis-aligned mesh's edges).
+const Eigen::Vector3d kVoteDirections[3] = {Eigen::Vector3d(0.5773, 0.5917, 0.5636).normalized(),
+                                            Eigen::Vector3d(-0.6201, 0.1873, 0.7619).normalized(),
+                                            Eigen::Vector3d(0.2113, -0.8331, 0.5110).normalized()};
+constexpr std::size_t kIouBlock = 1024;  // points per random stream
+
+// Parity of the surface crossings of the ray from p along d (each hit found from just past the last).
+bool OddCrossings(const core::AabbTree& tree, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
+  constexpr double kStep = 1e-9;  // metres past a hit before the next search
+  int crossings = 0;
+  for (double t = 0.0; const auto hit = tree.Raycast(p, d, t);) {
+    ++crossings;
+    t = hit->t + kStep;
+  }
+  return crossings % 2 == 1;
+}
+
+bool InsideByVote(const core::AabbTree& tree, const Eigen::Vector3d& p) {
+  int votes = 0;
+  for (const Eigen::Vector3d& d : kVoteDirections) votes += OddCrossings(tree, p, d) ? 1 : 0;
+  return votes >= 2;
+}
+}  // namespace
+
+VolumeOverlap VolumetricIoU(const core::TriangleMesh& a, const core::TriangleMesh& b, std::size_t samples,
+                            std::uint64_t seed) {
+  if (a.empty() || b.empty()) throw core::Error("VolumetricIoU: a mesh has no faces");
+  if (samples == 0) throw core::Error("VolumetricIoU: samples must be > 0");
+  a.CheckConsistent();
+  b.CheckConsistent();
+  const core::AabbTree ta(a), tb(b);
+  const Eigen::Vector3d lo = a.vertices.rowwise().minCoeff().cwiseMin(b.vertices.rowwise().minCoeff());
+  const Eigen::Vector3d hi = a.vertices.rowwise().maxCoeff().cwiseMax(b.vertices.rowwise().maxCoeff());
+  const std::size_t blocks = (samples + kIouBlock - 1) / kIouBlock;
+  // Per block: points in A, in B, in both; summed in block order afterwards.
+  std::vector<std::array<std::size_t, 3>> counts(blocks, {0, 0, 0});
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t k) {
+    core::Rng rng(seed, k);
+    const std::size_t end = std::min(samples, (k + 1) * kIouBlock);
+    for (std::size_t i = k * kIouBlock; i < end; ++i) {
+      const Eigen::Vector3d p(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()), rng.Uniform(lo.z(), hi.z()));
+      const bool in_a = InsideByVote(ta, p), in_b = InsideByVote(tb, p);
+      counts[k][0] += in_a;
+      counts[k][1] += in_b;
+      counts[k][2] += in_a && in_b;
+    }
+  });
+  std::size_t n_a = 0, n_b = 0, n_ab = 0;
+  for (const auto& c : counts) n_a += c[0], n_b += c[1], n_ab += c[2];
+  const double cell = (hi - lo).prod() / static_cast<double>(samples);
+  VolumeOverlap v;
+  v.samples = samples;
+  v.volume_a_m3 = cell * static_cast<double>(n_a);
+  v.volume_b_m3 = cell * static_cast<double>(n_b);
+  v.intersection_m3 = cell * static_cast<double>(n_ab);
+  const std::size_t n_union = n_a + n_b - n_ab;
+  v.iou = n_union > 0 ? static_cast<double>(n_ab) / static_cast<double>(n_union) : 0.0;
+  return v;
 }
 
 }  // namespace s2g::eval

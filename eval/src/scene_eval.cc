@@ -108,6 +108,8 @@ SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldMode
       om.model_type = best->type();
       om.model_label = best->label;
       om.distances = best_d;
+      if (best->mesh.IsWatertight())
+        om.iou = VolumetricIoU(best->mesh, g.mesh, options.distances.samples, options.distances.seed + g.label).iou;
       chamfer_sum += best_d.chamfer_m;
       fscore_sum += best_d.fscore;
       ++matched;
@@ -175,6 +177,7 @@ std::string MetricsToJson(const SceneMetrics& m) {
               {"model_label", o.model_label ? json(*o.model_label) : json(nullptr)}};
     e["chamfer_mm"] = o.distances ? json(o.distances->chamfer_m * 1000) : json(nullptr);
     e["hausdorff_mm"] = o.distances ? json(o.distances->hausdorff_m * 1000) : json(nullptr);
+    e["iou"] = o.iou ? json(*o.iou) : json(nullptr);
     e["fscore"] = o.distances ? json(o.distances->fscore) : json(0.0);
     e["precision"] = o.distances ? json(o.distances->precision) : json(nullptr);
     e["recall"] = o.distances ? json(o.distances->recall) : json(nullptr);

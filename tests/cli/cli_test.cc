@@ -403,6 +403,11 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
     ASSERT_EQ(o.size(), r.size()) << key;
     for (std::size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(a[i], r[i], 1e-5 * r[i]) << key << " " << i;
   }
+  // The volumetric IoU of each model with its ground truth (three-ray parity vote, 5000 points).
+  const std::vector<double> iou = values(ran, "iou");
+  ASSERT_EQ(iou.size(), 2u) << ran;
+  EXPECT_NEAR(iou[0], 0.927, 0.01);  // the can (measured 0.9272: its radius 1.1 mm over)
+  EXPECT_NEAR(iou[1], 0.983, 0.01);  // the box (0.9827)
   // Another seed samples other points: the Chamfer distances move by more than that.
   EXPECT_GT(std::abs(values(other, "chamfer_mm")[0] - values(ran, "chamfer_mm")[0]), 1e-3 * values(ran, "chamfer_mm")[0]);
   // The sensor page, for the experiment's sensor_page_scene, linked from index.html.

@@ -5,8 +5,10 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "s2g/core/mesh.h"
+#include "s2g/core/rng.h"
 #include "s2g/core/status.h"
 
 namespace s2g::eval {
@@ -123,6 +125,60 @@ TEST(eval_MeshMetrics, SameSeedSameNumbersWhateverTheThreadCount) {
   EXPECT_NE(a.chamfer_m, c.chamfer_m);             // other samples...
   EXPECT_NEAR(a.chamfer_m, c.chamfer_m, 0.00003);  // ...close to the same value
   EXPECT_NEAR(a.fscore, c.fscore, 0.02);
+}
+
+// Two 10 x 8 x 6 cm boxes, one shifted half its length along x: the intersection is half a box,
+// the union one and a half, IoU 1/3 (100,000 points: binomial error about 0.003).
+TEST(eval_VolumetricIoU, BoxesOverlappingByHalfHaveAThird) {
+  const VolumeOverlap v = VolumetricIoU(TestBox(0.0), TestBox(0.5 * kA), 100000, 3);
+  EXPECT_NEAR(v.iou, 1.0 / 3.0, 0.01);
+  EXPECT_NEAR(v.volume_a_m3, kA * kB * kC, 0.02 * kA * kB * kC);
+  EXPECT_NEAR(v.intersection_m3, 0.5 * kA * kB * kC, 0.02 * kA * kB * kC);
+  EXPECT_EQ(VolumetricIoU(TestBox(0.0), TestBox(0.0), 20000, 3).iou, 1.0);
+  EXPECT_EQ(VolumetricIoU(TestBox(0.0), TestBox(2.0 * kA), 20000, 3).iou, 0.0);
+  // Same seed, same bytes, whatever the thread count.
+  tbb::task_arena one(1);
+  double serial = 0.0;
+  one.execute([&] { serial = VolumetricIoU(TestBox(0.0), TestBox(0.5 * kA), 30000, 9).iou; });
+  EXPECT_EQ(serial, VolumetricIoU(TestBox(0.0), TestBox(0.5 * kA), 30000, 9).iou);
+  EXPECT_THROW(VolumetricIoU(TestBox(0.0), core::TriangleMesh{}, 100, 1), core::Error);
+  EXPECT_THROW(VolumetricIoU(TestBox(0.0), TestBox(0.0), 0, 1), core::Error);
+}
+
+// A sphere with a hole (its faces within 25° of one of the vote's directions removed) against the
+// whole sphere: the three-ray vote keeps the IoU near 1, where one ray's parity, fooled by every
+// ray that leaves through the hole, misses a quarter of the inside.
+TEST(eval_VolumetricIoU, AHoleFoolsOneRayButNotTheVote) {
+  const core::TriangleMesh whole = FineSphere(0.05);
+  const Eigen::Vector3d c(0.1, -0.2, 0.8), d = Eigen::Vector3d(0.5773, 0.5917, 0.5636).normalized();
+  core::TriangleMesh holed = whole;
+  std::vector<int> keep;
+  for (Eigen::Index f = 0; f < whole.faces.cols(); ++f) {
+    const Eigen::Vector3d centre = (whole.vertices.col(whole.faces(0, f)) + whole.vertices.col(whole.faces(1, f)) +
+                                    whole.vertices.col(whole.faces(2, f))) / 3.0;
+    if ((centre - c).normalized().dot(d) < std::cos(25.0 * M_PI / 180.0)) keep.push_back(static_cast<int>(f));
+  }
+  holed.faces.resize(3, static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) holed.faces.col(static_cast<Eigen::Index>(k)) = whole.faces.col(keep[k]);
+  ASSERT_LT(holed.faces.cols(), whole.faces.cols());
+  const double vote = VolumetricIoU(holed, whole, 50000, 4).iou;
+  // One ray along d: the fraction of the sphere's points inside by parity.
+  const core::AabbTree tree(holed);
+  core::Rng rng(4);
+  int inside = 0, total = 0;
+  while (total < 20000) {
+    const Eigen::Vector3d p = c + 0.05 * Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    if ((p - c).norm() >= 0.05) continue;
+    ++total;
+    int crossings = 0;
+    for (double t = 0.0; const auto hit = tree.Raycast(p, d, t);) ++crossings, t = hit->t + 1e-9;
+    inside += crossings % 2;
+  }
+  const double one_ray = static_cast<double>(inside) / total;
+  std::printf("holed sphere: IoU by the vote %.4f, one ray finds %.4f of the inside\n", vote, one_ray);
+  // Measured: 0.9839 by the vote; one ray along d finds 0.7437 of the inside.
+  EXPECT_NEAR(vote, 0.984, 0.005);
+  EXPECT_NEAR(one_ray, 0.744, 0.01);
 }
 
 TEST(eval_MeshMetrics, InvalidOptionsThrowAndEmptyMeshFails) {

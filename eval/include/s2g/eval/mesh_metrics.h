@@ -41,4 +41,19 @@ struct MeshDistances {
 MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::TriangleMesh& gt,
                             const MeshDistanceOptions& options);
 
+/// The volume overlap of two meshes (same frame, metres), estimated from `samples` points uniform in
+/// the box that bounds both.
+struct VolumeOverlap {
+  double iou = 0.0;  ///< |A ∩ B| / |A ∪ B|; 0 when the union is empty
+  double volume_a_m3 = 0.0, volume_b_m3 = 0.0, intersection_m3 = 0.0;
+  std::size_t samples = 0;
+};
+/// A point is inside a mesh when at least two of three rays from it, along different directions,
+/// cross the surface an odd number of times. One ray's parity is fooled by a hole in a mesh that
+/// is not watertight (YCB's scanned meshes); three rarely all are. Seeded (stream per block of
+/// points); in parallel, and the result does not depend on the thread count. Throws core::Error
+/// when a mesh has no faces or samples is 0.
+VolumeOverlap VolumetricIoU(const core::TriangleMesh& a, const core::TriangleMesh& b, std::size_t samples,
+                            std::uint64_t seed);
+
 }  // namespace s2g::eval

@@ -27,6 +27,9 @@ struct ObjectMetrics {
   std::string model_type = "none";   ///< type of the matched model object, or "none"
   std::optional<std::uint32_t> model_label;
   std::optional<MeshDistances> distances;
+  /// Volumetric IoU of the matched model with the ground truth (VolumetricIoU, the distances'
+  /// sample count and seed); only for a closed model mesh (a plane's is a sheet).
+  std::optional<double> iou;
   std::optional<CylinderError> cylinder;
   std::optional<BoxError> box;
   /// For a ground-truth surface of revolution modeled as one or as a cylinder.
