@@ -37,6 +37,9 @@ void AddRunCommand(CLI::App& app) {
       std::fflush(stdout);
     });
     Check(result.status, 1);
+    if (result.resumed > 0)
+      std::cout << "resumed run " << result.run_id << ": " << result.resumed << " of " << spec.Trials().size()
+                << " trials were done before it was stopped (the report shows the rest)\n";
     const std::filesystem::path report = std::filesystem::path(a.out) / "report";
     Check(reports::WriteExperimentReport(report, spec, result), 1);
     std::cout << "results: " << result.database.string() << "\nreport: " << (report / "index.html").string() << "\n";

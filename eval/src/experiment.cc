@@ -498,6 +498,27 @@ std::vector<GraspRow> GraspRows(const TrialOutcome& o, const std::string& run_id
 }
 }  // namespace
 
+namespace {
+/// The latest run in `store` of this configuration and code, when it has fewer trials than
+/// `expected`: its id into `run_id` and its finished trials' ids into `done`. Leaves both empty
+/// otherwise (finished, other configuration or code, or none).
+Status FindUnfinishedRun(const ResultsStore& store, const std::string& config_hash, const std::string& code,
+                         std::size_t expected, std::string& run_id, std::set<std::int64_t>& done) {
+  const auto runs = store.Runs();
+  if (!runs.ok()) return runs.status();
+  for (auto it = runs.value().rbegin(); it != runs.value().rend(); ++it) {
+    if (it->config_hash != config_hash || it->git_describe != code) continue;
+    const auto rows = store.Trials(it->run_id);
+    if (!rows.ok()) return rows.status();
+    if (rows.value().size() >= expected) return Status::Ok();
+    run_id = it->run_id;
+    for (const TrialRow& r : rows.value()) done.insert(r.trial_id);
+    return Status::Ok();
+  }
+  return Status::Ok();
+}
+}  // namespace
+
 ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_dir,
                                const std::function<void(std::size_t, std::size_t, const TrialOutcome&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -518,30 +539,39 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     res.status = store.status();
     return res;
   }
-  res.run_id = spec.name + "-" + CurrentUtcTimestamp();
-  const std::string stamp = res.run_id;
-  for (int k = 2;; ++k) {
-    auto taken = store.value().HasRun(res.run_id);
-    if (!taken.ok()) {
-      res.status = taken.status();
-      return res;
-    }
-    if (!taken.value()) break;
-    res.run_id = stamp + "-" + std::to_string(k);
-  }
   nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"seeds", spec.seeds},
                         {"methods", spec.methods}, {"views", spec.views}, {"grasps_per_object", spec.grasps_per_object},
                         {"metric_samples", spec.metric_samples}, {"gripper", spec.gripper}};
   const std::string config = cfg.dump();
-  if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, S2G_GIT_REVISION, config, ConfigHash(config)});
-      !s) {
+  const auto trials = spec.Trials();
+  std::set<std::int64_t> done;
+  if (Status s = FindUnfinishedRun(store.value(), ConfigHash(config), S2G_GIT_REVISION, trials.size(), res.run_id, done); !s) {
     res.status = s;
     return res;
   }
-  const auto trials = spec.Trials();
+  res.resumed = done.size();
+  if (res.run_id.empty()) {
+    res.run_id = spec.name + "-" + CurrentUtcTimestamp();
+    const std::string stamp = res.run_id;
+    for (int k = 2;; ++k) {
+      auto taken = store.value().HasRun(res.run_id);
+      if (!taken.ok()) {
+        res.status = taken.status();
+        return res;
+      }
+      if (!taken.value()) break;
+      res.run_id = stamp + "-" + std::to_string(k);
+    }
+    if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, S2G_GIT_REVISION, config, ConfigHash(config)});
+        !s) {
+      res.status = s;
+      return res;
+    }
+  }
   for (std::size_t i = 0; i < trials.size(); ++i) {
-    TrialOutcome o = RunTrial(trials[i], spec);
     const auto id = static_cast<std::int64_t>(i);
+    if (done.count(id)) continue;
+    TrialOutcome o = RunTrial(trials[i], spec);
     const fs::path dir = out_dir / TrialDir(trials[i], o.scan.sensor.name);
     if (Status s = WriteTrialArtifacts(dir, o); !s) {
       res.status = s;

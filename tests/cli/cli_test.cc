@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <csignal>
 #include <set>
 #include <cstdio>
 #include <filesystem>
@@ -362,6 +363,41 @@ TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
   EXPECT_EQ(v.status, 2);
   EXPECT_NE(v.err.find("views must be 'first' or 'scene', got 'all'"), std::string::npos) << v.err;
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
+}
+
+// A run killed with kill -9 part-way and rerun with the same command resumes it: one run, every
+// trial once, each with its rows.
+TEST_F(cli_EndToEnd, KilledRunResumesWithNothingLostOrDuplicated) {
+  Write("exp.yaml", "name: resume\nscenes: [tabletop/box_can]\nseeds: [1, 2, 3, 4]\ngrasps_per_object: 1\nmetric_samples: 2000\n");
+  const auto count = [&](const std::string& sql) {
+    const Ran r = RunShell("python3 -c 'import sqlite3, sys; print(sqlite3.connect(sys.argv[1]).execute(sys.argv[2]).fetchone()[0])' "
+                           "out/results.sqlite '" + sql + "'",
+                           dir_);
+    return r.status == 0 ? std::stoi(r.out) : -1;
+  };
+  const Ran started = RunShell(std::string("'") + S2G_BINARY + "' run exp.yaml -o out > first.log 2>&1 & echo $!", dir_);
+  const pid_t pid = static_cast<pid_t>(std::stol(started.out));
+  for (int waited = 0; waited < 2400 && count("SELECT COUNT(*) FROM trials") < 1; ++waited) usleep(50000);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  while (kill(pid, 0) == 0) usleep(10000);
+  const int before = count("SELECT COUNT(*) FROM trials");
+  ASSERT_GE(before, 1);
+  ASSERT_LT(before, 4) << "the run finished before it was killed";
+  const Ran again = S2g("run exp.yaml -o out");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find(": " + std::to_string(before) + " of 4 trials were done before"), std::string::npos) << again.out;
+  EXPECT_EQ(count("SELECT COUNT(*) FROM runs"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trials"), 4);
+  EXPECT_EQ(count("SELECT COUNT(DISTINCT seed) FROM trials"), 4);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM object_metrics"), 8);  // the box and the can of each
+  EXPECT_EQ(count("SELECT COUNT(*) FROM grasp_trials"), count("SELECT COUNT(*) FROM (SELECT DISTINCT trial_id, object_name, grasp_index FROM grasp_trials)"));
+  EXPECT_GT(count("SELECT COUNT(*) FROM grasp_trials"), 0);
+  // Run to the end, the same command starts a new run.
+  const Ran third = S2g("run exp.yaml -o out");
+  ASSERT_EQ(third.status, 0) << third.err;
+  EXPECT_EQ(third.out.find("resumed"), std::string::npos);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM runs"), 2);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trials"), 8);
 }
 
 TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {

@@ -151,13 +151,17 @@ TrialRow ToTrialRow(const TrialOutcome& outcome, const std::string& run_id, std:
 
 struct ExperimentResult {
   std::string run_id;
-  std::vector<TrialOutcome> trials;
+  std::size_t resumed = 0;  ///< trials of an earlier, unfinished invocation that were kept, not rerun
+  std::vector<TrialOutcome> trials;  ///< the trials run by this invocation
   std::filesystem::path database;
   double seconds = 0.0;
   core::Status status;
 };
 /// Runs every trial of the experiment into `out_dir` (results.sqlite, trials/...). `progress` is
-/// called after each trial with (index, count, outcome).
+/// called after each trial with (index, count, outcome). Resumes: when the database's latest run of
+/// the same configuration (config_hash) and code (git_describe) has fewer trials than the experiment
+/// (an invocation killed part-way), this one continues it, skipping its finished trials (a trial's
+/// rows are written in one transaction, so a killed one left none), instead of starting a new run.
 ExperimentResult RunExperiment(const ExperimentSpec& spec, const std::filesystem::path& out_dir,
                                const std::function<void(std::size_t, std::size_t, const TrialOutcome&)>& progress);
 
