@@ -23,7 +23,17 @@ struct DirectedStats {
   double mean = 0.0;
   double max = 0.0;
   double within = 0.0;  // fraction of samples within the threshold
+  std::vector<double> dist;  // each sample's distance
+  double Within(double threshold) const {
+    return static_cast<double>(std::count_if(dist.begin(), dist.end(), [&](double d) { return d <= threshold; })) /
+           static_cast<double>(dist.size());
+  }
 };
+
+double Fscore(double precision, double recall) {
+  const double pr = precision + recall;
+  return pr > 0.0 ? 2.0 * precision * recall / pr : 0.0;
+}
 
 // Distances of `points` to the surface in `tree`. Each sample's distance goes to its own slot, then
 // the slots are reduced serially in index order, so the sums do not depend on the thread schedule.
@@ -48,6 +58,7 @@ DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tre
   }
   s.mean = sum / static_cast<double>(n);
   s.within = static_cast<double>(within) / static_cast<double>(n);
+  s.dist = std::move(dist);
   return s;
 }
 
@@ -105,9 +116,12 @@ MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::Triangl
   out.hausdorff_m = std::max(ab.max, ba.max);
   out.precision = ab.within;
   out.recall = ba.within;
-  const double pr = out.precision + out.recall;
-  out.fscore = pr > 0.0 ? 2.0 * out.precision * out.recall / pr : 0.0;
+  out.fscore = Fscore(out.precision, out.recall);
   out.samples = options.samples;
+  const double diagonal = (gt.vertices.rowwise().maxCoeff() - gt.vertices.rowwise().minCoeff()).norm();
+  for (const auto& [name, threshold] : {std::pair<std::string, double>{"1%diag", 0.01 * diagonal}, {"2mm", 0.002},
+                                        {"5mm", 0.005}, {"10mm", 0.010}})
+    out.fscores.push_back({name, threshold, Fscore(ab.Within(threshold), ba.Within(threshold))});
   return out;
 }
 

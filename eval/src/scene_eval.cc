@@ -179,6 +179,13 @@ std::string MetricsToJson(const SceneMetrics& m) {
     e["hausdorff_mm"] = o.distances ? json(o.distances->hausdorff_m * 1000) : json(nullptr);
     e["iou"] = o.iou ? json(*o.iou) : json(nullptr);
     e["fscore"] = o.distances ? json(o.distances->fscore) : json(0.0);
+    if (o.distances) {
+      json at = json::object();
+      for (const auto& f : o.distances->fscores) at[f.name] = f.fscore;
+      e["fscore_at"] = at;
+    } else {
+      e["fscore_at"] = nullptr;
+    }
     e["precision"] = o.distances ? json(o.distances->precision) : json(nullptr);
     e["recall"] = o.distances ? json(o.distances->recall) : json(nullptr);
     if (o.cylinder)

@@ -57,6 +57,24 @@ TEST(eval_MeshMetrics, SpheresOneMillimetreApart) {
   EXPECT_DOUBLE_EQ(d.fscore, 1.0);  // all within 5 mm
 }
 
+// Spheres 3 mm apart (every distance just under 3 mm): no sample is within 2 mm or within 1% of the
+// ground truth's bounding-box diagonal (0.01 x 106 mm x sqrt 3 = 1.84 mm), all are within 5 and 10.
+TEST(eval_MeshMetrics, FscoresAtTheUsualThresholds) {
+  const MeshDistances d = CompareMeshes(FineSphere(0.050), FineSphere(0.053), MeshDistanceOptions{});
+  ASSERT_TRUE(d.status.ok()) << d.status.message();
+  ASSERT_EQ(d.fscores.size(), 4u);
+  EXPECT_EQ(d.fscores[0].name, "1%diag");
+  EXPECT_NEAR(d.fscores[0].threshold_m, 0.01 * 0.106 * std::sqrt(3.0), 1e-4);
+  EXPECT_DOUBLE_EQ(d.fscores[0].fscore, 0.0);
+  EXPECT_EQ(d.fscores[1].name, "2mm");
+  EXPECT_DOUBLE_EQ(d.fscores[1].fscore, 0.0);
+  EXPECT_EQ(d.fscores[2].name, "5mm");
+  EXPECT_DOUBLE_EQ(d.fscores[2].fscore, 1.0);
+  EXPECT_DOUBLE_EQ(d.fscores[2].fscore, d.fscore);  // the default threshold's
+  EXPECT_EQ(d.fscores[3].name, "10mm");
+  EXPECT_DOUBLE_EQ(d.fscores[3].fscore, 1.0);
+}
+
 TEST(eval_MeshMetrics, FscoreOfSphereTenMillimetresLargerIsZero) {
   const MeshDistances d =
       CompareMeshes(FineSphere(0.050), FineSphere(0.060), MeshDistanceOptions{});

@@ -3,6 +3,8 @@
 /// (area-weighted) surface sampling of both meshes and exact point-to-surface distances.
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "s2g/core/mesh.h"
 #include "s2g/core/status.h"
@@ -29,6 +31,14 @@ struct MeshDistances {
   double model_to_gt_mean_m = 0.0;  ///< mean distance of model samples to the gt surface
   double gt_to_model_mean_m = 0.0;  ///< mean distance of gt samples to the model surface
   std::size_t samples = 0;          ///< samples per mesh that were used
+  /// The F-score at the usual thresholds (issue 9): 1% of the ground truth's bounding-box diagonal
+  /// ("1%diag"), 2, 5 and 10 mm ("2mm", ...), in that order.
+  struct FscoreAt {
+    std::string name;
+    double threshold_m = 0.0;
+    double fscore = 0.0;
+  };
+  std::vector<FscoreAt> fscores;
   core::Status status;              ///< ok, or why the meshes could not be compared (numbers NaN)
 };
 
