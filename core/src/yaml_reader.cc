@@ -29,6 +29,13 @@ std::string NearestKey(const std::string& key, const std::vector<std::string>& v
   return best;
 }
 
+std::string UnknownKey(const std::string& key, const std::set<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return "unknown key '" + key + "' (did you mean '" + NearestKey(key, {allowed.begin(), allowed.end()}) +
+         "'? expected one of: " + list + ")";
+}
+
 void YamlReader::Fail(const YAML::Node& node, const std::string& where, const std::string& what) const {
   throw YamlError{Line(node) + ": " + where + ": " + what};
 }
@@ -43,12 +50,7 @@ void YamlReader::CheckKeys(const YAML::Node& node, const std::string& where, con
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (!seen.insert(key).second) Fail(kv.first, where, "key '" + key + "' given twice");
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(kv.first, where, "unknown key '" + key + "' (did you mean '" + NearestKey(key, {allowed.begin(), allowed.end()}) +
-                                "'? expected one of: " + list + ")");
-    }
+    if (!allowed.count(key)) Fail(kv.first, where, UnknownKey(key, allowed));
   }
 }
 

@@ -87,11 +87,7 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
                                         "grasps_per_object", "gripper", "metric_samples", "sensor_page_scene"};
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
-      if (!keys.count(k))
-        return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + k + "' (did you mean '" +
-                            core::NearestKey(k, {keys.begin(), keys.end()}) +
-                            "'? expected name, scenes, sensors, seeds, method, methods, views, grasps_per_object, gripper, "
-                            "metric_samples, sensor_page_scene)");
+      if (!keys.count(k)) return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + core::UnknownKey(k, keys));
     }
     auto list = [&](const char* key, auto& out) -> Status {
       if (!root[key]) return Status::Ok();

@@ -22,8 +22,8 @@ constexpr std::uint64_t kGtStream = 1;
 struct DirectedStats {
   double mean = 0.0;
   double max = 0.0;
-  double within = 0.0;  // fraction of samples within the threshold
   std::vector<double> dist;  // each sample's distance
+  /// The fraction of samples within `threshold`.
   double Within(double threshold) const {
     return static_cast<double>(std::count_if(dist.begin(), dist.end(), [&](double d) { return d <= threshold; })) /
            static_cast<double>(dist.size());
@@ -37,8 +37,7 @@ double Fscore(double precision, double recall) {
 
 // Distances of `points` to the surface in `tree`. Each sample's distance goes to its own slot, then
 // the slots are reduced serially in index order, so the sums do not depend on the thread schedule.
-DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tree,
-                       double threshold) {
+DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tree) {
   const auto n = static_cast<std::size_t>(points.cols());
   std::vector<double> dist(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
@@ -49,15 +48,12 @@ DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& tre
                       }
                     });
   DirectedStats s;
-  std::size_t within = 0;
   double sum = 0.0;
   for (double d : dist) {
     sum += d;
     s.max = std::max(s.max, d);
-    if (d <= threshold) ++within;
   }
   s.mean = sum / static_cast<double>(n);
-  s.within = static_cast<double>(within) / static_cast<double>(n);
   s.dist = std::move(dist);
   return s;
 }
@@ -108,14 +104,14 @@ MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::Triangl
   const core::AabbTree model_tree(model);
   const core::AabbTree gt_tree(gt);
 
-  const DirectedStats ab = Directed(model_points, gt_tree, options.fscore_threshold_m);
-  const DirectedStats ba = Directed(gt_points, model_tree, options.fscore_threshold_m);
+  const DirectedStats ab = Directed(model_points, gt_tree);
+  const DirectedStats ba = Directed(gt_points, model_tree);
   out.model_to_gt_mean_m = ab.mean;
   out.gt_to_model_mean_m = ba.mean;
   out.chamfer_m = 0.5 * (ab.mean + ba.mean);
   out.hausdorff_m = std::max(ab.max, ba.max);
-  out.precision = ab.within;
-  out.recall = ba.within;
+  out.precision = ab.Within(options.fscore_threshold_m);
+  out.recall = ba.Within(options.fscore_threshold_m);
   out.fscore = Fscore(out.precision, out.recall);
   out.samples = options.samples;
   const double diagonal = (gt.vertices.rowwise().maxCoeff() - gt.vertices.rowwise().minCoeff()).norm();

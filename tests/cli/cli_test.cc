@@ -390,7 +390,9 @@ TEST_F(cli_EndToEnd, KilledRunResumesWithNothingLostOrDuplicated) {
   EXPECT_EQ(count("SELECT COUNT(*) FROM trials"), 4);
   EXPECT_EQ(count("SELECT COUNT(DISTINCT seed) FROM trials"), 4);
   EXPECT_EQ(count("SELECT COUNT(*) FROM object_metrics"), 8);  // the box and the can of each
-  EXPECT_EQ(count("SELECT COUNT(*) FROM grasp_trials"), count("SELECT COUNT(*) FROM (SELECT DISTINCT trial_id, object_name, grasp_index FROM grasp_trials)"));
+  // Each trial's grasp rows, once: as many as the trials' own grasp counts (a kept trial's rows stay,
+  // a killed one left none). (Their key is unique in the schema, so counting distinct keys proves nothing.)
+  EXPECT_EQ(count("SELECT COUNT(*) FROM grasp_trials"), count("SELECT SUM(grasp_trials) FROM trials"));
   EXPECT_GT(count("SELECT COUNT(*) FROM grasp_trials"), 0);
   // Run to the end, the same command starts a new run.
   const Ran third = S2g("run exp.yaml -o out");

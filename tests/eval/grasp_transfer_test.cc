@@ -76,6 +76,7 @@ TEST(eval_GraspTransfer, FourPlannersOnTheMixedTabletop) {
   // Every grasp the model plans holds: it plans 23 of 24 (the one missing is a second rim pinch on
   // seed 2's modelled bowl) and holds 12 of 12 on the box and the can (measured).
   EXPECT_NEAR(model.planned, 23, 1);
+  EXPECT_EQ(model.successes, model.planned);  // every grasp planned on a model holds (the README says so)
   int box_can = 0, box_can_held = 0;
   for (const TransferAttempt& a : r.attempts)
     if (a.planner == "model" && (a.object == "box" || a.object == "can")) {

@@ -19,6 +19,8 @@ struct YamlError {
 /// Of `valid`, the one nearest `key` by edit distance (Levenshtein), for "did you mean"; the first of
 /// the nearest on a tie, empty when `valid` is.
 std::string NearestKey(const std::string& key, const std::vector<std::string>& valid);
+/// "unknown key 'key' (did you mean 'nearest'? expected one of: a, b, ...)".
+std::string UnknownKey(const std::string& key, const std::set<std::string>& allowed);
 
 class YamlReader {
  public:
