@@ -33,6 +33,23 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_library(QHULL_R_LIB qhull_r REQUIRED)
+# Bullet: Debian ships single- and double-precision builds. We deliberately link the
+# double-precision (-float64) libraries, so btScalar == double == Eigen's scalar, and define
+# BT_USE_DOUBLE_PRECISION to match (DESIGN.md trap). find_package(Bullet) above found the
+# single-precision config, so the -float64 libraries are looked up here by name, once, for every
+# module that links Bullet (scenes' settling, grasp's trials): one program, one variant.
+set(S2G_BULLET_F64_LIBS)
+foreach(lib BulletDynamics BulletCollision LinearMath)
+  find_library(S2G_${lib}_F64 NAMES ${lib}-float64 REQUIRED)
+  list(APPEND S2G_BULLET_F64_LIBS ${S2G_${lib}_F64})
+endforeach()
+find_path(S2G_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
+# s2g_link_bullet(TARGET): Bullet as a PRIVATE backend of TARGET, in double precision.
+function(s2g_link_bullet target)
+  target_link_libraries(${target} PRIVATE ${S2G_BULLET_F64_LIBS})
+  target_include_directories(${target} SYSTEM PRIVATE ${S2G_BULLET_INCLUDE_DIR})
+  target_compile_definitions(${target} PRIVATE BT_USE_DOUBLE_PRECISION)
+endfunction()
 
 # Warnings apply to our own code only.
 function(s2g_warnings target)

@@ -10,17 +10,23 @@
 namespace s2g::cli {
 
 void AddScenesCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("scenes", "List or show the built-in scenes (any generated/tabletop-<seed> too)");
+  auto* cmd = app.add_subcommand("scenes", "List or show the built-in scenes (any generated/tabletop-<seed> or generated/settled-<seed> too)");
   cmd->require_subcommand(1);
   cmd->add_subcommand("list", "List built-in scene names (generated tabletops, not listed, load as generated/tabletop-<seed>)")->callback([] {
     for (const auto& n : scenes::BuiltinSceneNames()) std::cout << n << "\n";
   });
   auto* show = cmd->add_subcommand("show", "Show a scene: its objects, labels and ground-truth parameters");
   static std::string name;
-  show->add_option("SCENE", name, "built-in scene name, generated/tabletop-<seed>, or scene file")->required();
+  static bool yaml = false;
+  show->add_option("SCENE", name, "built-in scene name, generated/tabletop-<seed>, generated/settled-<seed>[-n<N>], or scene file")->required();
+  show->add_flag("--yaml", yaml, "print the scene as a scene file instead (e.g. a generated scene, to keep or edit)");
   show->callback([] {
     const auto spec = Take(scenes::LoadSceneSpec(name));
     const auto scene = Take(scenes::CompileScene(spec));
+    if (yaml) {
+      std::cout << scenes::SceneSpecToYaml(spec);
+      return;
+    }
     std::cout << "scene " << scene.name << "  (" << scene.source << ")\n";
     if (scene.support)
       std::cout << "  label 1  support   box " << scene.support->size.transpose() << " m, top at z = "
@@ -86,7 +92,7 @@ void AddScanCommand(CLI::App& app) {
     double arc_deg = sim::kDefaultViewArcDeg;
   };
   static Args a;
-  cmd->add_option("SCENE", a.scene, "built-in scene name (see `s2g scenes list`), generated/tabletop-<seed>, or scene file");
+  cmd->add_option("SCENE", a.scene, "built-in scene name (see `s2g scenes list`), generated/tabletop-<seed>, generated/settled-<seed>[-n<N>], or scene file");
   cmd->add_option("--sensor", a.sensor, "sensor preset (default: the scene's sensor block; see --list-sensors)");
   cmd->add_option("--set", a.set, "override a sensor parameter, KEY=VALUE (repeatable; see the preset files)");
   cmd->add_flag("--list-sensors", a.list, "print one line per sensor preset and exit");

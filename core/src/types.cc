@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 #include <utility>
 
 #include "s2g/core/status.h"
@@ -129,6 +130,32 @@ Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& v) {
   const Eigen::Vector3d helper =
       std::abs(v.x()) < 0.9 * v.norm() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return v.cross(helper).normalized();
+}
+
+bool IsRotation(const Eigen::Matrix3d& R) {
+  return R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < kRotationTolerance &&
+         std::abs(R.determinant() - 1.0) < kRotationTolerance;
+}
+
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
+  if (!IsRotation(R)) {
+    std::ostringstream m;
+    m << "RpyFromRotation: not a rotation matrix:\n" << R;
+    throw Error(m.str());
+  }
+  // R(1,0) = cos(pitch) sin(yaw), R(0,0) = cos(pitch) cos(yaw). Then M = Rz(-yaw) R = Ry(pitch) Rx(roll)
+  // = [[cp, sp sr, sp cr], [0, cr, -sr], [-sp, cp sr, cp cr]]: roll from its second row and pitch from
+  // its first column, which stay exact near the gimbal lock where yaw itself is poorly defined (roll
+  // then absorbs yaw's error; at the lock, where R(1,0) = R(0,0) = 0, yaw is 0).
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d M = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+  return {std::atan2(-M(1, 2), M(1, 1)), std::atan2(-M(2, 0), M(0, 0)), yaw};
+}
+
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
 }
 
 }  // namespace s2g::core

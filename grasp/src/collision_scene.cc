@@ -105,9 +105,9 @@ QualityOptions PlanQuality(const GraspPlanOptions& options) {
 /// The centre and torque scale of ε: a closed mesh's centroid and max radius; for an open one (a
 /// surface seen from one side) the area-weighted centroid of its surface and the largest vertex
 /// distance from it.
-MassProperties QualityFrame(const core::TriangleMesh& mesh) {
-  if (mesh.IsWatertight()) return ComputeMassProperties(mesh);
-  MassProperties mp;
+core::MassProperties QualityFrame(const core::TriangleMesh& mesh) {
+  if (mesh.IsWatertight()) return core::ComputeMassProperties(mesh);
+  core::MassProperties mp;
   double area = 0.0;
   for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
     const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),

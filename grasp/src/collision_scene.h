@@ -5,7 +5,6 @@
 #include <optional>
 #include <vector>
 
-#include "mass_properties.h"
 #include "s2g/core/mesh.h"
 #include "s2g/core/types.h"
 #include "s2g/grasp/planner.h"
@@ -61,6 +60,6 @@ QualityOptions PlanQuality(const GraspPlanOptions& options);
 /// The centre and torque scale of ε: a closed mesh's centroid and max radius; for an open one (a
 /// surface seen from one side) the area-weighted centroid of its surface and the largest vertex
 /// distance from it.
-MassProperties QualityFrame(const core::TriangleMesh& mesh);
+core::MassProperties QualityFrame(const core::TriangleMesh& mesh);
 
 }  // namespace s2g::grasp::internal

@@ -9,7 +9,6 @@
 #include <sstream>
 #include <vector>
 
-#include "mass_properties.h"
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/planner.h"
@@ -67,7 +66,7 @@ GraspBenchResult BenchGrasp(const std::string& mesh_file, const GraspBenchOption
   const Eigen::Vector3d lo = mesh.vertices.rowwise().minCoeff(), hi = mesh.vertices.rowwise().maxCoeff();
   mesh.vertices.colwise() -= Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z());
   const core::Plane table{Eigen::Vector3d::UnitZ(), 0.0};
-  const internal::MassProperties mass = internal::ComputeMassProperties(mesh);
+  const core::MassProperties mass = core::ComputeMassProperties(mesh);
   const core::AabbTree tree(mesh);
   const GripperModel panda = GripperModel::Panda();
   const GraspPlanOptions plan_options;

@@ -101,14 +101,14 @@ double HandEpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const
   const CollisionScene scene(object);
   const auto contacts = HandContacts(scene, gripper, grasp.X_WG, grasp.spread_rad, options.pad_contact_radius_m);
   if (!contacts) return 0.0;
-  const MassProperties mass = QualityFrame(object);
+  const core::MassProperties mass = QualityFrame(object);
   return FerrariCannyL1(*contacts, mass.centroid, mass.max_radius, PlanQuality(options)).epsilon;
 }
 
 GraspPlan PlanHandGrasps(const core::TriangleMesh& object, const core::Plane& support,
                          const std::vector<const core::TriangleMesh*>& obstacles, const GripperModel& gripper,
                          const GraspPlanOptions& options, core::Rng& rng) {
-  const MassProperties mass = QualityFrame(object);
+  const core::MassProperties mass = QualityFrame(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
   const core::AabbTree& tree = scene.object_tree();
   const QualityOptions quality = PlanQuality(options);

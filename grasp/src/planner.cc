@@ -8,7 +8,6 @@
 
 #include "collision_scene.h"
 #include "hand.h"
-#include "mass_properties.h"
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/quality.h"
 
@@ -126,7 +125,7 @@ double EpsilonOn(const core::TriangleMesh& object, const Grasp& grasp, const Gri
                  const GraspPlanOptions& options) {
   if (object.empty()) throw core::Error("EpsilonOn: empty object mesh");
   if (gripper.kind == GripperKind::kFlexingFingers) return internal::HandEpsilonOn(object, grasp, gripper, options);
-  const internal::MassProperties mass = QualityFrame(object);
+  const core::MassProperties mass = QualityFrame(object);
   const core::AabbTree tree(object);
   const auto jaws = CloseJaws(tree, grasp.X_WG, gripper.max_opening_m, options.pad_contact_radius_m);
   if (!jaws) return 0.0;
@@ -162,7 +161,7 @@ GraspPlan PlanGrasps(const core::TriangleMesh& object, const core::Plane& suppor
     return plan;
   }
 
-  const internal::MassProperties mass = QualityFrame(object);
+  const core::MassProperties mass = QualityFrame(object);
   const CollisionScene scene(object, support, obstacles, options.support_clearance_m);
   const core::AabbTree& tree = scene.object_tree();
   const double cos_cone = std::cos(std::atan(options.friction));

@@ -16,8 +16,8 @@
 #include <BulletCollision/Gimpact/btGImpactShape.h>
 #include <LinearMath/btConvexHullComputer.h>
 
-#include "mass_properties.h"
 #include "qhull_util.h"
+#include "s2g/core/mesh.h"
 #include "s2g/core/rng.h"
 #include "s2g/grasp/robust.h"
 
@@ -218,7 +218,7 @@ struct BodyModel {
 
 BodyModel ModelBody(const TrialBody& body) {
   BodyModel m;
-  const internal::MassProperties mp = internal::ComputeMassProperties(body.mesh);
+  const core::MassProperties mp = core::ComputeMassProperties(body.mesh);
   const internal::HullSummary hull = internal::ComputeHull(body.mesh.vertices, /*volume=*/true);
   if (!hull.status.ok())
     throw core::Error("RunGraspTrial: convex hull of '" + body.name + "' failed: " + hull.status.message());

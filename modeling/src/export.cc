@@ -15,15 +15,6 @@ namespace fs = std::filesystem;
 using core::Status;
 
 namespace {
-// How far from orthonormal (Frobenius norm of R^T R - I, and |det - 1|) a matrix may be to count as a
-// rotation: well above the rounding of fitted and JSON-read rotations (1e-15), well below any real error.
-constexpr double kRotationTolerance = 1e-6;
-
-bool IsRotation(const Eigen::Matrix3d& R) {
-  return R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < kRotationTolerance &&
-         std::abs(R.determinant() - 1.0) < kRotationTolerance;
-}
-
 // Nine significant digits (5e-9 relative): positions and angles round-trip to well under a micrometre.
 std::string Num(double v) {
   char b[32];
@@ -81,7 +72,7 @@ core::Result<std::vector<Link>> Links(const WorldModel& model) {
       core::Box proper = *b;
       // Axes of either handedness describe the same box; URDF needs a rotation.
       if (proper.rotation.determinant() < 0) proper.rotation.col(2) *= -1.0;
-      if (!IsRotation(proper.rotation)) return Status::Fail(where + ": params.rotation is not orthonormal");
+      if (!core::IsRotation(proper.rotation)) return Status::Fail(where + ": params.rotation is not orthonormal");
       l = BoxLink(name, proper);
     } else if (const auto* c = std::get_if<core::Cylinder>(&o.params); c && FlatEnds(o, *c)) {
       Eigen::Vector3d axis = c->axis.normalized();
@@ -215,27 +206,6 @@ std::string Obj(const WorldModel& model) {
 }
 
 }  // namespace
-
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
-  if (!IsRotation(R)) {
-    std::ostringstream m;
-    m << "RpyFromRotation: not a rotation matrix:\n" << R;
-    throw core::Error(m.str());
-  }
-  // R(1,0) = cos(pitch) sin(yaw), R(0,0) = cos(pitch) cos(yaw). Then M = Rz(-yaw) R = Ry(pitch) Rx(roll)
-  // = [[cp, sp sr, sp cr], [0, cr, -sr], [-sp, cp sr, cp cr]]: roll from its second row and pitch from
-  // its first column, which stay exact near the gimbal lock where yaw itself is poorly defined (roll
-  // then absorbs yaw's error; at the lock, where R(1,0) = R(0,0) = 0, yaw is 0).
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  const Eigen::Matrix3d M = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
-  return {std::atan2(-M(1, 2), M(1, 1)), std::atan2(-M(2, 0), M(0, 0)), yaw};
-}
-
-Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 core::Result<core::Box> PlaneSlab(const BoundedPlane& plane, double thickness_m) {
   const Eigen::Vector3d n = plane.plane.normal.normalized();

@@ -8,17 +8,15 @@
 #include <vector>
 
 #include "s2g/core/rng.h"
+#include "s2g/scenes/settle.h"
+#include "tabletop.h"
 
 namespace s2g::scenes {
 using core::Result;
 using core::Status;
 
+namespace internal {
 namespace {
-
-// The table of the built-in scenes (scenes/library/tabletop/): 1.2 x 0.8 m, its top 0.75 m high
-// (a common dining and desk table height).
-constexpr double kTableLengthM = 1.2, kTableDepthM = 0.8, kTableThicknessM = 0.05, kTableHeightM = 0.75;
-constexpr double kTableMarginM = 0.03;  // footprints stay this far inside the table's edges
 
 // The Kinect looks at a point 5 cm above the table's centre (as the built-in scenes do, at z = 0.80)
 // from 1 m away (the middle of the 0.8-1.2 m band), from the front (-y), down at 25-40 degrees (the
@@ -55,10 +53,6 @@ const std::vector<Eigen::Vector2d> kMugProfile = {{0, 0}, {1, 0}, {1.05, 0.5}, {
 const std::vector<Eigen::Vector2d> kVaseProfile = {{0, 0}, {0.7, 0}, {1, 0.316}, {0.9, 0.632}, {0.6, 0.895}, {0.64, 1}};
 const std::vector<Eigen::Vector2d> kBottleProfile = {{0, 0}, {1, 0}, {1, 0.65}, {0.556, 0.85}, {0.389, 1}, {0, 1}};
 
-constexpr double kBoundaryStepM = 0.002;  // footprint outlines are sampled this finely
-constexpr int kPlacementTries = 1000;     // random positions tried per object
-constexpr int kSceneTries = 50;           // fresh draws of the whole scene before giving up
-
 double Draw(core::Rng& rng, const double (&range)[2]) { return rng.Uniform(range[0], range[1]); }
 
 ObjectSpec Lathe(const std::string& name, const std::vector<Eigen::Vector2d>& unit, double radius, double height,
@@ -71,8 +65,15 @@ ObjectSpec Lathe(const std::string& name, const std::vector<Eigen::Vector2d>& un
   return o;
 }
 
-// One object's shape and size: a box, a can or a lathe, a third each; the lathe a bowl, a mug body, a
-// vase or a bottle, a quarter each.
+}  // namespace
+
+SupportSpec Table() {
+  SupportSpec table;
+  table.size = Eigen::Vector3d(kTableLengthM, kTableDepthM, kTableThicknessM);
+  table.height = kTableHeightM;
+  return table;
+}
+
 ObjectSpec DrawObject(core::Rng& rng, int index) {
   const std::string n = "_" + std::to_string(index);
   switch (rng.UniformInt(3)) {
@@ -102,6 +103,41 @@ ObjectSpec DrawObject(core::Rng& rng, int index) {
       }
   }
 }
+
+bool View::Sees(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d v = p_W - eye;
+  const double z = v.dot(forward), range = v.norm();
+  return z > 0 && range >= min_range && range <= max_range &&
+         std::abs(v.dot(right)) <= z * (kHalfWidthPx - kImageMarginPx) / kFocalPx &&
+         std::abs(v.dot(up)) <= z * (kHalfHeightPx - kImageMarginPx) / kFocalPx;
+}
+
+View PlaceSensor(core::Rng& rng, double min_range_m, double max_range_m, SensorSpec& sensor) {
+  const double pitch = rng.Uniform(kMinPitchDeg, kMaxPitchDeg) * M_PI / 180.0;
+  const double azimuth = rng.Uniform(-kMaxAzimuthDeg, kMaxAzimuthDeg) * M_PI / 180.0;
+  const Eigen::Vector3d look_at(0, 0, kTableHeightM + kLookAtAboveTableM);
+  const Eigen::Vector3d back(std::sin(azimuth), -std::cos(azimuth), 0);
+  sensor.model = "kinect_v1";
+  sensor.look_at = look_at;
+  sensor.position = look_at + kViewDistanceM * (std::cos(pitch) * back + std::sin(pitch) * Eigen::Vector3d::UnitZ());
+  View view;
+  view.eye = sensor.position;
+  view.forward = (look_at - view.eye).normalized();
+  view.right = view.forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  view.up = view.right.cross(view.forward);
+  view.min_range = min_range_m;
+  view.max_range = max_range_m;
+  return view;
+}
+
+}  // namespace internal
+
+namespace {
+using namespace internal;
+
+constexpr double kBoundaryStepM = 0.002;  // footprint outlines are sampled this finely
+constexpr int kPlacementTries = 1000;     // random positions tried per object
+constexpr int kSceneTries = 50;           // fresh draws of the whole scene before giving up
 
 // What an object covers on the table: a rotated rectangle (a box) or a disc (the rest).
 struct Footprint {
@@ -171,20 +207,6 @@ double Gap(const Footprint& a, const Footprint& b) {
   return gap;
 }
 
-// The sensor's view: whether a world point is in its image (with the margin) and its range band.
-struct View {
-  Eigen::Vector3d eye, forward, right, up;
-  double min_range, max_range;
-
-  bool Sees(const Eigen::Vector3d& p_W) const {
-    const Eigen::Vector3d v = p_W - eye;
-    const double z = v.dot(forward), range = v.norm();
-    return z > 0 && range >= min_range && range <= max_range &&
-           std::abs(v.dot(right)) <= z * (kHalfWidthPx - kImageMarginPx) / kFocalPx &&
-           std::abs(v.dot(up)) <= z * (kHalfHeightPx - kImageMarginPx) / kFocalPx;
-  }
-};
-
 // Whether an object standing on the table with this footprint is on the table (with the margin) and
 // wholly in view and in range: its outline at its base and at its top height (range and image
 // position reach their extremes there, the sensor being above every object and off the table).
@@ -202,25 +224,8 @@ bool Placeable(const Footprint& f, const View& view) {
 // one fits. Fails (no value) when an object finds no place.
 std::optional<SceneSpec> TryScene(const TabletopOptions& options, core::Rng& rng) {
   SceneSpec spec;
-  SupportSpec table;
-  table.size = Eigen::Vector3d(kTableLengthM, kTableDepthM, kTableThicknessM);
-  table.height = kTableHeightM;
-  spec.support = table;
-
-  const double pitch = rng.Uniform(kMinPitchDeg, kMaxPitchDeg) * M_PI / 180.0;
-  const double azimuth = rng.Uniform(-kMaxAzimuthDeg, kMaxAzimuthDeg) * M_PI / 180.0;
-  const Eigen::Vector3d look_at(0, 0, kTableHeightM + kLookAtAboveTableM);
-  const Eigen::Vector3d back(std::sin(azimuth), -std::cos(azimuth), 0);
-  spec.sensor.model = "kinect_v1";
-  spec.sensor.look_at = look_at;
-  spec.sensor.position = look_at + kViewDistanceM * (std::cos(pitch) * back + std::sin(pitch) * Eigen::Vector3d::UnitZ());
-  View view;
-  view.eye = spec.sensor.position;
-  view.forward = (look_at - view.eye).normalized();
-  view.right = view.forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-  view.up = view.right.cross(view.forward);
-  view.min_range = options.min_range_m;
-  view.max_range = options.max_range_m;
+  spec.support = Table();
+  const View view = PlaceSensor(rng, options.min_range_m, options.max_range_m, spec.sensor);
 
   const int count = options.min_objects +
                     static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(options.max_objects - options.min_objects + 1)));
@@ -277,17 +282,24 @@ Result<SceneSpec> GenerateTabletop(const TabletopOptions& options, std::uint64_t
 
 bool IsGeneratedSceneName(const std::string& name) { return name.rfind("generated/", 0) == 0; }
 
-Result<SceneSpec> GeneratedSceneSpec(const std::string& name) {
-  const std::string prefix = kGeneratedTabletopPrefix;
-  if (name.rfind(prefix, 0) != 0)
-    return Status::Fail(name + ": unknown generated scene (expected " + prefix + "<seed>, e.g. " + prefix + "7)");
-  const std::string seed = name.substr(prefix.size());
+Result<std::uint64_t> internal::ParseSeed(const std::string& name, const std::string& seed, const std::string& example) {
   const bool digits = !seed.empty() && seed.size() <= 20 &&
                       std::all_of(seed.begin(), seed.end(), [](char c) { return c >= '0' && c <= '9'; });
   // 18446744073709551615 is the largest seed; a 20-digit string above it does not fit.
   if (!digits || (seed.size() == 20 && seed > "18446744073709551615"))
-    return Status::Fail(name + ": the seed '" + seed + "' is not a decimal integer in [0, 2^64) (e.g. " + prefix + "7)");
-  return GenerateTabletop(TabletopOptions{}, std::stoull(seed));
+    return Status::Fail(name + ": the seed '" + seed + "' is not a decimal integer in [0, 2^64) (e.g. " + example + ")");
+  return static_cast<std::uint64_t>(std::stoull(seed));
+}
+
+Result<SceneSpec> GeneratedSceneSpec(const std::string& name) {
+  const std::string prefix = kGeneratedTabletopPrefix;
+  if (name.rfind(kSettledTabletopPrefix, 0) == 0) return SettledSceneSpec(name);
+  if (name.rfind(prefix, 0) != 0)
+    return Status::Fail(name + ": unknown generated scene (expected " + prefix + "<seed>, e.g. " + prefix + "7, or " +
+                        kSettledTabletopPrefix + "<seed>[-n<objects>], e.g. " + kSettledTabletopPrefix + "3-n6)");
+  const auto seed = ParseSeed(name, name.substr(prefix.size()), prefix + "7");
+  if (!seed.ok()) return seed.status();
+  return GenerateTabletop(TabletopOptions{}, seed.value());
 }
 
 }  // namespace s2g::scenes

@@ -11,6 +11,7 @@
 #include "s2g/core/mesh.h"
 #include "s2g/core/yaml_reader.h"
 #include "s2g/scenes/generate.h"
+#include "s2g/scenes/settle.h"
 
 #ifndef S2G_SCENE_LIBRARY
 #error "S2G_SCENE_LIBRARY must name the built-in scene folder"
@@ -61,11 +62,8 @@ class Parser : public core::YamlReader {
   }
 
   core::Pose Rpy(const Eigen::Vector3d& position, const Eigen::Vector3d& rpy_deg) const {
-    const Eigen::Vector3d r = rpy_deg * M_PI / 180.0;
     core::Pose X = core::Pose::Identity();
-    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() = core::RotationFromRpy(rpy_deg * M_PI / 180.0);
     X.translation() = position;
     return X;
   }
@@ -313,7 +311,8 @@ Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path) {
       std::string list;
       for (const auto& n : BuiltinSceneNames()) list += " " + n;
       return Status::Fail(name_or_path + ": no such scene file, and not a built-in scene (built-in:" + list +
-                          "; generated: " + kGeneratedTabletopPrefix + "<seed>)");
+                          "; generated: " + kGeneratedTabletopPrefix + "<seed>, " + kSettledTabletopPrefix +
+                          "<seed>[-n<objects>])");
     }
   }
   auto text = core::ReadTextFile(path);

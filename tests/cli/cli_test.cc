@@ -215,6 +215,35 @@ int Count(const std::string& s, const std::string& what) {
   return n;
 }
 
+// A settled tabletop (issue 9) by name: the same YAML from two processes, scanned end to end, and its
+// YAML file scanned to the same points; a bad name is one message and no file.
+TEST_F(cli_EndToEnd, SettledTabletopWritesOutAndScans) {
+  const Ran a = S2g("scenes show generated/settled-3 --yaml"), b = S2g("scenes show generated/settled-3 --yaml");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(Count(a.out, "pose: {position: ["), 5) << a.out;
+  Write("settled.yaml", a.out);
+  const Ran by_name = S2g("scan generated/settled-3 --seed 2 -o named.pcd");
+  ASSERT_EQ(by_name.status, 0) << by_name.err;
+  const Ran by_file = S2g("scan settled.yaml --seed 2 -o file.pcd");
+  ASSERT_EQ(by_file.status, 0) << by_file.err;
+  const std::string pcd = Slurp(dir_ / "named.pcd"), side = Slurp(dir_ / "named.json");
+  EXPECT_EQ(PcdHeader(pcd, "WIDTH"), "640");
+  EXPECT_GT(pcd.size(), 100000u);
+  EXPECT_NE(side.find("generated/settled-3"), std::string::npos);
+  for (std::size_t at = a.out.find("name: \"", a.out.find("objects:")); at != std::string::npos;
+       at = a.out.find("name: \"", at + 1)) {
+    const std::string object = a.out.substr(at + 7, a.out.find('"', at + 7) - at - 7);
+    EXPECT_NE(side.find("\"" + object + "\""), std::string::npos) << object << " in the label map";
+  }
+  EXPECT_EQ(Slurp(dir_ / "file.pcd"), pcd) << "the scene file gives the scan of the name";
+  const Ran bad = S2g("scan generated/settled-3-n0 -o bad.pcd");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("generated/settled-3-n0: the object count 'n0' is not n1..n20"), std::string::npos) << bad.err;
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  ExpectOnly({"settled.yaml", "named.pcd", "named.json", "file.pcd", "file.json"});
+}
+
 TEST_F(cli_EndToEnd, MultiViewScansAreUnorganizedWithAViewField) {
   const Ran r = S2g("scan tabletop/box_can --views 3 --seed 1 -o mv.pcd");
   ASSERT_EQ(r.status, 0) << r.err;

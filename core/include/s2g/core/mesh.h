@@ -31,6 +31,16 @@ TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::v
 /// `n` points uniformly distributed over the surface (area-weighted), seeded.
 Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng);
 
+/// Mass properties of a closed triangle mesh of uniform density.
+struct MassProperties {
+  double volume = 0.0;                                            ///< m³
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();             ///< the mesh's frame
+  Eigen::Matrix3d inertia_per_density = Eigen::Matrix3d::Zero();  ///< about the centroid, m⁵
+  double max_radius = 0.0;  ///< largest distance from the centroid to a vertex
+};
+/// Throws core::Error when the volume is not positive (open or inside-out mesh).
+MassProperties ComputeMassProperties(const TriangleMesh& mesh);
+
 /// Bounding-volume hierarchy over a mesh's triangles. Immutable once built; queries are thread-safe.
 class AabbTree {
  public:

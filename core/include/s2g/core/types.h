@@ -103,4 +103,19 @@ Eigen::Vector3d AnyOrthogonal(const Eigen::Vector3d& v);
 /// target or `up` is zero or parallel to the viewing direction.
 Pose LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
 
+/// Roll, pitch, yaw (radians) of a rotation matrix in the URDF/SDF convention, which is also the scene
+/// file's `rpy_deg`: R = Rz(yaw) Ry(pitch) Rx(roll), rotations about the fixed x, y, z axes in that
+/// order. Pitch lies in [-pi/2, pi/2], roll and yaw in [-pi, pi]. Near the gimbal lock (|pitch| -> pi/2,
+/// where only roll - yaw or roll + yaw is defined) roll absorbs the error of yaw, so that the angles
+/// give back R to rounding everywhere; at the lock itself yaw is 0.
+/// Throws core::Error unless R is a rotation (IsRotation).
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
+/// Rz(rpy.z) Ry(rpy.y) Rx(rpy.x).
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
+/// How far from orthonormal (Frobenius norm of R^T R - I, and |det - 1|) a matrix may be to count as a
+/// rotation: well above the rounding of fitted and JSON-read rotations (1e-15), well below any real error.
+constexpr double kRotationTolerance = 1e-6;
+/// Whether R is finite, orthonormal and proper to kRotationTolerance.
+bool IsRotation(const Eigen::Matrix3d& R);
+
 }  // namespace s2g::core

@@ -22,15 +22,9 @@ namespace s2g::modeling {
 /// objects on it, thick enough that a physics engine's contacts do not tunnel through it (chosen).
 constexpr double kPlaneSlabThicknessM = 0.01;
 
-/// Roll, pitch, yaw (radians) of a rotation matrix in the URDF/SDF convention, which is also the scene
-/// file's `rpy_deg`: R = Rz(yaw) Ry(pitch) Rx(roll), rotations about the fixed x, y, z axes in that
-/// order. Pitch lies in [-pi/2, pi/2], roll and yaw in [-pi, pi]. Near the gimbal lock (|pitch| -> pi/2,
-/// where only roll - yaw or roll + yaw is defined) roll absorbs the error of yaw, so that the angles
-/// give back R to rounding everywhere; at the lock itself yaw is 0.
-/// Throws core::Error unless R is a rotation (orthonormal, det +1, to 1e-6).
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
-/// Rz(rpy.z) Ry(rpy.y) Rx(rpy.x).
-Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
+/// The scene file's roll-pitch-yaw convention, also URDF's and SDF's (core/types.h).
+using core::RotationFromRpy;
+using core::RpyFromRotation;
 
 /// The box whose top face (+z of its frame, the plane's normal) is the minimum-area rectangle in the
 /// plane that holds the plane's boundary (projected onto the plane), `thickness_m` deep behind the

@@ -32,8 +32,9 @@ struct TabletopOptions {
 /// options are invalid or no arrangement satisfying them was found.
 core::Result<SceneSpec> GenerateTabletop(const TabletopOptions& options, std::uint64_t seed);
 
-/// The scene of a generated name ("generated/tabletop-<seed>", default options). Fails, naming the
-/// name, when the seed is not a decimal integer that fits 64 bits or the generator is unknown.
+/// The scene of a generated name ("generated/tabletop-<seed>", default options, or a settled tabletop's,
+/// settle.h). Fails, naming the name, when the seed is not a decimal integer that fits 64 bits or the
+/// generator is unknown.
 core::Result<SceneSpec> GeneratedSceneSpec(const std::string& name);
 
 /// Whether `name` asks for a generated scene (starts with "generated/").

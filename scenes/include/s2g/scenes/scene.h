@@ -108,8 +108,15 @@ struct SceneSpec {
 core::Result<SceneSpec> ParseSceneSpec(const std::string& yaml_text, const std::string& source,
                                        const std::filesystem::path& base_dir);
 /// Loads a scene file, a built-in scene by name (e.g. "tabletop/box_can"), or a generated tabletop
-/// ("generated/tabletop-<seed>", e.g. "generated/tabletop-7"; generate.h).
+/// ("generated/tabletop-<seed>", e.g. "generated/tabletop-7", generate.h; "generated/settled-<seed>"
+/// or "generated/settled-<seed>-n<N>", settle.h).
 core::Result<SceneSpec> LoadSceneSpec(const std::string& name_or_path);
+
+/// The scene as a scene file that ParseSceneSpec reads back to the same spec: numbers in their shortest
+/// form that reads back exactly, but free poses' `rpy_deg`, rounded to 1e-9 degrees (a rotation's
+/// angles are not exact in a double); mesh files by their absolute paths. Writing the spec read back
+/// gives the same text.
+std::string SceneSpecToYaml(const SceneSpec& spec);
 
 /// Names of the built-in scenes under scenes/library/, sorted.
 std::vector<std::string> BuiltinSceneNames();
