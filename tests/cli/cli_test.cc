@@ -216,6 +216,35 @@ int Count(const std::string& s, const std::string& what) {
   return n;
 }
 
+// A settled tabletop (issue 9) by name: the same YAML from two processes, scanned end to end, and its
+// YAML file scanned to the same points; a bad name is one message and no file.
+TEST_F(cli_EndToEnd, SettledTabletopWritesOutAndScans) {
+  const Ran a = S2g("scenes show generated/settled-3 --yaml"), b = S2g("scenes show generated/settled-3 --yaml");
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(Count(a.out, "pose: {position: ["), 5) << a.out;
+  Write("settled.yaml", a.out);
+  const Ran by_name = S2g("scan generated/settled-3 --seed 2 -o named.pcd");
+  ASSERT_EQ(by_name.status, 0) << by_name.err;
+  const Ran by_file = S2g("scan settled.yaml --seed 2 -o file.pcd");
+  ASSERT_EQ(by_file.status, 0) << by_file.err;
+  const std::string pcd = Slurp(dir_ / "named.pcd"), side = Slurp(dir_ / "named.json");
+  EXPECT_EQ(PcdHeader(pcd, "WIDTH"), "640");
+  EXPECT_GT(pcd.size(), 100000u);
+  EXPECT_NE(side.find("generated/settled-3"), std::string::npos);
+  for (std::size_t at = a.out.find("name: \"", a.out.find("objects:")); at != std::string::npos;
+       at = a.out.find("name: \"", at + 1)) {
+    const std::string object = a.out.substr(at + 7, a.out.find('"', at + 7) - at - 7);
+    EXPECT_NE(side.find("\"" + object + "\""), std::string::npos) << object << " in the label map";
+  }
+  EXPECT_EQ(Slurp(dir_ / "file.pcd"), pcd) << "the scene file gives the scan of the name";
+  const Ran bad = S2g("scan generated/settled-3-n0 -o bad.pcd");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("generated/settled-3-n0: the object count 'n0' is not n1..n20"), std::string::npos) << bad.err;
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  ExpectOnly({"settled.yaml", "named.pcd", "named.json", "file.pcd", "file.json"});
+}
+
 TEST_F(cli_EndToEnd, MultiViewScansAreUnorganizedWithAViewField) {
   const Ran r = S2g("scan tabletop/box_can --views 3 --seed 1 -o mv.pcd");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -387,6 +416,25 @@ TEST_F(cli_EndToEnd, NoiseMultipliersScaleTheSensorsSigmas) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("noise multipliers must be finite and not negative, got -2"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
+}
+
+// On a terminal (here a pseudo-terminal by util-linux's script), each finished trial's line is printed
+// above one bar redrawn in place with the count and the time left; the last redraw ends the line.
+TEST_F(cli_EndToEnd, ProgressOnATerminalIsOneRedrawnBarWithTimeLeft) {
+  Write("exp.yaml", "name: tty\nscenes: [tabletop/box_can]\nseeds: [4, 5]\ngrasps_per_object: 1\nmetric_samples: 2000\n");
+  const Ran r = RunShell("script -qec \"'" + std::string(S2G_BINARY) + "' run exp.yaml -o out --no-report --threads 1\" /dev/null", dir_);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string clear = "\r\033[K";
+  ASSERT_EQ(Count(r.out, clear), 2) << r.out;
+  const std::size_t first = r.out.find(clear), second = r.out.find(clear, first + 1);
+  const std::string one = r.out.substr(first, second - first), two = r.out.substr(second);
+  EXPECT_NE(one.find(clear + "tabletop/box_can kinect_v1 seed 4: "), std::string::npos) << one;
+  EXPECT_NE(one.find("[" + std::string(15, '#') + std::string(15, '.') + "] 1/2, "), std::string::npos) << one;
+  EXPECT_NE(one.find(" s left"), std::string::npos) << one;
+  EXPECT_EQ(one.find("[1/2]"), std::string::npos) << "a plain line on a terminal: " << one;
+  EXPECT_NE(two.find(clear + "tabletop/box_can kinect_v1 seed 5: "), std::string::npos) << two;
+  EXPECT_NE(two.find("[" + std::string(30, '#') + "] 2/2, "), std::string::npos) << two;
+  EXPECT_NE(two.find("about 0 s left\r\n"), std::string::npos) << two;  // the pty turns \n into \r\n
 }
 
 // Both methods on the same scan, trial by trial, and the report's side-by-side table (issue 7).
