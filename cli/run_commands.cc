@@ -102,7 +102,7 @@ void AddRunCommand(CLI::App& app) {
   };
   static Args a;
   cmd->add_option("EXPERIMENT", a.experiment,
-                  "experiment file (YAML: name, scenes, sensors, seeds, methods, views, grasps_per_object, gripper, metric_samples, sensor_page_scene); default: the three built-in scenes x seeds 1-3");
+                  "experiment file (YAML: name, scenes, sensors, noise, seeds, methods, views, grippers, grasps_per_object, grasp, metric_samples, sensor_page_scene; the README's Experiments section); default: the three built-in scenes x seeds 1-3");
   cmd->add_option("-o,--output", a.out, "output folder (results.sqlite, trials/, report/)")->default_val("out");
   cmd->add_option("--shard", a.shard, "run only the slice i/N of the sweep (trials whose index mod N is i), for s2g merge")->default_val("0/1");
   cmd->add_option("--threads", a.threads, "trials run at once (0 = all cores); the results do not depend on it")

@@ -178,7 +178,7 @@ TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::v
   return mesh;
 }
 
-Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng) {
+Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng, std::vector<int>* faces) {
   if (mesh.empty()) throw Error("SampleSurface: mesh has no faces");
   std::vector<double> cdf(mesh.num_faces());
   double total = 0.0;
@@ -190,10 +190,12 @@ Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng
   }
   if (total <= 0.0) throw Error("SampleSurface: mesh has zero area");
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(n));
+  if (faces) faces->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = rng.Uniform() * total;
     const auto f = static_cast<Eigen::Index>(std::min<std::size_t>(
         static_cast<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), r) - cdf.begin()), cdf.size() - 1));
+    if (faces) (*faces)[i] = static_cast<int>(f);
     double s = rng.Uniform(), t = rng.Uniform();
     if (s + t > 1.0) { s = 1.0 - s; t = 1.0 - t; }
     const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),

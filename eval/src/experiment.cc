@@ -46,6 +46,12 @@ Status ExperimentSpec::Validate() const {
   if (views != "first" && views != "scene")
     return Status::Fail("experiment '" + name + "': views must be 'first' or 'scene', got '" + views + "'");
   if (grasps_per_object < 0) return Status::Fail("experiment '" + name + "': grasps_per_object must not be negative");
+  if (grippers.empty()) return Status::Fail("experiment '" + name + "': no grippers");
+  std::map<std::string, std::string> labels;
+  for (const auto& g : grippers)
+    if (const auto [at, fresh] = labels.emplace(GripperLabel(g), g); !fresh)
+      return Status::Fail("experiment '" + name + "': grippers '" + at->second + "' and '" + g + "' have one name, '" + at->first + "'");
+  if (Status s = grasp_trial.Validate(); !s) return Status::Fail("experiment '" + name + "': grasp: " + s.message());
   if (metric_samples < 100) return Status::Fail("experiment '" + name + "': metric_samples must be at least 100");
   if (noise.empty()) return Status::Fail("experiment '" + name + "': no noise multipliers");
   for (double k : noise)
@@ -60,7 +66,8 @@ std::vector<TrialSpec> ExperimentSpec::Trials() const {
     for (const auto& se : sensors)
       for (double k : noise)
         for (auto seed : seeds)
-          for (const auto& m : methods) t.push_back({sc, se, seed, m, k});
+          for (const auto& m : methods)
+            for (const auto& g : grippers) t.push_back({sc, se, seed, m, g, k});
   return t;
 }
 
@@ -74,12 +81,13 @@ std::string SensorSeed(const TrialSpec& t, const std::string& sensor) {
   char noise[32];
   std::snprintf(noise, sizeof noise, "_noise%g", t.noise);
   return Slug(sensor) + (t.noise == 1.0 ? "" : Slug(noise)) + "_seed" + std::to_string(t.seed) +
-         (t.method == "autonomous" ? "" : "_" + t.method);
+         (t.method == "autonomous" ? "" : "_" + t.method) + (GripperLabel(t.gripper) == "panda" ? "" : "_" + Slug(GripperLabel(t.gripper)));
 }
 }  // namespace
 
+std::string GripperLabel(const std::string& gripper) { return fs::path(gripper).stem().string(); }
+
 fs::path TrialDir(const TrialSpec& t, const std::string& sensor) { return fs::path("trials") / Slug(t.scene) / SensorSeed(t, sensor); }
-std::string TrialName(const TrialSpec& t, const std::string& sensor) { return Slug(t.scene) + "_" + SensorSeed(t, sensor); }
 
 ExperimentSpec DefaultExperiment() {
   ExperimentSpec e;
@@ -87,6 +95,43 @@ ExperimentSpec DefaultExperiment() {
   e.methods = {"autonomous", "supervised"};
   return e;
 }
+
+namespace {
+// The grasp trials' settings an experiment file may set (`grasp:`), each a grasp::TrialOptions field
+// of the same name and meaning (grasp/trial.h has their defaults and sources).
+constexpr std::pair<const char*, double grasp::TrialOptions::*> kGraspSettings[] = {
+    {"friction", &grasp::TrialOptions::friction},
+    {"friction_sigma", &grasp::TrialOptions::friction_sigma},
+    {"placement_noise_m", &grasp::TrialOptions::placement_noise_m},
+    {"placement_noise_rad", &grasp::TrialOptions::placement_noise_rad},
+    {"grip_force_n", &grasp::TrialOptions::grip_force_n},
+    {"lift_m", &grasp::TrialOptions::lift_m},
+    {"shake_amplitude_m", &grasp::TrialOptions::shake_amplitude_m},
+    {"hold_s", &grasp::TrialOptions::hold_s},
+    {"min_lift_fraction", &grasp::TrialOptions::min_lift_fraction},
+    {"max_slip_m", &grasp::TrialOptions::max_slip_m},
+};
+
+Status ReadGraspSettings(const core::YamlReader& r, const YAML::Node& node, grasp::TrialOptions& out) {
+  try {
+    std::set<std::string> allowed;
+    for (const auto& [key, field] : kGraspSettings) allowed.insert(key);
+    r.CheckKeys(node, "grasp", allowed);
+    for (const auto& [key, field] : kGraspSettings)
+      if (node[key]) out.*field = r.Number(node[key], std::string("grasp.") + key);
+    if (Status s = out.Validate(); !s) r.Fail(node, "grasp", s.message());
+  } catch (const core::YamlError& e) {
+    return Status::Fail(e.message);
+  }
+  return Status::Ok();
+}
+
+nlohmann::json GraspSettingsJson(const grasp::TrialOptions& o) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, field] : kGraspSettings) j[key] = o.*field;
+  return j;
+}
+}  // namespace
 
 core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
   auto text = core::ReadTextFile(path);
@@ -96,8 +141,9 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
   try {
     const YAML::Node root = YAML::Load(text.value());
     if (!root.IsMap()) return Status::Fail(src + ": expected a mapping of keys");
-    const std::set<std::string> keys = {"name", "scenes", "sensors", "noise", "seeds", "method", "methods", "views",
-                                        "grasps_per_object", "gripper", "metric_samples", "sensor_page_scene"};
+    const std::set<std::string> keys = {"name",   "scenes",  "sensors",          "noise",  "seeds",          "method",
+                                        "methods", "views", "grasps_per_object", "gripper", "grippers", "grasp",
+                                        "metric_samples", "sensor_page_scene"};
     for (const auto& kv : root) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k)) return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + core::UnknownKey(k, keys));
@@ -119,12 +165,18 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     if (Status s = list("methods", e.methods); !s) return s;
     if (root["views"]) e.views = root["views"].as<std::string>();
     if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
-    if (root["gripper"]) {
-      e.gripper = root["gripper"].as<std::string>();
-      const std::filesystem::path beside = path.parent_path() / e.gripper;
-      if (!grasp::LoadGripper(e.gripper).ok() && std::filesystem::exists(beside)) e.gripper = beside.string();
-      if (auto g = grasp::LoadGripper(e.gripper); !g.ok())
-        return Status::Fail(src + ":" + std::to_string(root["gripper"].Mark().line + 1) + ": gripper: " + g.status().message());
+    if (root["gripper"] && root["grippers"]) return Status::Fail(src + ": give gripper or grippers, not both");
+    if (root["gripper"]) e.grippers = {root["gripper"].as<std::string>()};
+    if (Status s = list("grippers", e.grippers); !s) return s;
+    const char* gripper_key = root["gripper"] ? "gripper" : "grippers";
+    for (std::string& g : e.grippers) {
+      const std::filesystem::path beside = path.parent_path() / g;
+      if (!grasp::LoadGripper(g).ok() && std::filesystem::exists(beside)) g = beside.string();
+      if (auto loaded = grasp::LoadGripper(g); !loaded.ok())
+        return Status::Fail(src + ":" + std::to_string(root[gripper_key].Mark().line + 1) + ": " + gripper_key + ": " + loaded.status().message());
+    }
+    if (const YAML::Node g = root["grasp"]) {
+      if (Status s = ReadGraspSettings(core::YamlReader(src), g, e.grasp_trial); !s) return s;
     }
     if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
     if (root["sensor_page_scene"]) e.sensor_page_scene = root["sensor_page_scene"].as<std::string>();
@@ -351,6 +403,11 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
     return out;
   }
   out.scene = std::move(scene).value();
+  const auto gripper = grasp::LoadGripper(t.gripper);
+  if (!gripper.ok()) {
+    out.status = gripper.status();
+    return out;
+  }
   auto sensor = sim::MakeSceneSensor(out.scene, t.sensor);
   if (!sensor.ok()) {
     out.status = sensor.status();
@@ -400,12 +457,8 @@ TrialOutcome RunTrial(const TrialSpec& t, const ExperimentSpec& e) {
   t0 = std::chrono::steady_clock::now();
   GraspRunOptions go;
   go.grasps_per_object = e.grasps_per_object;
-  if (auto g = grasp::LoadGripper(e.gripper); g.ok()) {
-    go.gripper = g.value();
-  } else {
-    out.status = g.status();
-    return out;
-  }
+  go.gripper = gripper.value();
+  go.trial = e.grasp_trial;
   go.seed = t.seed;
   out.grasps = PlanAndRunGrasps(out.scene, out.model.world, go);
   out.seconds_grasp = Since(t0);
@@ -447,7 +500,7 @@ void AddGraspResults(const GraspRun& run, SceneMetrics& metrics) {
 
 TrialRecord MakeTrialRecord(const TrialOutcome& o, const std::string& run_id, std::int64_t trial_id, const std::string& artifacts) {
   TrialRecord r;
-  r.trial = {run_id,   trial_id, o.spec.scene, o.scan.sensor.name, o.spec.seed, o.spec.method, o.spec.noise, o.status.ok() ? "ok" : "failed",
+  r.trial = {run_id,   trial_id, o.spec.scene, o.scan.sensor.name, o.spec.seed, o.spec.method, GripperLabel(o.spec.gripper), o.spec.noise, o.status.ok() ? "ok" : "failed",
              o.status.ok() ? "" : o.status.message(), artifacts};
   for (const ObjectMetrics& m : o.metrics.objects) r.objects.push_back({m.name, m.gt_type, m.model_type});
   r.measurements = Measure(o.metrics);
@@ -592,7 +645,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
 std::string ConfigJson(const ExperimentSpec& spec) {
   const nlohmann::json cfg = {{"name", spec.name}, {"scenes", spec.scenes}, {"sensors", spec.sensors}, {"noise", spec.noise}, {"seeds", spec.seeds},
                               {"methods", spec.methods}, {"views", spec.views}, {"grasps_per_object", spec.grasps_per_object},
-                              {"metric_samples", spec.metric_samples}, {"gripper", spec.gripper},
+                              {"metric_samples", spec.metric_samples}, {"grippers", spec.grippers}, {"grasp", GraspSettingsJson(spec.grasp_trial)},
                               {"sensor_page_scene", spec.sensor_page_scene}};
   return cfg.dump();
 }

@@ -111,13 +111,13 @@ GraspTransferResult BenchGraspTransfer(const std::string& scene_name, const Gras
   run.plan.approach_m = run.trial.pre_grasp_m;
   ExperimentSpec experiment;
   experiment.grasps_per_object = options.top_k;
-  experiment.gripper = options.gripper;
+  experiment.grasp_trial = run.trial;
   GraspTransferResult result;
   result.scene = scene_name;
 
   for (int s = 1; s <= options.seeds; ++s) {
     const auto seed = static_cast<std::uint64_t>(s);
-    const TrialOutcome trial = RunTrial({scene_name, options.sensor, seed, options.method}, experiment);
+    const TrialOutcome trial = RunTrial({scene_name, options.sensor, seed, options.method, options.gripper}, experiment);
     if (!trial.status.ok()) throw core::Error(scene_name + " seed " + std::to_string(s) + ": " + trial.status.message());
     const scenes::Scene& scene = trial.scene;
     // The objects the scan sees, their partial views and hulls.

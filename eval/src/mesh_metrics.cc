@@ -53,10 +53,11 @@ DirectedStats Reduced(std::vector<double> dist, std::vector<double> agreement) {
   return s;
 }
 
-// Distances of `points` (samples of the surface in `own`) to the surface in `other`, and the
-// agreement of their normals. Each sample's values go to its own slot, then the slots are reduced
-// serially in index order, so the sums do not depend on the thread schedule.
-DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& own, const core::AabbTree& other) {
+// Distances of `points` (samples of the faces `faces` of the surface in `own`) to the surface in
+// `other`, and the agreement of their normals. Each sample's values go to its own slot, then the
+// slots are reduced serially in index order, so the sums do not depend on the thread schedule.
+DirectedStats Directed(const Eigen::Matrix3Xd& points, const std::vector<int>& faces, const core::AabbTree& own,
+                       const core::AabbTree& other) {
   const auto n = static_cast<std::size_t>(points.cols());
   std::vector<double> dist(n), agreement(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
@@ -65,8 +66,7 @@ DirectedStats Directed(const Eigen::Matrix3Xd& points, const core::AabbTree& own
                         const Eigen::Vector3d p = points.col(static_cast<Eigen::Index>(i));
                         const core::AabbTree::Closest c = other.ClosestPoint(p);
                         dist[i] = c.distance;
-                        const int face = own.ClosestPoint(p).face;  // the face the sample lies on
-                        agreement[i] = std::abs(own.FaceNormal(face).dot(other.FaceNormal(c.face)));
+                        agreement[i] = std::abs(own.FaceNormal(faces[i]).dot(other.FaceNormal(c.face)));
                       }
                     });
   return Reduced(std::move(dist), std::move(agreement));
@@ -145,13 +145,14 @@ MeshDistances CompareMeshes(const core::TriangleMesh& model, const core::Triangl
 
   core::Rng model_rng(options.seed, kModelStream);
   core::Rng gt_rng(options.seed, kGtStream);
-  const Eigen::Matrix3Xd model_points = core::SampleSurface(model, options.samples, model_rng);
-  const Eigen::Matrix3Xd gt_points = core::SampleSurface(gt, options.samples, gt_rng);
+  std::vector<int> model_faces, gt_faces;
+  const Eigen::Matrix3Xd model_points = core::SampleSurface(model, options.samples, model_rng, &model_faces);
+  const Eigen::Matrix3Xd gt_points = core::SampleSurface(gt, options.samples, gt_rng, &gt_faces);
   const core::AabbTree model_tree(model);
   const core::AabbTree gt_tree(gt);
 
-  const DirectedStats ab = Directed(model_points, model_tree, gt_tree);
-  DirectedStats ba = Directed(gt_points, gt_tree, model_tree);
+  const DirectedStats ab = Directed(model_points, model_faces, model_tree, gt_tree);
+  DirectedStats ba = Directed(gt_points, gt_faces, gt_tree, model_tree);
   if (gt_seen) {
     std::vector<char> seen(static_cast<std::size_t>(gt_points.cols()));
     for (Eigen::Index i = 0; i < gt_points.cols(); ++i) seen[static_cast<std::size_t>(i)] = gt_seen(gt_points.col(i));

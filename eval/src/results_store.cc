@@ -14,8 +14,8 @@ namespace s2g::eval {
 namespace {
 
 // 2: object_metrics.profile_rms_mm; 3: grasp transfer figures; 4: runs.config_hash; 5: the trial
-// record (objects, measurements, timings; trials.artifacts, trials.noise).
-constexpr int kSchemaVersion = 5;
+// record (objects, measurements, timings; trials.artifacts, trials.noise); 6: trials.gripper.
+constexpr int kSchemaVersion = 6;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS runs(
@@ -32,12 +32,13 @@ CREATE TABLE IF NOT EXISTS trials(
   sensor TEXT NOT NULL,
   seed INTEGER NOT NULL,
   method TEXT NOT NULL,
+  gripper TEXT NOT NULL,
   noise REAL NOT NULL,
   status TEXT NOT NULL,
   message TEXT NOT NULL,
   artifacts TEXT NOT NULL,
   PRIMARY KEY(run_id, trial_id),
-  UNIQUE(run_id, scene, sensor, noise, seed, method));
+  UNIQUE(run_id, scene, sensor, noise, seed, method, gripper));
 CREATE TABLE IF NOT EXISTS objects(
   run_id TEXT NOT NULL,
   trial_id INTEGER NOT NULL,
@@ -81,8 +82,8 @@ constexpr const char* kInsertRun =
     "INSERT INTO runs(run_id, started_utc, experiment, git_describe, config_json, config_hash) "
     "VALUES(?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertTrial =
-    "INSERT INTO trials(run_id, trial_id, scene, sensor, seed, method, noise, status, message, artifacts) "
-    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+    "INSERT INTO trials(run_id, trial_id, scene, sensor, seed, method, gripper, noise, status, message, artifacts) "
+    "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 constexpr const char* kInsertObject =
     "INSERT INTO objects(run_id, trial_id, object, gt_type, model_type) VALUES(?, ?, ?, ?, ?)";
 constexpr const char* kInsertMeasurement =
@@ -242,6 +243,7 @@ struct ResultsStore::Impl {
     insert_trial.Bind(t.sensor);
     insert_trial.Bind(SeedToSql(t.seed));
     insert_trial.Bind(t.method);
+    insert_trial.Bind(t.gripper);
     insert_trial.Bind(t.noise);
     insert_trial.Bind(t.status);
     insert_trial.Bind(t.message);
@@ -319,6 +321,11 @@ core::Result<ResultsStore> ResultsStore::Open(const std::string& path) {
     return core::Status::Fail("results database '" + path + "': schema version " +
                               std::to_string(version) + " is newer than this program's (" +
                               std::to_string(kSchemaVersion) + ")");
+  }
+  if (version != 0 && version < kSchemaVersion) {
+    return core::Status::Fail("results database '" + path + "': schema version " + std::to_string(version) +
+                              " is older than this program's (" + std::to_string(kSchemaVersion) +
+                              "); write the run to another folder, or rerun it there");
   }
   // WAL lets readers (reports) run while a run writes; where the file system cannot do WAL, SQLite
   // keeps its rollback journal, which is also fine.
@@ -399,26 +406,6 @@ core::Result<bool> ResultsStore::HasRun(const std::string& run_id) const {
   return found;
 }
 
-core::Result<bool> ResultsStore::HasTrial(const std::string& run_id, const TrialKey& key) const {
-  const Impl& im = Checked(impl_);
-  std::lock_guard<std::mutex> lock(im.mutex);
-  bool found = false;
-  const core::Status s = im.Query(
-      "SELECT 1 FROM trials WHERE run_id = ? AND scene = ? AND sensor = ? AND seed = ? AND method = ? AND noise = ?",
-      "look up a trial of run '" + run_id + "'",
-      [&](Statement& st) {
-        st.Bind(run_id);
-        st.Bind(key.scene);
-        st.Bind(key.sensor);
-        st.Bind(SeedToSql(key.seed));
-        st.Bind(key.method);
-        st.Bind(key.noise);
-      },
-      [&](Statement&) { found = true; });
-  if (!s.ok()) return s;
-  return found;
-}
-
 core::Result<std::vector<RunRow>> ResultsStore::Runs() const {
   const Impl& im = Checked(impl_);
   std::lock_guard<std::mutex> lock(im.mutex);
@@ -452,12 +439,12 @@ core::Result<std::vector<TrialRow>> ResultsStore::Trials(const std::string& run_
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<TrialRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, trial_id, scene, sensor, seed, method, noise, status, message, artifacts FROM trials WHERE run_id = ? "
+      "SELECT run_id, trial_id, scene, sensor, seed, method, gripper, noise, status, message, artifacts FROM trials WHERE run_id = ? "
       "ORDER BY trial_id",
       "read trials of run '" + run_id + "'", [&](Statement& st) { st.Bind(run_id); },
       [&](Statement& st) {
-        rows.push_back({st.Text(0), st.Int(1), st.Text(2), st.Text(3), SeedFromSql(st.Int(4)), st.Text(5), st.Real(6),
-                        st.Text(7), st.Text(8), st.Text(9)});
+        rows.push_back({st.Text(0), st.Int(1), st.Text(2), st.Text(3), SeedFromSql(st.Int(4)), st.Text(5), st.Text(6),
+                        st.Real(7), st.Text(8), st.Text(9), st.Text(10)});
       });
   if (!s.ok()) return s;
   return rows;

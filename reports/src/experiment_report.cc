@@ -102,7 +102,7 @@ std::string NoiseLabel(double k) {
 
 ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
   const auto metrics = PresentMetrics(trials, false);
-  ReportTable t{{"scene", "sensor", "noise", "seed", "method"}, {}};
+  ReportTable t{{"scene", "sensor", "noise", "seed", "method", "gripper"}, {}};
   for (const auto* d : metrics) t.columns.push_back(Header(*d));
   std::vector<std::string> stages;
   for (const TrialRecord& r : trials)
@@ -111,7 +111,8 @@ ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
   for (const auto& s : stages) t.columns.push_back(s + " s");
   t.columns.push_back("status");
   for (const TrialRecord& r : trials) {
-    std::vector<std::string> row = {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method};
+    std::vector<std::string> row = {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method,
+                                    r.trial.gripper};
     for (const auto* d : metrics) row.push_back(Cell(r.Value("", d->name), d->unit));
     for (const auto& s : stages) {
       std::optional<double> v;
@@ -127,31 +128,31 @@ ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
 
 ReportTable ObjectsTable(const std::vector<TrialRecord>& trials) {
   const auto metrics = PresentMetrics(trials, true);
-  ReportTable t{{"scene", "sensor", "noise", "seed", "method", "object", "gt type", "model type"}, {}};
+  ReportTable t{{"scene", "sensor", "noise", "seed", "method", "gripper", "object", "gt type", "model type"}, {}};
   for (const auto* d : metrics) t.columns.push_back(Header(*d));
   for (const TrialRecord& r : trials)
     for (const eval::ObjectRow& o : r.objects) {
       std::vector<std::string> row = {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method,
-                                      o.object_name, o.gt_type,      o.model_type};
+                                      r.trial.gripper, o.object_name, o.gt_type, o.model_type};
       for (const auto* d : metrics) row.push_back(Cell(r.Value(o.object_name, d->name), d->unit));
       t.rows.push_back(std::move(row));
     }
   return t;
 }
 
-// Per (scene, object, method): means over the trials of the summary metrics, the grasps summed.
+// Per (scene, object, method, gripper): means over the trials of the summary metrics, the grasps summed.
 struct ObjectSummary {
   std::string gt_type;
   int n = 0, modelled = 0;
   std::map<std::string, std::pair<double, int>> sums;  // metric -> (sum, count)
   double tried = 0, held = 0;
 };
-using SummaryKey = std::tuple<std::string, std::string, std::string>;
+using SummaryKey = std::tuple<std::string, std::string, std::string, std::string>;
 std::map<SummaryKey, ObjectSummary> SummarizeObjects(const std::vector<TrialRecord>& trials) {
   std::map<SummaryKey, ObjectSummary> out;
   for (const TrialRecord& r : trials)
     for (const eval::ObjectRow& o : r.objects) {
-      ObjectSummary& s = out[{r.trial.scene, o.object_name, r.trial.method}];
+      ObjectSummary& s = out[{r.trial.scene, o.object_name, r.trial.method, r.trial.gripper}];
       s.gt_type = o.gt_type;
       ++s.n;
       s.modelled += o.model_type != "none";
@@ -172,11 +173,11 @@ std::optional<double> Mean(const ObjectSummary& s, const std::string& metric) {
 }
 
 ReportTable SummaryTable(const std::map<SummaryKey, ObjectSummary>& summary) {
-  ReportTable t{{"scene", "object", "method", "gt type", "modelled"}, {}};
+  ReportTable t{{"scene", "object", "method", "gripper", "gt type", "modelled"}, {}};
   for (const char* m : kSummaryMetrics) t.columns.push_back("mean " + Header(*eval::FindMetric(m)));
   t.columns.push_back("grasps held/tried");
   for (const auto& [key, s] : summary) {
-    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key), s.gt_type,
+    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key), std::get<3>(key), s.gt_type,
                                     std::to_string(s.modelled) + "/" + std::to_string(s.n)};
     for (const char* m : kSummaryMetrics) row.push_back(Cell(Mean(s, m), eval::FindMetric(m)->unit));
     row.push_back(Fixed(s.held, 0) + "/" + Fixed(s.tried, 0));
@@ -187,14 +188,14 @@ ReportTable SummaryTable(const std::map<SummaryKey, ObjectSummary>& summary) {
 
 // Both methods on the same scans, per object side by side.
 ReportTable ComparisonTable(const std::map<SummaryKey, ObjectSummary>& summary, const std::string& a, const std::string& b) {
-  ReportTable t{{"scene", "object", "gt type"}, {}};
+  ReportTable t{{"scene", "object", "gripper", "gt type"}, {}};
   for (const char* m : kComparedMetrics)
     for (const std::string& method : {a, b}) t.columns.push_back(method + " " + Header(*eval::FindMetric(m)));
   for (const auto& [key, s] : summary) {
     if (std::get<2>(key) != a) continue;
-    const auto other = summary.find({std::get<0>(key), std::get<1>(key), b});
+    const auto other = summary.find({std::get<0>(key), std::get<1>(key), b, std::get<3>(key)});
     if (other == summary.end()) continue;
-    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), s.gt_type};
+    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<3>(key), s.gt_type};
     for (const char* m : kComparedMetrics)
       for (const ObjectSummary* x : {&s, &other->second}) row.push_back(Cell(Mean(*x, m), eval::FindMetric(m)->unit));
     t.rows.push_back(std::move(row));
@@ -222,23 +223,28 @@ ReportTable ConfusionTable(const std::vector<TrialRecord>& trials) {
   return t;
 }
 
-// Per method, the grasps that held over all its trials, with the Wilson 95% interval.
-BarChart SuccessByMethod(const std::vector<TrialRecord>& trials, const std::vector<std::string>& methods) {
-  BarChart c{"Grasp success by method (95% Wilson interval)", "success rate", methods, {{"grasps held", {}, {}, {}}}, 1.0};
-  for (const std::string& m : methods) {
-    double held = 0, tried = 0;
-    for (const TrialRecord& t : trials)
-      if (t.trial.method == m) {
-        held += t.Value("", "grasp_successes").value_or(0.0);
-        tried += t.Value("", "grasp_trials").value_or(0.0);
+// Per method, the grasps that held over all its trials, with the Wilson 95% interval; one series per
+// gripper.
+BarChart SuccessByMethod(const std::vector<TrialRecord>& trials, const std::vector<std::string>& methods,
+                         const std::vector<std::string>& grippers) {
+  BarChart c{"Grasp success by method (95% Wilson interval)", "success rate", methods, {}, 1.0};
+  for (const std::string& g : grippers) {
+    BarSeries b{grippers.size() > 1 ? g : "grasps held", {}, {}, {}};
+    for (const std::string& m : methods) {
+      double held = 0, tried = 0;
+      for (const TrialRecord& t : trials)
+        if (t.trial.method == m && t.trial.gripper == g) {
+          held += t.Value("", "grasp_successes").value_or(0.0);
+          tried += t.Value("", "grasp_trials").value_or(0.0);
+        }
+      if (tried == 0) {
+        b.value.push_back(std::nan("")), b.lo.push_back(std::nan("")), b.hi.push_back(std::nan(""));
+        continue;
       }
-    BarSeries& b = c.series[0];
-    if (tried == 0) {
-      b.value.push_back(std::nan("")), b.lo.push_back(std::nan("")), b.hi.push_back(std::nan(""));
-      continue;
+      const auto [lo, hi] = eval::WilsonInterval(static_cast<int>(held), static_cast<int>(tried));
+      b.value.push_back(held / tried), b.lo.push_back(lo), b.hi.push_back(hi);
     }
-    const auto [lo, hi] = eval::WilsonInterval(static_cast<int>(held), static_cast<int>(tried));
-    b.value.push_back(held / tried), b.lo.push_back(lo), b.hi.push_back(hi);
+    c.series.push_back(std::move(b));
   }
   return c;
 }
@@ -324,7 +330,7 @@ Status WriteTrialPage(const fs::path& dir, const std::string& file, const TrialR
   Report page;
   page.title = "Trial " + std::to_string(r.trial.trial_id) + ": " + r.trial.scene + ", " + r.trial.sensor + " noise " +
                NoiseLabel(r.trial.noise) + ", seed " +
-               std::to_string(r.trial.seed) + ", " + r.trial.method;
+               std::to_string(r.trial.seed) + ", " + r.trial.method + ", " + r.trial.gripper;
   page.links.push_back({"index.html", "← experiment report"});
   page.summary = "Status: " + (r.trial.status == "ok" ? std::string("ok") : r.trial.status + ": " + r.trial.message) +
                  ". Artifacts (scan, model, grasps, metrics): " + r.trial.artifacts + ", beside the results database.";
@@ -390,13 +396,20 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
     for (const auto& [stage, s] : t.timings) seconds += std::isfinite(s) ? s : 0.0;
   }
   const std::vector<std::string> methods = run.config.value("methods", std::vector<std::string>{});
+  std::vector<std::string> run_methods = methods, grippers;
+  for (const TrialRecord& t : run.trials) {
+    if (std::find(run_methods.begin(), run_methods.end(), t.trial.method) == run_methods.end()) run_methods.push_back(t.trial.method);
+    if (std::find(grippers.begin(), grippers.end(), t.trial.gripper) == grippers.end()) grippers.push_back(t.trial.gripper);
+  }
+  std::string gripper_names;
+  for (const std::string& g : grippers) gripper_names += (gripper_names.empty() ? "" : ", ") + g;
   std::ostringstream sum;
   sum << "Run " << run.run.run_id << " (started " << run.run.started_utc << ", code " << run.run.git_describe << ", configuration "
       << run.run.config_hash << "): " << run.trials.size() << " trials, " << failed << " failed, " << Fixed(seconds, 1)
       << " s of trial stages. Scenes: " << ConfigList(run.config, "scenes") << ". Sensors: " << ConfigList(run.config, "sensors")
       << ". Noise multipliers: " << ConfigList(run.config, "noise") << ". Seeds: " << ConfigList(run.config, "seeds") << ". Methods: " << ConfigList(run.config, "methods") << ".\n\n"
       << "Every trial scans the ground-truth scene with the simulated sensor, models the scan, plans "
-      << run.config.value("gripper", std::string("panda")) << " grasps on the model and executes the best "
+      << gripper_names << " grasps on the model and executes the best "
       << run.config.value("grasps_per_object", 0) << " per object on the ground truth in Bullet. Grasps: " << Fixed(held, 0)
       << " of " << Fixed(grasps, 0) << " held.\n\n"
       << "Distances between uniform area-weighted surface samples (" << run.config.value("metric_samples", 0)
@@ -424,7 +437,7 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
     const TrialRecord& t = run.trials[i];
     std::ostringstream caption;
     caption << t.trial.scene << ", " << t.trial.sensor << (t.trial.noise == 1.0 ? "" : " noise " + NoiseLabel(t.trial.noise)) << ", seed "
-            << t.trial.seed << ", " << t.trial.method;
+            << t.trial.seed << ", " << t.trial.method << ", " << t.trial.gripper;
     Status s = RenderTrialGallery(run.root / t.trial.artifacts, t.trial.scene, dir / "img", TrialStem(t), caption.str(), go, images[i]);
     if (!s) {
       outcome[i] = Status::Fail("report of trial " + std::to_string(t.trial.trial_id) + " (" + t.trial.artifacts + "): " + s.message());
@@ -439,11 +452,8 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
     rep.gallery.insert(rep.gallery.end(), images[i].begin(), images[i].end());
   }
   // The plots, as SVG files beside the page.
-  std::vector<std::string> run_methods = methods;
-  for (const TrialRecord& t : run.trials)
-    if (std::find(run_methods.begin(), run_methods.end(), t.trial.method) == run_methods.end()) run_methods.push_back(t.trial.method);
   const std::pair<const char*, BarChart> plots[] = {{"plot_error.svg", ErrorPlot(run.trials, run_methods)},
-                                                    {"plot_success_by_method.svg", SuccessByMethod(run.trials, run_methods)},
+                                                    {"plot_success_by_method.svg", SuccessByMethod(run.trials, run_methods, grippers)},
                                                     {"plot_time_per_stage.svg", TimePerStage(run.trials, run_methods)}};
   for (const auto& [file, chart] : plots) {
     if (Status s = core::WriteTextFile(dir / "img" / file, BarChartSvg(chart)); !s) return s;

@@ -437,6 +437,40 @@ TEST_F(cli_EndToEnd, ProgressOnATerminalIsOneRedrawnBarWithTimeLeft) {
   EXPECT_NE(two.find("about 0 s left\r\n"), std::string::npos) << two;  // the pty turns \n into \r\n
 }
 
+// Grippers are a dimension of the sweep, the grasp trials' settings come from the experiment file,
+// and the report plots success per gripper.
+TEST_F(cli_EndToEnd, GrippersAreATrialDimensionWithTheExperimentsGraspSettings) {
+  const Ran r = RunTinyExperiment("grippers", "grippers: [panda, robotiq_2f85]\ngrasp: {friction: 0.8, placement_noise_m: 0.002}\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path db = dir_ / "out" / "results.sqlite";
+  EXPECT_EQ(SqlRows(db, "SELECT gripper, artifacts FROM trials ORDER BY trial_id"),
+            "panda|trials/tabletop_box_can/kinect_v1_seed4\nrobotiq_2f85|trials/tabletop_box_can/kinect_v1_seed4_robotiq_2f85\n");
+  EXPECT_EQ(SqlRows(db, "SELECT json_extract(config_json, '$.grippers'), json_extract(config_json, '$.grasp.friction'), "
+                        "json_extract(config_json, '$.grasp.placement_noise_m'), json_extract(config_json, '$.grasp.lift_m') FROM runs"),
+            "[\"panda\",\"robotiq_2f85\"]|0.8|0.002|0.1\n");
+  // Both grippers planned on the same model and executed grasps on the ground truth.
+  EXPECT_EQ(SqlInt(db, "SELECT COUNT(DISTINCT trial_id) FROM grasps"), 2);
+  const std::string svg = Slurp(dir_ / "out" / "report" / "img" / "plot_success_by_method.svg");
+  EXPECT_NE(svg.find(">panda<"), std::string::npos) << svg;
+  EXPECT_NE(svg.find(">robotiq_2f85<"), std::string::npos) << svg;
+  const std::string md = Slurp(dir_ / "out" / "report" / "summary.md");
+  EXPECT_NE(md.find("| tabletop/box_can | can | autonomous | robotiq_2f85 | cylinder |"), std::string::npos) << md;
+  // Bad settings name the key (and the nearest valid one), the file and the line; nothing is written.
+  fs::create_directories(dir_ / "grippers");
+  fs::copy_file(fs::path(S2G_SOURCE_DIR) / "grasp" / "grippers" / "panda.yaml", dir_ / "grippers" / "panda.yaml");
+  for (const auto& [yaml, expected] :
+       {std::pair{"grasp: {fricton: 0.8}\n", "bad.yaml:3: grasp: unknown key 'fricton' (did you mean 'friction'?"},
+        std::pair{"grasp: {friction: 3}\n", "bad.yaml:3: grasp: TrialOptions: friction must be in [0.1, 1] (got 3)"},
+        std::pair{"grippers: [panda, grippers/panda.yaml]\n", "grippers 'panda' and 'grippers/panda.yaml' have one name, 'panda'"},
+        std::pair{"gripper: panda\ngrippers: [panda]\n", "bad.yaml: give gripper or grippers, not both"}}) {
+    Write("bad.yaml", std::string("name: bad\nscenes: [tabletop/box_can]\n") + yaml);
+    const Ran b = S2g("run bad.yaml -o out2");
+    EXPECT_EQ(b.status, 2) << yaml;
+    EXPECT_NE(b.err.find(expected), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out2"));
+  }
+}
+
 // Both methods on the same scan, trial by trial, and the report's side-by-side table (issue 7).
 TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
   const Ran r = RunTinyExperiment("both", "methods: [autonomous, supervised]\n");
@@ -535,7 +569,7 @@ TEST_F(cli_EndToEnd, ShardsMergeIntoTheOneProcessRun) {
   for (int seed = 1; seed <= 3; ++seed)
     EXPECT_TRUE(fs::exists(dir_ / "rep" / "img" / ("tabletop_box_can_kinect_v1_seed" + std::to_string(seed) + "_sensor.png"))) << seed;
   EXPECT_NE(html.find("3 trials, 0 failed"), std::string::npos);
-  EXPECT_NE(Slurp(dir_ / "rep" / "summary.md").find("| tabletop/box_can | box | autonomous | box | 3/3 |"), std::string::npos);
+  EXPECT_NE(Slurp(dir_ / "rep" / "summary.md").find("| tabletop/box_can | box | autonomous | panda | box | 3/3 |"), std::string::npos);
   // CSV of the objects' measurements: a header and the two objects of each of the three trials.
   const Ran csv = S2g("results query merged --csv --metric chamfer --metric recall_unseen");
   ASSERT_EQ(csv.status, 0) << csv.err;
@@ -577,7 +611,7 @@ TEST_F(cli_EndToEnd, RunWritesDatabaseAndReport) {
             std::string::npos);
   // The Markdown summary for terminals, beside the page.
   const std::string md = Slurp(dir_ / "out" / "report" / "summary.md");
-  EXPECT_NE(md.find("| tabletop/box_can | can | autonomous | cylinder | 1/1 | 0.91 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| tabletop/box_can | can | autonomous | panda | cylinder | 1/1 | 0.91 |"), std::string::npos) << md;
   // The stages one by one reproduce the run: `s2g eval` on the trial's scan and model samples with
   // the scan's seed (its sidecar's), as `run` does with the trial's, and gives the same distances
   // (to 1e-5 relative: the model files store float vertices, `run` scores the model in memory).

@@ -32,7 +32,7 @@ class eval_ResultsStore : public ::testing::Test {
   }
   static TrialRecord Trial(std::int64_t id, std::uint64_t seed) {
     TrialRecord r;
-    r.trial = {"run-1", id, "box_can", "kinect_v1", seed, "autonomous", 1.0, "ok", "", "trials/box_can/kinect_v1_seed" + std::to_string(seed)};
+    r.trial = {"run-1", id, "box_can", "kinect_v1", seed, "autonomous", "panda", 1.0, "ok", "", "trials/box_can/kinect_v1_seed" + std::to_string(seed)};
     r.objects = {{"can", "cylinder", "cylinder"}, {"box", "box", "none"}};
     r.measurements = {{"can", "chamfer", "mm", 0.75},  {"can", "fscore", "1", 0.9375}, {"can", "radius_error", "mm", -0.4},
                       {"box", "fscore", "1", 0.0},     {"", "scan_points", "count", 201345}, {"", "mean_chamfer", "mm", 1.25},
@@ -51,6 +51,7 @@ TEST_F(eval_ResultsStore, RecordsSurviveReopening) {
   TrialRecord failed = Trial(2, 12);
   failed.trial.status = "failed";
   failed.trial.message = "no cylinder: 12 inliers < 50";
+  failed.trial.gripper = "robotiq_2f85";
   failed.measurements = {{"", "scan_points", "count", 17}, {"", "mean_chamfer", "mm", std::numeric_limits<double>::quiet_NaN()}};
   failed.timings = {{"scan", 0.25}, {"model", std::numeric_limits<double>::quiet_NaN()}};
   failed.grasps.clear();
@@ -121,6 +122,8 @@ TEST_F(eval_ResultsStore, RecordsSurviveReopening) {
   const TrialRecord& f = records.value()[1];
   EXPECT_EQ(f.trial.seed, 12u);
   EXPECT_EQ(f.trial.status, "failed");
+  EXPECT_EQ(f.trial.gripper, "robotiq_2f85");
+  EXPECT_EQ(r.trial.gripper, "panda");
   EXPECT_EQ(f.trial.message, "no cylinder: 12 inliers < 50");
   ASSERT_EQ(f.measurements.size(), 2u);
   EXPECT_TRUE(std::isnan(f.measurements[1].value));  // NaN stored as NULL, read back as NaN
@@ -128,15 +131,32 @@ TEST_F(eval_ResultsStore, RecordsSurviveReopening) {
   EXPECT_TRUE(std::isnan(f.timings[1].second));
   EXPECT_TRUE(f.grasps.empty());
 
-  // Resuming: the stored keys are found, others are not.
+  // Resuming: the stored runs and trials are found, others are not.
   EXPECT_TRUE(store.HasRun("run-1").value());
   EXPECT_FALSE(store.HasRun("run-2").value());
-  EXPECT_TRUE(store.HasTrial("run-1", expected.trial.key()).value());
-  EXPECT_TRUE(store.HasTrial("run-1", failed.trial.key()).value());
-  EXPECT_FALSE(store.HasTrial("run-1", Trial(1, 13).trial.key()).value());
-  EXPECT_FALSE(store.HasTrial("run-2", expected.trial.key()).value());
   EXPECT_TRUE(store.Trials("run-2").value().empty());
   EXPECT_EQ(store.Trials("run-1").value().size(), 2u);
+}
+
+// A database of another schema version is refused, naming the file and both versions; SQLite keeps
+// the version in the file header's user_version (offset 60, big-endian).
+TEST_F(eval_ResultsStore, OtherSchemaVersionsAreRefused) {
+  ASSERT_TRUE(ResultsStore::Open(path_).ok());  // closed again: the WAL is checkpointed into the file
+  for (const int version : {5, 99}) {
+    {
+      std::fstream f(path_, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(60);
+      const char be[4] = {0, 0, 0, static_cast<char>(version)};
+      f.write(be, 4);
+    }
+    const auto opened = ResultsStore::Open(path_);
+    ASSERT_FALSE(opened.ok());
+    const std::string& m = opened.status().message();
+    EXPECT_NE(m.find(path_), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version " + std::to_string(version) + " is " + (version == 5 ? "older" : "newer") + " than this program's (6)"),
+              std::string::npos)
+        << m;
+  }
 }
 
 TEST_F(eval_ResultsStore, FailedTrialInsertIsRolledBackAndNamesTheFile) {
@@ -160,7 +180,7 @@ TEST_F(eval_ResultsStore, FailedTrialInsertIsRolledBackAndNamesTheFile) {
   EXPECT_NE(bad.message().find(path_), std::string::npos) << bad.message();
   EXPECT_NE(bad.message().find("UNIQUE"), std::string::npos) << bad.message();
   EXPECT_NE(bad.message().find("measurement 'chamfer' of 'can'"), std::string::npos) << bad.message();
-  EXPECT_FALSE(store.HasTrial("run-1", dup.trial.key()).value());
+  EXPECT_TRUE(store.Trials("run-1").value().empty());
   EXPECT_EQ(store.Select("SELECT COUNT(*) FROM measurements").value().rows[0][0], "0");
   EXPECT_EQ(store.Select("SELECT COUNT(*) FROM grasps").value().rows[0][0], "0");
 

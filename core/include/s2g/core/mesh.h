@@ -28,8 +28,9 @@ TriangleMesh MakeRotationalMesh(const Rotational& shape, double thickness = 0.0,
 /// or one for all. Throws core::Error for fewer than 2 points, coincident neighbours or radii <= 0.
 TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radius, int segments = 16);
 
-/// `n` points uniformly distributed over the surface (area-weighted), seeded.
-Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng);
+/// `n` points uniformly distributed over the surface (area-weighted), seeded; each point's face
+/// into `faces` when given.
+Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng, std::vector<int>* faces = nullptr);
 
 /// Mass properties of a closed triangle mesh of uniform density.
 struct MassProperties {

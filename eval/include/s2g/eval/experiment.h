@@ -21,8 +21,12 @@ struct TrialSpec {
   std::string sensor;  ///< sensor model; empty = the scene's own
   std::uint64_t seed = 0;
   std::string method = "autonomous";
+  std::string gripper = "panda";  ///< a built-in gripper's name or a gripper file (grasp::LoadGripper)
   double noise = 1.0;  ///< the sensor's noise magnitudes multiplied by this (sim::Params::ScaleNoise)
 };
+/// A gripper's name in the results (the trials table, folder names, reports): a built-in gripper's
+/// name, or a gripper file's stem.
+std::string GripperLabel(const std::string& gripper);
 
 struct ExperimentSpec {
   std::string name = "default";
@@ -40,14 +44,16 @@ struct ExperimentSpec {
   /// supervised-modeling paper's scans are; a scene without views is scanned from its one pose).
   std::string views = "first";
   int grasps_per_object = 2;          ///< best planned grasps executed in Bullet per object
-  /// The gripper: a built-in name (grasp/grippers/: barrett_bh8, panda, robotiq_2f85) or a gripper file (a relative
-  /// path is read against the experiment file's folder).
-  std::string gripper = "panda";
+  /// The grippers, each a trial dimension: built-in names (grasp/grippers/: barrett_bh8, panda,
+  /// robotiq_2f85) or gripper files (a relative path is read against the experiment file's folder).
+  std::vector<std::string> grippers = {"panda"};
+  /// How the grasps are executed in Bullet (the experiment file's `grasp:` mapping; grasp/trial.h).
+  grasp::TrialOptions grasp_trial;
   std::size_t metric_samples = 20000;  ///< surface samples per mesh for the distances
   /// The scene that the report's sensor page scans with every sensor preset (built-in name or file).
   std::string sensor_page_scene = "tabletop/mixed";
   core::Status Validate() const;
-  /// The sweep, scene-major: scenes x sensors x noise x seeds x methods.
+  /// The sweep, scene-major: scenes x sensors x noise x seeds x methods x grippers.
   std::vector<TrialSpec> Trials() const;
 };
 
@@ -55,7 +61,7 @@ struct ExperimentSpec {
 /// modeled by both methods.
 ExperimentSpec DefaultExperiment();
 /// Reads an experiment file (YAML: name, scenes, sensors, noise, seeds, method or methods, views,
-/// grasps_per_object, gripper, metric_samples, sensor_page_scene).
+/// grasps_per_object, gripper or grippers, grasp, metric_samples, sensor_page_scene).
 core::Result<ExperimentSpec> LoadExperiment(const std::filesystem::path& path);
 
 /// One executed grasp: planned on the model, run on the ground truth.
@@ -132,11 +138,10 @@ struct TrialOutcome {
   double seconds_scan = 0, seconds_model = 0, seconds_grasp = 0, seconds_eval = 0;
   core::Status status;
 };
-/// A trial's artifacts folder below the experiment folder: trials/<scene>/<sensor>_seed<N>, names
-/// made file-system safe.
+/// A trial's artifacts folder below the experiment folder:
+/// trials/<scene>/<sensor>[_noise<k>]_seed<N>[_<method>][_<gripper>] (method when not autonomous,
+/// gripper when not panda), names made file-system safe.
 std::filesystem::path TrialDir(const TrialSpec& trial, const std::string& sensor);
-/// The same as one file-name stem: <scene>_<sensor>_seed<N>.
-std::string TrialName(const TrialSpec& trial, const std::string& sensor);
 
 /// Runs one trial in memory.
 TrialOutcome RunTrial(const TrialSpec& trial, const ExperimentSpec& experiment);

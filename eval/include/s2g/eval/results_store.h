@@ -33,14 +33,6 @@ struct RunRow {
 std::string ConfigHash(const std::string& config_json);
 
 /// What identifies a trial within a run (used to resume a run).
-struct TrialKey {
-  std::string scene;
-  std::string sensor;
-  std::uint64_t seed = 0;
-  std::string method;
-  double noise = 1.0;
-};
-
 /// One trial: a scene scanned by a sensor with a seed, modelled by a method, grasped and scored.
 struct TrialRow {
   std::string run_id;
@@ -49,12 +41,11 @@ struct TrialRow {
   std::string sensor;
   std::uint64_t seed = 0;
   std::string method;
+  std::string gripper = "panda";  ///< the gripper's name (a built-in one, or a gripper file's stem)
   double noise = 1.0;         ///< the sensor's noise multiplier
   std::string status = "ok";  ///< "ok" or "failed"
   std::string message;        ///< human-readable detail (empty when ok)
   std::string artifacts;      ///< the trial's artifact folder, relative to the database's folder
-
-  TrialKey key() const { return {scene, sensor, seed, method, noise}; }
 };
 
 /// A ground-truth object of a trial and what the model made of it.
@@ -94,7 +85,7 @@ std::string CurrentUtcTimestamp();
 
 /// An open results database. Move-only; its methods are safe to call from several threads (they
 /// serialise on an internal mutex). Every write runs in an explicit transaction; InsertTrial writes
-/// a trial's whole record atomically, so a trial that HasTrial reports is complete.
+/// a trial's whole record atomically, so a trial that Trials lists is complete.
 /// Failures come back as a Status naming the database file and SQLite's message.
 class ResultsStore {
  public:
@@ -116,8 +107,6 @@ class ResultsStore {
   core::Status InsertTrial(const TrialRecord& record);
 
   core::Result<bool> HasRun(const std::string& run_id) const;
-  /// Whether the run already holds a trial with this key (to skip it when resuming).
-  core::Result<bool> HasTrial(const std::string& run_id, const TrialKey& key) const;
 
   /// All runs, in insertion order.
   core::Result<std::vector<RunRow>> Runs() const;
