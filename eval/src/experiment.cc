@@ -112,18 +112,14 @@ constexpr std::pair<const char*, double grasp::TrialOptions::*> kGraspSettings[]
     {"max_slip_m", &grasp::TrialOptions::max_slip_m},
 };
 
-Status ReadGraspSettings(const core::YamlReader& r, const YAML::Node& node, grasp::TrialOptions& out) {
-  try {
-    std::set<std::string> allowed;
-    for (const auto& [key, field] : kGraspSettings) allowed.insert(key);
-    r.CheckKeys(node, "grasp", allowed);
-    for (const auto& [key, field] : kGraspSettings)
-      if (node[key]) out.*field = r.Number(node[key], std::string("grasp.") + key);
-    if (Status s = out.Validate(); !s) r.Fail(node, "grasp", s.message());
-  } catch (const core::YamlError& e) {
-    return Status::Fail(e.message);
-  }
-  return Status::Ok();
+// Throws core::YamlError naming the line and the key.
+void ReadGraspSettings(const core::YamlReader& r, const YAML::Node& node, grasp::TrialOptions& out) {
+  std::set<std::string> allowed;
+  for (const auto& [key, field] : kGraspSettings) allowed.insert(key);
+  r.CheckKeys(node, "grasp", allowed);
+  for (const auto& [key, field] : kGraspSettings)
+    if (node[key]) out.*field = r.Number(node[key], std::string("grasp.") + key);
+  if (Status s = out.Validate(); !s) r.Fail(node, "grasp", s.message());
 }
 
 nlohmann::json GraspSettingsJson(const grasp::TrialOptions& o) {
@@ -148,38 +144,55 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k)) return Status::Fail(src + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + core::UnknownKey(k, keys));
     }
-    auto list = [&](const char* key, auto& out) -> Status {
-      if (!root[key]) return Status::Ok();
-      if (!root[key].IsSequence()) return Status::Fail(src + ":" + std::to_string(root[key].Mark().line + 1) + ": " + key + ": expected a list");
+    const core::YamlReader r(src);
+    // A list of the values `read` takes from each element ("key[i]" in messages).
+    const auto list = [&](const char* key, auto& out, auto read) {
+      const YAML::Node node = root[key];
+      if (!node) return;
+      if (!node.IsSequence()) r.Fail(node, key, "expected a list");
       out.clear();
-      for (const auto& v : root[key]) out.push_back(v.as<typename std::decay_t<decltype(out)>::value_type>());
-      return Status::Ok();
+      for (std::size_t i = 0; i < node.size(); ++i) out.push_back(read(node[i], std::string(key) + "[" + std::to_string(i) + "]"));
     };
-    e.name = root["name"] ? root["name"].as<std::string>() : path.stem().string();
-    if (Status s = list("scenes", e.scenes); !s) return s;
-    if (Status s = list("sensors", e.sensors); !s) return s;
-    if (Status s = list("seeds", e.seeds); !s) return s;
-    if (Status s = list("noise", e.noise); !s) return s;
-    if (root["method"] && root["methods"]) return Status::Fail(src + ": give method or methods, not both");
-    if (root["method"]) e.methods = {root["method"].as<std::string>()};
-    if (Status s = list("methods", e.methods); !s) return s;
-    if (root["views"]) e.views = root["views"].as<std::string>();
-    if (root["grasps_per_object"]) e.grasps_per_object = root["grasps_per_object"].as<int>();
-    if (root["gripper"] && root["grippers"]) return Status::Fail(src + ": give gripper or grippers, not both");
-    if (root["gripper"]) e.grippers = {root["gripper"].as<std::string>()};
-    if (Status s = list("grippers", e.grippers); !s) return s;
+    const auto text = [&](const YAML::Node& n, const std::string& where) { return r.NonEmptyString(n, where); };
+    // A seed: a decimal integer in 0 .. 2^64 - 1.
+    const auto seed = [&](const YAML::Node& n, const std::string& where) -> std::uint64_t {
+      const std::string v = n.IsScalar() ? n.Scalar() : "";
+      const bool digits = !v.empty() && v.size() <= 20 && std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (digits && (v.size() < 20 || v <= "18446744073709551615")) return std::stoull(v);
+      r.Fail(n, where, "expected a seed, an integer from 0 to 18446744073709551615, got '" + v + "'");
+    };
+    const auto count = [&](const char* key, auto& out) {
+      if (const YAML::Node n = root[key]) {
+        const int v = r.Integer(n, key);
+        if (v < 0) r.Fail(n, key, "must not be negative, got " + n.Scalar());
+        out = static_cast<std::decay_t<decltype(out)>>(v);
+      }
+    };
+    if (root["name"]) e.name = text(root["name"], "name");
+    else e.name = path.stem().string();
+    list("scenes", e.scenes, text);
+    list("sensors", e.sensors, text);
+    list("seeds", e.seeds, seed);
+    list("noise", e.noise, [&](const YAML::Node& n, const std::string& where) { return r.NonNegative(n, where); });
+    if (root["method"] && root["methods"]) r.Fail(root["methods"], "methods", "give method or methods, not both");
+    if (root["method"]) e.methods = {text(root["method"], "method")};
+    list("methods", e.methods, text);
+    if (root["views"]) e.views = text(root["views"], "views");
+    count("grasps_per_object", e.grasps_per_object);
+    if (root["gripper"] && root["grippers"]) r.Fail(root["grippers"], "grippers", "give gripper or grippers, not both");
+    if (root["gripper"]) e.grippers = {text(root["gripper"], "gripper")};
+    list("grippers", e.grippers, text);
     const char* gripper_key = root["gripper"] ? "gripper" : "grippers";
     for (std::string& g : e.grippers) {
       const std::filesystem::path beside = path.parent_path() / g;
       if (!grasp::LoadGripper(g).ok() && std::filesystem::exists(beside)) g = beside.string();
-      if (auto loaded = grasp::LoadGripper(g); !loaded.ok())
-        return Status::Fail(src + ":" + std::to_string(root[gripper_key].Mark().line + 1) + ": " + gripper_key + ": " + loaded.status().message());
+      if (auto loaded = grasp::LoadGripper(g); !loaded.ok()) r.Fail(root[gripper_key], gripper_key, loaded.status().message());
     }
-    if (const YAML::Node g = root["grasp"]) {
-      if (Status s = ReadGraspSettings(core::YamlReader(src), g, e.grasp_trial); !s) return s;
-    }
-    if (root["metric_samples"]) e.metric_samples = root["metric_samples"].as<std::size_t>();
-    if (root["sensor_page_scene"]) e.sensor_page_scene = root["sensor_page_scene"].as<std::string>();
+    if (const YAML::Node g = root["grasp"]) ReadGraspSettings(r, g, e.grasp_trial);
+    count("metric_samples", e.metric_samples);
+    if (root["sensor_page_scene"]) e.sensor_page_scene = text(root["sensor_page_scene"], "sensor_page_scene");
+  } catch (const core::YamlError& ex) {
+    return Status::Fail(ex.message);
   } catch (const YAML::Exception& ex) {
     return Status::Fail(src + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
   }

@@ -414,7 +414,7 @@ TEST_F(cli_EndToEnd, NoiseMultipliersScaleTheSensorsSigmas) {
   Write("bad_noise.yaml", "name: bad\nscenes: [tabletop/box_can]\nnoise: [1, -2]\n");
   const Ran bad = S2g("run bad_noise.yaml -o out2");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("noise multipliers must be finite and not negative, got -2"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad_noise.yaml:3: noise[1]: must be >= 0, got -2"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
@@ -455,14 +455,27 @@ TEST_F(cli_EndToEnd, GrippersAreATrialDimensionWithTheExperimentsGraspSettings) 
   EXPECT_NE(svg.find(">robotiq_2f85<"), std::string::npos) << svg;
   const std::string md = Slurp(dir_ / "out" / "report" / "summary.md");
   EXPECT_NE(md.find("| tabletop/box_can | can | autonomous | robotiq_2f85 | cylinder |"), std::string::npos) << md;
-  // Bad settings name the key (and the nearest valid one), the file and the line; nothing is written.
+}
+
+// A bad value in an experiment file is named with its file, line and field and what was expected;
+// exit 2, nothing written.
+TEST_F(cli_EndToEnd, BadExperimentValuesNameFileLineAndField) {
   fs::create_directories(dir_ / "grippers");
   fs::copy_file(fs::path(S2G_SOURCE_DIR) / "grasp" / "grippers" / "panda.yaml", dir_ / "grippers" / "panda.yaml");
   for (const auto& [yaml, expected] :
        {std::pair{"grasp: {fricton: 0.8}\n", "bad.yaml:3: grasp: unknown key 'fricton' (did you mean 'friction'?"},
         std::pair{"grasp: {friction: 3}\n", "bad.yaml:3: grasp: TrialOptions: friction must be in [0.1, 1] (got 3)"},
+        std::pair{"grasp: [friction]\n", "bad.yaml:3: grasp: expected a mapping of keys"},
         std::pair{"grippers: [panda, grippers/panda.yaml]\n", "grippers 'panda' and 'grippers/panda.yaml' have one name, 'panda'"},
-        std::pair{"gripper: panda\ngrippers: [panda]\n", "bad.yaml: give gripper or grippers, not both"}}) {
+        std::pair{"gripper: panda\ngrippers: [panda]\n", "bad.yaml:4: grippers: give gripper or grippers, not both"},
+        std::pair{"seeds: [1, -1]\n", "bad.yaml:3: seeds[1]: expected a seed, an integer from 0 to 18446744073709551615, got '-1'"},
+        std::pair{"seeds: [18446744073709551616]\n", "bad.yaml:3: seeds[0]: expected a seed, an integer from 0 to 18446744073709551615"},
+        std::pair{"seeds: 3\n", "bad.yaml:3: seeds: expected a list"},
+        std::pair{"noise: [1, x]\n", "bad.yaml:3: noise[1]: expected a number, got 'x'"},
+        std::pair{"grasps_per_object: -1\n", "bad.yaml:3: grasps_per_object: must not be negative, got -1"},
+        std::pair{"metric_samples: many\n", "bad.yaml:3: metric_samples: expected an integer, got 'many'"},
+        std::pair{"sensors: [[kinect_v1]]\n", "bad.yaml:3: sensors[0]: expected a non-empty string"},
+        std::pair{"views: {a: 1}\n", "bad.yaml:3: views: expected a non-empty string"}}) {
     Write("bad.yaml", std::string("name: bad\nscenes: [tabletop/box_can]\n") + yaml);
     const Ran b = S2g("run bad.yaml -o out2");
     EXPECT_EQ(b.status, 2) << yaml;
