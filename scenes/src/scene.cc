@@ -41,6 +41,37 @@ class Parser : public core::YamlReader {
  public:
   Parser(std::string source, fs::path base_dir) : core::YamlReader(std::move(source)), base_dir_(std::move(base_dir)) {}
 
+  // A length: positive and at most kMaxSceneLengthM.
+  double Length(const YAML::Node& node, const std::string& where) const {
+    const double v = Positive(node, where);
+    if (v > kMaxSceneLengthM) Fail(node, where, "must be at most " + Short(kMaxSceneLengthM) + " m, got " + node.Scalar());
+    return v;
+  }
+  // n lengths.
+  Eigen::VectorXd Lengths(const YAML::Node& node, const std::string& where, int n) const {
+    const Eigen::VectorXd v = Vector(node, where, n);
+    if (v.minCoeff() <= 0) Fail(node, where, "sizes must be positive");
+    if (v.maxCoeff() > kMaxSceneLengthM) Fail(node, where, "sizes must be at most " + Short(kMaxSceneLengthM) + " m");
+    return v;
+  }
+  // A point of n coordinates, each within kMaxSceneCoordinateM of the origin.
+  Eigen::VectorXd Point(const YAML::Node& node, const std::string& where, int n) const {
+    const Eigen::VectorXd v = Vector(node, where, n);
+    if (v.cwiseAbs().maxCoeff() > kMaxSceneCoordinateM)
+      Fail(node, where, "coordinates must lie within " + Short(kMaxSceneCoordinateM) + " m of the origin");
+    return v;
+  }
+  double Coordinate(const YAML::Node& node, const std::string& where) const {
+    const double v = Number(node, where);
+    if (std::abs(v) > kMaxSceneCoordinateM) Fail(node, where, "must lie within " + Short(kMaxSceneCoordinateM) + " m of the origin");
+    return v;
+  }
+  static std::string Short(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  }
+
   Material ParseMaterial(const YAML::Node& node, const std::string& where) const {
     CheckKeys(node, where, {"reflectivity", "specular", "textureless"});
     Material m;
@@ -77,7 +108,7 @@ class Parser : public core::YamlReader {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const std::string at = where + ".path[" + std::to_string(i) + "]";
       const bool planar = p[i].IsSequence() && p[i].size() == 2;
-      const Eigen::VectorXd v = Vector(p[i], at, planar ? 2 : 3);
+      const Eigen::VectorXd v = Point(p[i], at, planar ? 2 : 3);
       t.path.push_back(planar ? Eigen::Vector3d(v[0], 0.0, v[1]) : Eigen::Vector3d(v));
       if (i > 0 && (t.path[i] - t.path[i - 1]).norm() < 1e-6)
         Fail(p[i], at, "coincides with the point before it");
@@ -86,9 +117,9 @@ class Parser : public core::YamlReader {
     if (r.IsSequence()) {
       if (r.size() != t.path.size())
         Fail(r, where + ".radius", "expected one radius, or one per path point (" + std::to_string(t.path.size()) + ")");
-      for (std::size_t i = 0; i < r.size(); ++i) t.radius.push_back(Positive(r[i], where + ".radius[" + std::to_string(i) + "]"));
+      for (std::size_t i = 0; i < r.size(); ++i) t.radius.push_back(Length(r[i], where + ".radius[" + std::to_string(i) + "]"));
     } else {
-      t.radius.push_back(Positive(r, where + ".radius"));
+      t.radius.push_back(Length(r, where + ".radius"));
     }
     return t;
   }
@@ -105,20 +136,18 @@ class Parser : public core::YamlReader {
       o.shape = Shape::kBox;
       keys.insert("size");
       CheckKeys(node, where, keys);
-      o.size = Vector(Required(node, "size", where), where + ".size", 3);
-      for (int i = 0; i < 3; ++i)
-        if (o.size[i] <= 0) Fail(node["size"], where + ".size", "sizes must be positive");
+      o.size = Lengths(Required(node, "size", where), where + ".size", 3);
     } else if (shape == "cylinder" || shape == "cone") {
       o.shape = shape == "cylinder" ? Shape::kCylinder : Shape::kCone;
       keys.insert({"radius", "height"});
       CheckKeys(node, where, keys);
-      o.radius = Positive(Required(node, "radius", where), where + ".radius");
-      o.height = Positive(Required(node, "height", where), where + ".height");
+      o.radius = Length(Required(node, "radius", where), where + ".radius");
+      o.height = Length(Required(node, "height", where), where + ".height");
     } else if (shape == "sphere") {
       o.shape = Shape::kSphere;
       keys.insert("radius");
       CheckKeys(node, where, keys);
-      o.radius = Positive(Required(node, "radius", where), where + ".radius");
+      o.radius = Length(Required(node, "radius", where), where + ".radius");
     } else if (shape == "lathe") {
       o.shape = Shape::kLathe;
       keys.insert({"profile", "thickness", "tubes"});
@@ -126,11 +155,11 @@ class Parser : public core::YamlReader {
       const YAML::Node p = Required(node, "profile", where);
       if (!p.IsSequence() || p.size() < 2) Fail(p, where + ".profile", "expected a list of at least 2 [radius, height] pairs");
       for (std::size_t i = 0; i < p.size(); ++i) {
-        const Eigen::Vector2d rh = Vector(p[i], where + ".profile[" + std::to_string(i) + "]", 2);
+        const Eigen::Vector2d rh = Point(p[i], where + ".profile[" + std::to_string(i) + "]", 2);
         if (rh.x() < 0) Fail(p[i], where + ".profile[" + std::to_string(i) + "]", "radius must not be negative");
         o.profile.push_back(rh);
       }
-      if (node["thickness"]) o.thickness = Positive(node["thickness"], where + ".thickness");
+      if (node["thickness"]) o.thickness = Length(node["thickness"], where + ".thickness");
       if (const YAML::Node t = node["tubes"]) {
         if (!t.IsSequence()) Fail(t, where + ".tubes", "expected a list of {path, radius}");
         for (std::size_t i = 0; i < t.size(); ++i) o.tubes.push_back(Tube(t[i], where + ".tubes[" + std::to_string(i) + "]"));
@@ -146,11 +175,10 @@ class Parser : public core::YamlReader {
       o.shape = Shape::kTerrain;
       keys.insert({"size", "amplitude", "grain", "seed"});
       CheckKeys(node, where, keys);
-      const Eigen::Vector2d xy = Vector(Required(node, "size", where), where + ".size", 2);
-      if (xy.minCoeff() <= 0) Fail(node["size"], where + ".size", "sizes must be positive");
+      const Eigen::Vector2d xy = Lengths(Required(node, "size", where), where + ".size", 2);
       o.size << xy, 0.0;
-      o.amplitude = Positive(Required(node, "amplitude", where), where + ".amplitude");
-      o.grain = Positive(Required(node, "grain", where), where + ".grain");
+      o.amplitude = Length(Required(node, "amplitude", where), where + ".amplitude");
+      o.grain = Length(Required(node, "grain", where), where + ".grain");
       const double points = 1.0 * TerrainGridPoints(xy.x(), o.grain) * TerrainGridPoints(xy.y(), o.grain);
       if (points > kMaxTerrainPoints)
         Fail(node["grain"], where + ".grain", "too fine for the size: " + std::to_string(static_cast<long long>(points)) +
@@ -173,14 +201,14 @@ class Parser : public core::YamlReader {
       const YAML::Node pose = node["pose"];
       CheckKeys(pose, where + ".pose", {"position", "rpy_deg"});
       if (node["yaw_deg"]) Fail(node["yaw_deg"], where + ".yaw_deg", "with 'pose', give the rotation as pose.rpy_deg");
-      const Eigen::Vector3d pos = Vector(Required(pose, "position", where + ".pose"), where + ".pose.position", 3);
+      const Eigen::Vector3d pos = Point(Required(pose, "position", where + ".pose"), where + ".pose.position", 3);
       const Eigen::Vector3d rpy = pose["rpy_deg"] ? Eigen::Vector3d(Vector(pose["rpy_deg"], where + ".pose.rpy_deg", 3))
                                                   : Eigen::Vector3d::Zero();
       o.on_support = false;
       o.X_WO = Rpy(pos, rpy);
     } else {
       o.on_support = true;
-      o.position_xy = Vector(Required(node, "position", where), where + ".position", 2);
+      o.position_xy = Point(Required(node, "position", where), where + ".position", 2);
       if (node["on"]) {
         const double on = Number(node["on"], where + ".on");
         if (on < 0 || on != std::floor(on)) Fail(node["on"], where + ".on", "expected a shelf number: 0 (the support), 1, 2, ...");
@@ -196,11 +224,9 @@ class Parser : public core::YamlReader {
     if (with_material) CheckKeys(s, where, {"size", "height", "position", "material"});
     else CheckKeys(s, where, {"size", "height", "position"});
     SupportSpec sup;
-    sup.size = Vector(Required(s, "size", where), where + ".size", 3);
-    for (int i = 0; i < 3; ++i)
-      if (sup.size[i] <= 0) Fail(s["size"], where + ".size", "sizes must be positive");
-    sup.height = Number(Required(s, "height", where), where + ".height");
-    if (s["position"]) sup.position_xy = Vector(s["position"], where + ".position", 2);
+    sup.size = Lengths(Required(s, "size", where), where + ".size", 3);
+    sup.height = Coordinate(Required(s, "height", where), where + ".height");
+    if (s["position"]) sup.position_xy = Point(s["position"], where + ".position", 2);
     if (s["material"]) sup.material = ParseMaterial(s["material"], where + ".material");
     return sup;
   }
@@ -235,8 +261,8 @@ class Parser : public core::YamlReader {
       const YAML::Node s = root["sensor"];
       if (!s.IsMap()) Fail(s, "sensor", "expected a mapping of keys");
       if (s["model"]) spec.sensor.model = String(s["model"], "sensor.model");
-      if (s["position"]) spec.sensor.position = Vector(s["position"], "sensor.position", 3);
-      if (s["look_at"]) spec.sensor.look_at = Vector(s["look_at"], "sensor.look_at", 3);
+      if (s["position"]) spec.sensor.position = Point(s["position"], "sensor.position", 3);
+      if (s["look_at"]) spec.sensor.look_at = Point(s["look_at"], "sensor.look_at", 3);
       if ((spec.sensor.position - spec.sensor.look_at).norm() < 1e-6)
         Fail(s, "sensor", "position and look_at coincide");
       if (s["views"]) {
@@ -246,8 +272,8 @@ class Parser : public core::YamlReader {
           const std::string w = "sensor.views[" + std::to_string(i) + "]";
           CheckKeys(vs[i], w, {"position", "look_at"});
           SensorView v;
-          v.position = Vector(Required(vs[i], "position", w), w + ".position", 3);
-          v.look_at = Vector(Required(vs[i], "look_at", w), w + ".look_at", 3);
+          v.position = Point(Required(vs[i], "position", w), w + ".position", 3);
+          v.look_at = Point(Required(vs[i], "look_at", w), w + ".look_at", 3);
           if ((v.position - v.look_at).norm() < 1e-6) Fail(vs[i], w, "position and look_at coincide");
           spec.sensor.views.push_back(v);
         }

@@ -188,6 +188,24 @@ TEST(scenes_ParseErrors, ImpossibleValues) {
                    {"sensor", "coincide"});
 }
 
+// Absurd sizes and places (issue 10) are refused by the stated bounds: lengths up to 100 m
+// (kMaxSceneLengthM), coordinates within 1000 m (kMaxSceneCoordinateM); the bounds themselves pass.
+TEST(scenes_ParseErrors, AbsurdSizesAndPlacesAreRefusedByTheStatedBounds) {
+  ExpectParseError(std::string(kHead) + "  - {name: big, shape: box, size: [1e300, 0.1, 0.1], position: [0, 0]}\n", 4,
+                   {"objects[0] 'big'.size", "sizes must be at most 100 m"});
+  ExpectParseError(std::string(kHead) + "  - {name: c, shape: cylinder, radius: 0.03, height: 150, position: [0, 0]}\n", 4,
+                   {"objects[0] 'c'.height", "must be at most 100 m, got 150"});
+  ExpectParseError(std::string(kHead) + "  - {name: s, shape: sphere, radius: 0.05, pose: {position: [0, 2e6, 1]}}\n", 4,
+                   {"objects[0] 's'.pose.position", "coordinates must lie within 1000 m of the origin"});
+  ExpectParseError(std::string(kHead) + "  - {name: s, shape: sphere, radius: 0.05, position: [-1001, 0]}\n", 4,
+                   {"objects[0] 's'.position", "within 1000 m"});
+  ExpectParseError("name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 1e9}\nobjects: []\n", 2, {"support.height", "within 1000 m"});
+  ExpectParseError("name: t\nobjects: []\nsensor: {position: [0, 0, 1e12], look_at: [0, 0, 0]}\n", 3, {"sensor.position", "within 1000 m"});
+  const auto at_bounds = ParseSceneSpec(std::string("name: t\nobjects:\n  - {name: b, shape: box, size: [100, 100, 100], pose: {position: [1000, -1000, 0]}}\n"),
+                                        "bounds.yaml", ".");
+  EXPECT_TRUE(at_bounds.ok()) << at_bounds.status().message();
+}
+
 TEST(scenes_ParseErrors, MissingRequiredKey) {
   ExpectParseError(std::string(kHead) +
                        "  - name: can\n"  // 4: the object's mapping starts here

@@ -61,6 +61,13 @@ struct ObjectSpec {
 };
 
 constexpr double kDefaultDensityKgM3 = 500.0;  ///< wood/cardboard-like household objects
+/// The largest length a scene file may give (sizes, radii, heights, thicknesses, terrain grain and
+/// amplitude): 100 m, over three times the longest range of the sensor presets (the UTM-30LX's
+/// 30 m). Larger numbers are typing errors, not scenes a range sensor can scan.
+constexpr double kMaxSceneLengthM = 100.0;
+/// Every coordinate a scene file gives (positions, profiles, paths, the sensor's pose) lies within
+/// this of the origin.
+constexpr double kMaxSceneCoordinateM = 1000.0;
 
 struct SupportSpec {
   Eigen::Vector3d size = Eigen::Vector3d(1.2, 0.8, 0.05);  ///< table top box, metres
