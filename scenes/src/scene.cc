@@ -4,14 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <memory>
 #include <set>
 #include <sstream>
 
 #include "s2g/core/io.h"
 #include "s2g/core/mesh.h"
+#include "s2g/core/rng.h"
 #include "s2g/core/yaml_reader.h"
 #include "s2g/scenes/generate.h"
 #include "s2g/scenes/settle.h"
+#include "s2g/scenes/structure.h"
 
 #ifndef S2G_SCENE_LIBRARY
 #error "S2G_SCENE_LIBRARY must name the built-in scene folder"
@@ -472,6 +476,61 @@ Primitive TransformPrimitive(const Primitive& p, const core::Pose& X) {
 }
 }  // namespace
 
+namespace {
+// Objects may touch (share a face, rest on each other) but not share volume: two closed objects
+// whose surfaces reach more than this into each other are refused. Assumed: the settled tabletops
+// keep Bullet's contacts within 0.5 mm (settle.h), so twice that is a mistake, not a contact.
+constexpr double kMaxInterpenetrationM = 0.001;
+// Surface samples per object in that test (besides its vertices): on a 10 cm box, one per 2.4 mm
+// on average, so an overlap a few millimetres wide is found.
+constexpr std::size_t kInterpenetrationSamples = 4000;
+
+// How far the deepest vertex or surface sample of `a` lies inside the closed mesh of `b` (0 when none
+// does). Seeded, so the same scene always gives the same answer.
+double DeepestInside(const core::TriangleMesh& a, const core::AabbTree& b) {
+  const Eigen::AlignedBox3d box = b.mesh().Bounds();
+  double depth = 0.0;
+  const auto visit = [&](const Eigen::Vector3d& p) {
+    if (box.contains(p) && b.Contains(p)) depth = std::max(depth, b.ClosestPoint(p).distance);
+  };
+  for (Eigen::Index v = 0; v < a.vertices.cols(); ++v) visit(a.vertices.col(v));
+  core::Rng rng(0);
+  const Eigen::Matrix3Xd samples = core::SampleSurface(a, kInterpenetrationSamples, rng);
+  for (Eigen::Index k = 0; k < samples.cols(); ++k) visit(samples.col(k));
+  return depth;
+}
+
+// Fails, naming both objects and their overlap, when two closed objects interpenetrate. Open meshes
+// (no inside) and slabs (structure.h: terrains, walls, floors, boards) are left out: boards are sunk
+// into terrains on purpose (industrial/vermiculite_pit), and a modelled object reaching a few
+// millimetres into its modelled support must still export as a scene (modeling/export.h).
+Status CheckObjectsApart(const Scene& scene) {
+  std::vector<std::unique_ptr<core::AabbTree>> tree(scene.objects.size());
+  const auto solid = [&](const SceneObject& o) { return !IsSlab(o) && o.mesh.IsWatertight(); };
+  const auto tree_of = [&](std::size_t i) -> const core::AabbTree& {
+    if (!tree[i]) tree[i] = std::make_unique<core::AabbTree>(scene.objects[i].mesh);
+    return *tree[i];
+  };
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& a = scene.objects[i];
+    if (!solid(a)) continue;
+    for (std::size_t j = i + 1; j < scene.objects.size(); ++j) {
+      const SceneObject& b = scene.objects[j];
+      if (!solid(b) || !a.mesh.Bounds().intersects(b.mesh.Bounds())) continue;
+      const double depth = std::max(DeepestInside(a.mesh, tree_of(j)), DeepestInside(b.mesh, tree_of(i)));
+      if (depth > kMaxInterpenetrationM) {
+        std::ostringstream m;
+        m << scene.source << ": objects '" << a.name << "' and '" << b.name << "' interpenetrate by " << std::fixed
+          << std::setprecision(1) << depth * 1000 << std::defaultfloat << " mm (objects may touch, but not overlap by more than "
+          << kMaxInterpenetrationM * 1000 << " mm)";
+        return Status::Fail(m.str());
+      }
+    }
+  }
+  return Status::Ok();
+}
+}  // namespace
+
 Result<Scene> CompileScene(const SceneSpec& spec) {
   Scene scene;
   scene.name = spec.name;
@@ -525,6 +584,7 @@ Result<Scene> CompileScene(const SceneSpec& spec) {
     }
     scene.objects.push_back(std::move(so));
   }
+  if (Status s = CheckObjectsApart(scene); !s) return s;
   return scene;
 }
 

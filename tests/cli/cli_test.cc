@@ -131,6 +131,10 @@ TEST_F(cli_EndToEnd, MalformedScenesGiveOneMessageWithFileLineAndKey) {
       {"  - {name: can, shape: box, size: [0.1, -0.2, 0.1], position: [0.0, 0.0]}", "size: sizes must be positive"},
       {"  - {name: can, shape: cylinder, radius: 0.035, height: -0.11, position: [0.0, 0.0]}", "height: must be positive"},
       {"  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]", "YAML syntax error"},
+      {"  - {name: can, shape: box, size: [1e300, 0.1, 0.1], position: [0.0, 0.0]}", "size: sizes must be at most 100 m"},
+      {"  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]}\n"
+       "  - {name: box, shape: box, size: [0.1, 0.1, 0.1], position: [0.06, 0.0]}",
+       "objects 'can' and 'box' interpenetrate by 25.0 mm"},
   };
   for (const auto& c : cases) {
     Write("bad.yaml", SceneWith(c.line));

@@ -417,3 +417,44 @@ TEST(scenes_Builtin, UnknownNameListsTheBuiltins) {
 
 }  // namespace
 }  // namespace s2g::scenes
+
+namespace s2g::scenes {
+namespace {
+
+// The message of compiling a scene file, or "" when it compiles.
+std::string CompileError(const std::string& yaml) {
+  auto spec = ParseSceneSpec(yaml, "overlap.yaml", ".");
+  EXPECT_TRUE(spec.ok()) << spec.status().message();
+  if (!spec.ok()) return "not parsed";
+  const auto scene = CompileScene(spec.value());
+  return scene.ok() ? "" : scene.status().message();
+}
+
+// Interpenetrating objects (issue 10) are refused, naming both and the overlap; touching ones are
+// not. Boxes of 10 cm with centres 88 mm apart overlap by 12 mm (the middle of a's face x = 5 cm is
+// 12 mm inside b); a 10 cm box wholly inside a 20 cm one at its centre (no vertex of the big box
+// inside it) is found by its own vertices and samples, every one of them 50 mm inside.
+TEST(scenes_Overlap, InterpenetratingObjectsAreRefusedNamingBothAndTheOverlap) {
+  const std::string head = "name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 0.75}\nobjects:\n";
+  EXPECT_EQ(CompileError(head + "  - {name: a, shape: box, size: [0.1, 0.1, 0.1], position: [0, 0]}\n"
+                                "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], position: [0.088, 0]}\n"),
+            "overlap.yaml: objects 'a' and 'b' interpenetrate by 12.0 mm (objects may touch, but not overlap by more than 1 mm)");
+  EXPECT_EQ(CompileError(head + "  - {name: big, shape: box, size: [0.2, 0.2, 0.2], position: [0, 0]}\n"
+                                "  - {name: small, shape: box, size: [0.1, 0.1, 0.1], pose: {position: [0, 0, 0.85]}}\n"),
+            "overlap.yaml: objects 'big' and 'small' interpenetrate by 50.0 mm (objects may touch, but not overlap by more than 1 mm)");
+  // Face to face, or 0.5 mm in: a contact, not an overlap.
+  EXPECT_EQ(CompileError(head + "  - {name: a, shape: box, size: [0.1, 0.1, 0.1], position: [0, 0]}\n"
+                                "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], position: [0.1, 0]}\n"
+                                "  - {name: c, shape: box, size: [0.1, 0.1, 0.1], position: [-0.0995, 0]}\n"),
+            "");
+  // Slabs are left out: boards sunk into a terrain (industrial/vermiculite_pit), a box 5 mm into a
+  // 1 cm board.
+  EXPECT_EQ(CompileError(head + "  - {name: board, shape: box, size: [0.5, 0.5, 0.01], pose: {position: [0, 0, 0.8]}}\n"
+                                "  - {name: box, shape: box, size: [0.1, 0.1, 0.1], pose: {position: [0, 0, 0.85]}}\n"),
+            "");
+  ASSERT_TRUE(LoadSceneSpec("industrial/vermiculite_pit").ok());
+  EXPECT_TRUE(CompileScene(LoadSceneSpec("industrial/vermiculite_pit").value()).ok());
+}
+
+}  // namespace
+}  // namespace s2g::scenes
