@@ -439,6 +439,13 @@ Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec
     case Shape::kMesh: {
       auto m = core::ReadMesh(o.file);
       if (!m.ok()) return m.status();
+      const double area = m.value().SurfaceArea();
+      if (!(area > 0.0) || !std::isfinite(area))
+        return Status::Fail("mesh file '" + o.file.string() + "' has no surface: its " + std::to_string(m.value().num_faces()) +
+                            " faces have zero area");
+      if (const double span = m.value().Bounds().sizes().maxCoeff(); span > kMaxSceneLengthM)
+        return Status::Fail("mesh file '" + o.file.string() + "' spans " + std::to_string(span) + " m, more than " +
+                            std::to_string(static_cast<int>(kMaxSceneLengthM)) + " m (units other than metres?)");
       return std::make_pair(std::move(m).value(), Primitive());
     }
   }

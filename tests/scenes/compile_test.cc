@@ -434,7 +434,7 @@ std::string CompileError(const std::string& yaml) {
 // not. Boxes of 10 cm with centres 88 mm apart overlap by 12 mm (the middle of a's face x = 5 cm is
 // 12 mm inside b); a 10 cm box wholly inside a 20 cm one at its centre (no vertex of the big box
 // inside it) is found by its own vertices and samples, every one of them 50 mm inside.
-TEST(scenes_Overlap, InterpenetratingObjectsAreRefusedNamingBothAndTheOverlap) {
+TEST(scenes_ImpossibleObjects, InterpenetratingObjectsAreRefusedNamingBothAndTheOverlap) {
   const std::string head = "name: t\nsupport: {size: [1.2, 0.8, 0.05], height: 0.75}\nobjects:\n";
   EXPECT_EQ(CompileError(head + "  - {name: a, shape: box, size: [0.1, 0.1, 0.1], position: [0, 0]}\n"
                                 "  - {name: b, shape: box, size: [0.1, 0.1, 0.1], position: [0.088, 0]}\n"),
@@ -454,6 +454,24 @@ TEST(scenes_Overlap, InterpenetratingObjectsAreRefusedNamingBothAndTheOverlap) {
             "");
   ASSERT_TRUE(LoadSceneSpec("industrial/vermiculite_pit").ok());
   EXPECT_TRUE(CompileScene(LoadSceneSpec("industrial/vermiculite_pit").value()).ok());
+}
+
+// A mesh file with no surface (its one face of zero area) or of another unit (a 150 m span: the
+// file is in millimetres) is refused as an object, naming the file (issue 10).
+TEST(scenes_ImpossibleObjects, MeshFilesWithoutASurfaceOrOfAbsurdSizeAreRefused) {
+  TempDir dir("badmesh");
+  Spit(dir / "flat.obj", "v 0 0 0\nv 0.1 0 0\nv 0.2 0 0\nf 1 2 3\n");
+  Spit(dir / "mm.obj", "v 0 0 0\nv 150 0 0\nv 0 150 0\nv 0 0 150\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  for (const auto& [file, expected] :
+       {std::pair{"flat.obj", "' has no surface: its 1 faces have zero area"}, std::pair{"mm.obj", "' spans 150.000000 m, more than 100 m"}}) {
+    auto spec = ParseSceneSpec(std::string("name: t\nobjects:\n  - {name: m, shape: mesh, file: ") + file + ", pose: {position: [0, 0, 1]}}\n",
+                               "mesh.yaml", dir.path());
+    ASSERT_TRUE(spec.ok()) << spec.status().message();
+    const auto scene = CompileScene(spec.value());
+    ASSERT_FALSE(scene.ok()) << file;
+    EXPECT_NE(scene.status().message().find("mesh.yaml: object 'm': mesh file '" + (dir / file).string() + expected), std::string::npos)
+        << scene.status().message();
+  }
 }
 
 }  // namespace
