@@ -48,6 +48,39 @@ double FieldValue(const std::uint8_t* p, std::uint8_t datatype) {
 
 // The expected size of the data section of a binary PCD, from its header; -1 if not binary.
 // PCL 1.13 reads a truncated binary body without complaint, so we check the size ourselves.
+// Walks an LZF stream (PCL's binary_compressed data; liblzf's format: a control byte below 32
+// starts a literal run of control + 1 bytes, any other a back reference of (control >> 5) + 2 bytes,
+// 7 meaning one more length byte, at an offset of ((control & 31) << 8) + the next byte + 1) that
+// must unpack to exactly `out_size` bytes; "" when it does, else what is wrong and where.
+std::string LzfError(const std::vector<unsigned char>& in, std::size_t out_size) {
+  std::size_t ip = 0, op = 0;
+  while (ip < in.size()) {
+    const std::size_t at = ip;
+    const unsigned ctrl = in[ip++];
+    std::size_t len;
+    if (ctrl < 32) {
+      len = ctrl + 1;
+      if (ip + len > in.size()) return "a literal run at byte " + std::to_string(at) + " runs past the data's end";
+      ip += len;
+    } else {
+      len = ctrl >> 5;
+      if (len == 7) {
+        if (ip >= in.size()) return "a back reference at byte " + std::to_string(at) + " is cut off";
+        len += in[ip++];
+      }
+      if (ip >= in.size()) return "a back reference at byte " + std::to_string(at) + " is cut off";
+      const std::size_t offset = ((ctrl & 31u) << 8) + in[ip++] + 1;
+      len += 2;
+      if (offset > op) return "a back reference at byte " + std::to_string(at) + " points before the data's start";
+    }
+    if (op + len > out_size)
+      return "it unpacks to more than the " + std::to_string(out_size) + " bytes its size header gives";
+    op += len;
+  }
+  if (op != out_size) return "it unpacks to " + std::to_string(op) + " bytes, not the " + std::to_string(out_size) + " its size header gives";
+  return "";
+}
+
 Status CheckPcdBody(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
   std::string line, data_kind;
@@ -77,9 +110,19 @@ Status CheckPcdBody(const fs::path& path) {
     f.seekg(body_start);
     std::uint32_t compressed = 0;
     f.read(reinterpret_cast<char*>(&compressed), 4);
+    std::uint32_t unpacked = 0;
+    f.read(reinterpret_cast<char*>(&unpacked), 4);
     if (static_cast<std::uint64_t>(body) < 8ull + compressed)
       return Status::Fail(Quote(path) + ": truncated PCD: compressed data is " + std::to_string(compressed) +
                           " bytes but only " + std::to_string(body - 8) + " are present");
+    if (unpacked != points * point_bytes)
+      return Status::Fail(Quote(path) + ": corrupt PCD: binary_compressed data unpacks to " + std::to_string(unpacked) +
+                          " bytes, but the header's " + std::to_string(points) + " points of " + std::to_string(point_bytes) +
+                          " bytes need " + std::to_string(points * point_bytes));
+    std::vector<unsigned char> packed(compressed);
+    f.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(compressed));
+    if (const std::string e = LzfError(packed, unpacked); !e.empty())
+      return Status::Fail(Quote(path) + ": corrupt PCD: binary_compressed data: " + e);
   } else if (data_kind != "ascii") {
     return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind + "'");
   }

@@ -1,6 +1,8 @@
 // PCD reading and writing (DESIGN.md "Scan" contract): our reader and writer against each other and
 // against PCL's own reader and writer, for every encoding, with organized clouds, NaNs and labels.
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -286,6 +288,37 @@ TEST(core_Pcd, TruncatedBinaryAndCompressedFilesFailNamingTheFile) {
     EXPECT_NE(r.status().message().find(path.string()), std::string::npos) << r.status().message();
     EXPECT_NE(r.status().message().find("truncated"), std::string::npos) << r.status().message();
   }
+}
+
+// Corrupt binary_compressed data (issue 10) is found before PCL reads it, so PCL prints nothing and
+// the message says what is wrong: a size header that disagrees with POINTS, or an LZF stream whose
+// first control byte is made a back reference to before the data's start.
+TEST(core_Pcd, CorruptCompressedDataIsNamedWithoutPclsConsoleLines) {
+  TempDir dir("pcd_corrupt");
+  const fs::path path = dir / "corrupt.pcd";
+  const auto corrupt = [&](std::size_t at, const std::string& bytes) {
+    EXPECT_TRUE(WritePcd(path, OrganizedCloud(), PcdEncoding::kBinaryCompressed).ok());
+    std::string text = Slurp(path);
+    const std::size_t start = text.find("DATA binary_compressed\n") + std::strlen("DATA binary_compressed\n");
+    text.replace(start + at, bytes.size(), bytes);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    ::testing::internal::CaptureStderr();
+    auto r = ReadPcd(path);
+    const std::string printed = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(printed, "");
+    return r.ok() ? std::string("read") : r.status().message();
+  };
+  const std::size_t bytes = kWidth * kHeight * 16u;
+  const std::string unpacked = {static_cast<char>((bytes + 16) & 0xff), static_cast<char>((bytes + 16) >> 8 & 0xff),
+                                static_cast<char>((bytes + 16) >> 16 & 0xff), 0};
+  EXPECT_NE(corrupt(4, unpacked).find("corrupt.pcd: corrupt PCD: binary_compressed data unpacks to " + std::to_string(bytes + 16) +
+                                      " bytes, but the header's " + std::to_string(kWidth * kHeight) + " points of 16 bytes need " +
+                                      std::to_string(bytes)),
+            std::string::npos)
+      << corrupt(4, unpacked);
+  EXPECT_NE(corrupt(8, "\xe0\xff").find("corrupt PCD: binary_compressed data: a back reference at byte 0 points before the data's start"),
+            std::string::npos)
+      << corrupt(8, "\xe0\xff");
 }
 
 // VIEWPOINT is stored in the header as text. A sensor pose with many significant digits (as any
