@@ -184,9 +184,12 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     list("grippers", e.grippers, text);
     const char* gripper_key = root["gripper"] ? "gripper" : "grippers";
     for (std::string& g : e.grippers) {
-      const std::filesystem::path beside = path.parent_path() / g;
-      if (!grasp::LoadGripper(g).ok() && std::filesystem::exists(beside)) g = beside.string();
-      if (auto loaded = grasp::LoadGripper(g); !loaded.ok()) r.Fail(root[gripper_key], gripper_key, loaded.status().message());
+      auto loaded = grasp::LoadGripper(g);
+      if (const fs::path beside = path.parent_path() / g; !loaded.ok() && fs::exists(beside)) {
+        g = beside.string();
+        loaded = grasp::LoadGripper(g);
+      }
+      if (!loaded.ok()) r.Fail(root[gripper_key], gripper_key, loaded.status().message());
     }
     if (const YAML::Node g = root["grasp"]) ReadGraspSettings(r, g, e.grasp_trial);
     count("metric_samples", e.metric_samples);

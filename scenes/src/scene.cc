@@ -512,18 +512,24 @@ double DeepestInside(const core::TriangleMesh& a, const core::AabbTree& b) {
 // into terrains on purpose (industrial/vermiculite_pit), and a modelled object reaching a few
 // millimetres into its modelled support must still export as a scene (modeling/export.h).
 Status CheckObjectsApart(const Scene& scene) {
-  std::vector<std::unique_ptr<core::AabbTree>> tree(scene.objects.size());
-  const auto solid = [&](const SceneObject& o) { return !IsSlab(o) && o.mesh.IsWatertight(); };
+  const std::size_t n = scene.objects.size();
+  std::vector<std::unique_ptr<core::AabbTree>> tree(n);
+  std::vector<char> solid(n);
+  std::vector<Eigen::AlignedBox3d> bounds(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    solid[i] = !IsSlab(scene.objects[i]) && scene.objects[i].mesh.IsWatertight();
+    if (solid[i]) bounds[i] = scene.objects[i].mesh.Bounds();
+  }
   const auto tree_of = [&](std::size_t i) -> const core::AabbTree& {
     if (!tree[i]) tree[i] = std::make_unique<core::AabbTree>(scene.objects[i].mesh);
     return *tree[i];
   };
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const SceneObject& a = scene.objects[i];
-    if (!solid(a)) continue;
-    for (std::size_t j = i + 1; j < scene.objects.size(); ++j) {
+    if (!solid[i]) continue;
+    for (std::size_t j = i + 1; j < n; ++j) {
       const SceneObject& b = scene.objects[j];
-      if (!solid(b) || !a.mesh.Bounds().intersects(b.mesh.Bounds())) continue;
+      if (!solid[j] || !bounds[i].intersects(bounds[j])) continue;
       const double depth = std::max(DeepestInside(a.mesh, tree_of(j)), DeepestInside(b.mesh, tree_of(i)));
       if (depth > kMaxInterpenetrationM) {
         std::ostringstream m;

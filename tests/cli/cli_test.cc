@@ -415,11 +415,6 @@ TEST_F(cli_EndToEnd, NoiseMultipliersScaleTheSensorsSigmas) {
   const std::string svg = Slurp(dir_ / "out" / "report" / "img" / "plot_error.svg");
   EXPECT_NE(svg.find("Model error against sensor noise"), std::string::npos);
   EXPECT_NE(svg.find(">noise x4<"), std::string::npos);
-  Write("bad_noise.yaml", "name: bad\nscenes: [tabletop/box_can]\nnoise: [1, -2]\n");
-  const Ran bad = S2g("run bad_noise.yaml -o out2");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("bad_noise.yaml:3: noise[1]: must be >= 0, got -2"), std::string::npos) << bad.err;
-  EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
 // On a terminal (here a pseudo-terminal by util-linux's script), each finished trial's line is printed
@@ -476,6 +471,9 @@ TEST_F(cli_EndToEnd, BadExperimentValuesNameFileLineAndField) {
         std::pair{"seeds: [18446744073709551616]\n", "bad.yaml:3: seeds[0]: expected a seed, an integer from 0 to 18446744073709551615"},
         std::pair{"seeds: 3\n", "bad.yaml:3: seeds: expected a list"},
         std::pair{"noise: [1, x]\n", "bad.yaml:3: noise[1]: expected a number, got 'x'"},
+        std::pair{"noise: [1, -2]\n", "bad.yaml:3: noise[1]: must be >= 0, got -2"},
+        std::pair{"methods: [autonomous, guessing]\n", "unknown method 'guessing'"},
+        std::pair{"views: all\n", "views must be 'first' or 'scene', got 'all'"},
         std::pair{"grasps_per_object: -1\n", "bad.yaml:3: grasps_per_object: must not be negative, got -1"},
         std::pair{"metric_samples: many\n", "bad.yaml:3: metric_samples: expected an integer, got 'many'"},
         std::pair{"sensors: [[kinect_v1]]\n", "bad.yaml:3: sensors[0]: expected a non-empty string"},
@@ -500,16 +498,6 @@ TEST_F(cli_EndToEnd, RunComparesSupervisedWithAutonomous) {
   const std::string html = Slurp(dir_ / "out" / "report" / "index.html");
   EXPECT_NE(html.find("autonomous vs supervised, per object"), std::string::npos);
   EXPECT_NE(html.find("<th scope=\"col\">autonomous fscore</th><th scope=\"col\">supervised fscore</th>"), std::string::npos);
-  Write("bad.yaml", "name: bad\nscenes: [tabletop/box_can]\nmethods: [autonomous, guessing]\n");
-  const Ran b = S2g("run bad.yaml -o out2");
-  EXPECT_EQ(b.status, 2);
-  EXPECT_NE(b.err.find("unknown method 'guessing'"), std::string::npos) << b.err;
-  EXPECT_FALSE(fs::exists(dir_ / "out2"));
-  Write("bad_views.yaml", "name: bad\nscenes: [tabletop/box_can]\nviews: all\n");
-  const Ran v = S2g("run bad_views.yaml -o out2");
-  EXPECT_EQ(v.status, 2);
-  EXPECT_NE(v.err.find("views must be 'first' or 'scene', got 'all'"), std::string::npos) << v.err;
-  EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
 // A run killed with kill -9 part-way and rerun with the same command resumes it: one run, every
