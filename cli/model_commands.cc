@@ -91,6 +91,10 @@ void AddModelCommand(CLI::App& app) {
     const auto r = modeling::ModelScan(cloud, o);
     Check(r.status.ok() ? r.status : core::Status::Fail(a.scan + ": " + r.status.message()));
     Check(modeling::WriteWorldModel(a.out, r.world, r.segments));
+    if (!r.world.empty_reason.empty()) {
+      std::cout << "model " << a.scan << ": empty, " << r.world.empty_reason << "\n-> " << a.out << "\n";
+      return;
+    }
     const auto& sp = r.world.support_planes[0].plane.plane;
     std::cout << "model " << a.scan << ": up [" << r.world.derived.up.transpose() << "] (" << r.world.derived.up_source << ", "
               << r.world.derived.up_from_image_up_deg << " deg from the image's up), support plane normal ["

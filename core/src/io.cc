@@ -4,15 +4,18 @@
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <system_error>
+#include <tuple>
 #include <unistd.h>
 
 namespace s2g::core {
@@ -31,7 +34,31 @@ Status CheckReadable(const fs::path& path) {
   return Status::Ok();
 }
 
+// A file of data (a scan, a mesh): readable, and not empty.
+Status CheckDataFile(const fs::path& path) {
+  if (Status s = CheckReadable(path); !s) return s;
+  std::error_code ec;
+  if (fs::file_size(path, ec) == 0 && !ec) return Status::Fail(Quote(path) + ": empty file (0 bytes)");
+  return Status::Ok();
+}
+
 // ------------------------------------------------------------------------------------------ PCD
+
+// PCD's name of a field type ("F4", "U1", ...), for messages.
+std::string FieldTypeName(std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::INT8: return "I1";
+    case pcl::PCLPointField::UINT8: return "U1";
+    case pcl::PCLPointField::INT16: return "I2";
+    case pcl::PCLPointField::UINT16: return "U2";
+    case pcl::PCLPointField::INT32: return "I4";
+    case pcl::PCLPointField::UINT32: return "U4";
+    case pcl::PCLPointField::FLOAT32: return "F4";
+    case pcl::PCLPointField::FLOAT64: return "F8";
+    default: return "unknown (" + std::to_string(datatype) + ")";
+  }
+}
+
 double FieldValue(const std::uint8_t* p, std::uint8_t datatype) {
   switch (datatype) {
     case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
@@ -81,18 +108,50 @@ std::string LzfError(const std::vector<unsigned char>& in, std::size_t out_size)
   return "";
 }
 
-Status CheckPcdBody(const fs::path& path) {
+// A VIEWPOINT quaternion's norm may differ from 1 by this (six printed digits, as PCL writes them, and
+// tools that round further).
+constexpr double kMaxQuaternionNormError = 1e-3;
+
+// A VIEWPOINT's seven numbers: a position within kMaxCoordinateM of the origin and a quaternion
+// w x y z of about unit length.
+Status CheckViewpoint(const fs::path& path, const std::string& numbers) {
+  auto Trimmed = [](const std::string& t) {
+    const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  std::vector<double> v;
+  std::istringstream in(numbers);
+  for (std::string word; in >> word;) {
+    char* end = nullptr;
+    v.push_back(std::strtod(word.c_str(), &end));
+    if (*end != '\0') v.back() = std::nan("");
+  }
+  const bool ok = v.size() == 7 && std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }) &&
+                  std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])}) <= kMaxCoordinateM &&
+                  std::abs(std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]) - 1.0) < kMaxQuaternionNormError;
+  if (ok) return Status::Ok();
+  return Status::Fail(Quote(path) + ": VIEWPOINT must be a position within " + std::to_string(static_cast<int>(kMaxCoordinateM)) +
+                      " m of the origin and a unit quaternion (w x y z), got '" + Trimmed(numbers) + "'");
+}
+
+// Checks a PCD's body against its header (PCL reads short or corrupt bodies without complaint).
+// Returns the number of header lines when the data is ascii (the line of point i is that + i + 1),
+// else 0.
+Result<std::size_t> CheckPcdBody(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
   std::string line, data_kind;
-  std::size_t points = 0, point_bytes = 0;
+  std::size_t points = 0, point_bytes = 0, header_lines = 0;
   std::vector<std::size_t> sizes, counts;
   while (std::getline(f, line)) {
+    ++header_lines;
     std::istringstream ss(line);
     std::string key;
     ss >> key;
     if (key == "SIZE") { std::size_t v; while (ss >> v) sizes.push_back(v); }
     if (key == "COUNT") { std::size_t v; while (ss >> v) counts.push_back(v); }
     if (key == "POINTS") ss >> points;
+    if (key == "VIEWPOINT")  // checked here: PCL leaves the pose undefined when a number does not parse
+      if (Status v = CheckViewpoint(path, line.substr(line.find(key) + key.size())); !v) return v;
     if (key == "DATA") { ss >> data_kind; break; }
   }
   if (data_kind.empty()) return Status::Fail(Quote(path) + ": not a PCD file (no DATA line in the header)");
@@ -123,11 +182,31 @@ Status CheckPcdBody(const fs::path& path) {
     f.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(compressed));
     if (const std::string e = LzfError(packed, unpacked); !e.empty())
       return Status::Fail(Quote(path) + ": corrupt PCD: binary_compressed data: " + e);
-  } else if (data_kind != "ascii") {
+  } else if (data_kind == "ascii") {
+    return header_lines;
+  } else {
     return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind + "'");
   }
-  return Status::Ok();
+  return std::size_t{0};
 }
+
+// Where point i of a PCD is, for a message: its index, its pixel when organized, its line when ascii.
+std::string PointPlace(std::size_t i, const pcl::PCLPointCloud2& c2, std::size_t ascii_header_lines) {
+  std::string s = "point " + std::to_string(i);
+  if (c2.height > 1) s += " (row " + std::to_string(i / c2.width) + ", column " + std::to_string(i % c2.width) + ")";
+  if (ascii_header_lines > 0) s += " at line " + std::to_string(ascii_header_lines + i + 1);
+  return s;
+}
+
+// A coordinate of a scan: finite and within kMaxCoordinateM of the origin, or NaN (no return).
+bool CoordinateOk(double v) { return std::isnan(v) || std::abs(v) <= kMaxCoordinateM; }
+
+// A normal's component: within [-1, 1] up to float rounding (and the slack of tools that write
+// normals unnormalized to a few parts in a thousand).
+constexpr double kMaxNormalComponent = 1.01;
+
+// An index field's value (label, view, part): a whole number that fits an unsigned 32-bit integer.
+bool IndexOk(double v) { return v >= 0 && v <= 4294967295.0 && v == std::floor(v); }
 // PCL 1.13 prints VIEWPOINT with the stream's default 6 significant digits (2 um at 1 m, 20 um at
 // 10 m); rewrite that header line with full float precision.
 Status RewriteViewpoint(const fs::path& file, const Pose& X_WS) {
@@ -154,31 +233,37 @@ Status RewriteViewpoint(const fs::path& file, const Pose& X_WS) {
 }
 }  // namespace
 
+void SilencePclConsole() {
+  static std::once_flag once;
+  std::call_once(once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
+}
+
 Result<PointCloud> ReadPcd(const fs::path& path) {
-  if (Status s = CheckReadable(path); !s) return s;
-  if (Status s = CheckPcdBody(path); !s) return s;
+  if (Status s = CheckDataFile(path); !s) return s;
+  const Result<std::size_t> ascii_header_lines = CheckPcdBody(path);
+  if (!ascii_header_lines.ok()) return ascii_header_lines.status();
   pcl::PCLPointCloud2 c2;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0;
   pcl::PCDReader reader;
   int rc;
-  // PCL's own console messages would come as a second, unnamed line beside ours: its failures are
-  // reported below with the file's name.
-  const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
+    SilencePclConsole();
     rc = reader.read(path.string(), c2, origin, orientation, version);
   } catch (const std::exception& e) {
-    pcl::console::setVerbosityLevel(verbosity);
     return Status::Fail(Quote(path) + ": cannot parse PCD: " + e.what());
   }
-  pcl::console::setVerbosityLevel(verbosity);
   if (rc < 0) return Status::Fail(Quote(path) + ": cannot parse PCD (PCL reader error " + std::to_string(rc) + ")");
   std::map<std::string, const pcl::PCLPointField*> fields;
   for (const auto& f : c2.fields) fields[f.name] = &f;
-  for (const char* k : {"x", "y", "z"})
+  for (const char* k : {"x", "y", "z"}) {
     if (!fields.count(k)) return Status::Fail(Quote(path) + ": PCD has no field '" + k + "'");
+    const std::uint8_t t = fields[k]->datatype;
+    if (t != pcl::PCLPointField::FLOAT32 && t != pcl::PCLPointField::FLOAT64)
+      return Status::Fail(Quote(path) + ": PCD field '" + k + "' is of type " + FieldTypeName(t) +
+                          "; coordinates must be floating point (TYPE F, SIZE 4 or 8)");
+  }
   const std::size_t n = static_cast<std::size_t>(c2.width) * c2.height;
   if (c2.data.size() < n * c2.point_step)
     return Status::Fail(Quote(path) + ": truncated PCD: " + std::to_string(c2.data.size()) + " bytes for " +
@@ -200,17 +285,38 @@ Result<PointCloud> ReadPcd(const fs::path& path) {
       const auto* f = fields.at(name);
       return FieldValue(pt + f->offset, f->datatype);
     };
+    auto bad = [&](const char* name, double v, const std::string& rule) {
+      std::ostringstream value;
+      value << v;
+      return Status::Fail(Quote(path) + ": " + PointPlace(i, c2, ascii_header_lines.value()) + ": " + name + " = " +
+                          value.str() + "; " + rule);
+    };
     const auto col = static_cast<Eigen::Index>(i);
-    cloud.xyz.col(col) << static_cast<float>(get("x")), static_cast<float>(get("y")), static_cast<float>(get("z"));
-    if (has_label) {
-      const double l = get("label");
-      cloud.label[i] = std::isfinite(l) && l >= 0 ? static_cast<std::uint32_t>(l) : 0u;
+    for (int k = 0; k < 3; ++k) {
+      const char* name = k == 0 ? "x" : k == 1 ? "y" : "z";
+      const double v = get(name);
+      if (!CoordinateOk(v))
+        return bad(name, v, "a coordinate must be finite and within " + std::to_string(static_cast<int>(kMaxCoordinateM)) +
+                                " m of the origin, or NaN for no return");
+      cloud.xyz(k, col) = static_cast<float>(v);
     }
-    if (has_view) cloud.view[i] = static_cast<std::uint32_t>(get("view"));
-    if (has_part) cloud.part[i] = static_cast<std::uint32_t>(get("part"));
+    if (has_label) {  // a label that is no index (NaN, negative: some tools' "none") is none
+      const double l = get("label");
+      cloud.label[i] = IndexOk(l) ? static_cast<std::uint32_t>(l) : kLabelNone;
+    }
+    for (auto [has, name, out] : {std::tuple{has_view, "view", &cloud.view}, std::tuple{has_part, "part", &cloud.part}}) {
+      if (!has) continue;
+      const double v = get(name);
+      if (!IndexOk(v)) return bad(name, v, std::string("a ") + name + " must be a whole number from 0 to 4294967295");
+      (*out)[i] = static_cast<std::uint32_t>(v);
+    }
     if (has_normals)
-      cloud.normals.col(col) << static_cast<float>(get("normal_x")), static_cast<float>(get("normal_y")),
-          static_cast<float>(get("normal_z"));
+      for (int k = 0; k < 3; ++k) {
+        const char* name = k == 0 ? "normal_x" : k == 1 ? "normal_y" : "normal_z";
+        const double v = get(name);
+        if (std::abs(v) > kMaxNormalComponent) return bad(name, v, "a normal's component must be within [-1, 1], or NaN");
+        cloud.normals(k, col) = static_cast<float>(v);
+      }
   }
   cloud.X_WS = Pose::Identity();
   cloud.X_WS.linear() = orientation.cast<double>().normalized().toRotationMatrix();
@@ -260,7 +366,9 @@ Status WritePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encod
   Eigen::Vector4f origin;
   origin << cloud.X_WS.translation().cast<float>(), 0.0f;
   const Eigen::Quaternionf orientation(cloud.X_WS.linear().cast<float>());
+  if (n == 0) encoding = PcdEncoding::kAscii;  // PCL's binary writers fill an empty cloud's body with a page of zeros
   return WriteAtomically(path, [&](const fs::path& tmp) {
+    SilencePclConsole();
     pcl::PCDWriter writer;
     int rc;
     switch (encoding) {
@@ -455,18 +563,39 @@ Result<TriangleMesh> ReadStl(const fs::path& path) {
     }
   }
   if (faces.empty()) return Status::Fail(Quote(path) + ": STL has no facets");
-  return FromLists(v, faces);
+  // STL repeats each vertex in every facet: vertices at one position become one, as MeshLab's
+  // import does, so a closed surface reads as closed (TriangleMesh::IsWatertight).
+  std::map<std::array<double, 3>, int> index;
+  std::vector<Eigen::Vector3d> welded;
+  std::vector<int> to(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto [it, added] = index.try_emplace({v[i].x(), v[i].y(), v[i].z()}, static_cast<int>(welded.size()));
+    if (added) welded.push_back(v[i]);
+    to[i] = it->second;
+  }
+  for (Eigen::Vector3i& f : faces) f = Eigen::Vector3i(to[static_cast<std::size_t>(f[0])], to[static_cast<std::size_t>(f[1])], to[static_cast<std::size_t>(f[2])]);
+  return FromLists(welded, faces);
 }
 
 }  // namespace
 
 Result<TriangleMesh> ReadMesh(const fs::path& path) {
-  if (Status s = CheckReadable(path); !s) return s;
+  if (Status s = CheckDataFile(path); !s) return s;
   const std::string ext = Ext(path);
-  if (ext == ".obj") return ReadObj(path);
-  if (ext == ".ply") return ReadPly(path);
-  if (ext == ".stl") return ReadStl(path);
-  return Status::Fail(Quote(path) + ": unknown mesh extension '" + ext + "' (expected .ply, .obj or .stl)");
+  if (ext != ".obj" && ext != ".ply" && ext != ".stl")
+    return Status::Fail(Quote(path) + ": unknown mesh extension '" + ext + "' (expected .ply, .obj or .stl)");
+  Result<TriangleMesh> mesh = ext == ".obj" ? ReadObj(path) : ext == ".ply" ? ReadPly(path) : ReadStl(path);
+  if (!mesh.ok()) return mesh;
+  const Eigen::Matrix3Xd& v = mesh.value().vertices;
+  for (Eigen::Index i = 0; i < v.cols(); ++i)
+    if (!v.col(i).allFinite() || v.col(i).cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+      std::ostringstream p;
+      p << v(0, i) << ", " << v(1, i) << ", " << v(2, i);
+      return Status::Fail(Quote(path) + ": vertex " + std::to_string(i) + " is (" + p.str() +
+                          "); a vertex must be finite and within " + std::to_string(static_cast<int>(kMaxCoordinateM)) +
+                          " m of the origin");
+    }
+  return mesh;
 }
 
 Status WriteMesh(const fs::path& path, const TriangleMesh& mesh) {

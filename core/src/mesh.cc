@@ -1,6 +1,8 @@
 #include "s2g/core/mesh.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cassert>
 #include <cmath>
 #include <numeric>
@@ -389,6 +391,32 @@ bool AabbTree::Contains(const Eigen::Vector3d& p) const {
     if (RayTriangle(p, d, impl_->V(f, 0), impl_->V(f, 1), impl_->V(f, 2)) > 0.0) ++crossings;
   });
   return crossings % 2 == 1;
+}
+
+SurfaceTopology CheckSurfaceTopology(const TriangleMesh& mesh) {
+  // Vertex ids by position: the first vertex at each position stands for all of them.
+  std::map<std::array<double, 3>, int> first;
+  std::vector<int> id(static_cast<std::size_t>(mesh.vertices.cols()));
+  for (Eigen::Index v = 0; v < mesh.vertices.cols(); ++v)
+    id[static_cast<std::size_t>(v)] =
+        first.try_emplace({mesh.vertices(0, v), mesh.vertices(1, v), mesh.vertices(2, v)}, static_cast<int>(v)).first->second;
+  std::map<std::pair<int, int>, int> faces_of;  // undirected edge -> its faces
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Eigen::Vector3i t = mesh.faces.col(f);
+    const int a = id[static_cast<std::size_t>(t[0])], b = id[static_cast<std::size_t>(t[1])], c = id[static_cast<std::size_t>(t[2])];
+    if (a == b || b == c || c == a) continue;  // collapsed to a line or point
+    for (auto [u, w] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) ++faces_of[{std::min(u, w), std::max(u, w)}];
+  }
+  SurfaceTopology t;
+  for (const auto& [edge, n] : faces_of) {
+    if (n == 2) continue;
+    (n == 1 ? t.open_edges : t.nonmanifold_edges) += 1;
+    if (t.open_edges + t.nonmanifold_edges == 1) {
+      t.example_a = mesh.vertices.col(edge.first);
+      t.example_b = mesh.vertices.col(edge.second);
+    }
+  }
+  return t;
 }
 
 MassProperties ComputeMassProperties(const core::TriangleMesh& mesh) {

@@ -514,10 +514,18 @@ void AddGraspResults(const GraspRun& run, SceneMetrics& metrics) {
   }
 }
 
+namespace {
+// A failed trial's error, or the reason an ok trial's model is empty (the scan held no scene), or "".
+std::string TrialMessage(const TrialOutcome& o) {
+  if (!o.status.ok()) return o.status.message();
+  return o.model.world.empty_reason.empty() ? "" : "empty model: " + o.model.world.empty_reason;
+}
+}  // namespace
+
 TrialRecord MakeTrialRecord(const TrialOutcome& o, const std::string& run_id, std::int64_t trial_id, const std::string& artifacts) {
   TrialRecord r;
   r.trial = {run_id,   trial_id, o.spec.scene, o.scan.sensor.name, o.spec.seed, o.spec.method, GripperLabel(o.spec.gripper), o.spec.noise, o.status.ok() ? "ok" : "failed",
-             o.status.ok() ? "" : o.status.message(), artifacts};
+             TrialMessage(o), artifacts};
   for (const ObjectMetrics& m : o.metrics.objects) r.objects.push_back({m.name, m.gt_type, m.model_type});
   r.measurements = Measure(o.metrics);
   r.timings = {{"scan", o.seconds_scan}, {"model", o.seconds_model}, {"grasp", o.seconds_grasp}, {"eval", o.seconds_eval}};

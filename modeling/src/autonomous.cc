@@ -144,6 +144,10 @@ struct Segment {
   std::vector<int> points;
 };
 
+// Fewer returns than this hold no scene to model (a support plane and an object need more; chosen,
+// not from the papers): the model is empty, with that reason.
+constexpr std::size_t kMinScenePoints = 100;
+
 // Stage "support": the dominant plane within support_max_tilt_deg of up. A first fit at the nominal
 // threshold measures the noise on it; the final inliers lie within 3 sigma of the noise at their range.
 // Range sensors' noise grows with range (the Kinect's with its square), so the noise is measured per
@@ -1005,6 +1009,11 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::move(result);
   };
+  // A valid scan that holds no scene: an empty model that says why (issue 10), not a failure.
+  auto no_scene = [&](const std::string& reason) {
+    result.world.empty_reason = reason;
+    return done(Status::Ok());
+  };
   result.segments = scan;
   result.segments.normals.resize(3, 0);
   result.segments.label.assign(scan.size(), core::kLabelNone);
@@ -1013,9 +1022,10 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   auto assign = [&](const std::vector<int>& idx_in_P, std::uint32_t label) {
     for (int i : idx_in_P) result.segments.label[static_cast<std::size_t>(valid.index[static_cast<std::size_t>(i)])] = label;
   };
-  if (valid.index.size() < 100)
-    return done(Status::Fail("modeling: the scan has only " + std::to_string(valid.index.size()) +
-                             " points with a return (at least 100 are needed)"));
+  if (valid.index.size() < kMinScenePoints)
+    return no_scene("the scan has only " + std::to_string(valid.index.size()) + " point" +
+                    (valid.index.size() == 1 ? "" : "s") + " with a return (at least " + std::to_string(kMinScenePoints) +
+                    " are needed)");
   core::Rng rng(o.seed, 1);
   const Eigen::Vector3d viewpoint = scan.X_WS.translation();
   clock.Stage("valid points");
@@ -1027,7 +1037,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     derived.up_source = "given";
   } else {
     const UpDetection up = DetectUp(P, scan.X_WS, o, rng);
-    if (!up.status.ok()) return done(Status::Fail("modeling: " + up.status.message()));
+    if (!up.status.ok()) return no_scene(up.status.message());
     derived.up = up.up;
     derived.up_source = "detected";
   }
@@ -1037,7 +1047,7 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
   const NormalSample sample = SampleNormals(P, viewpoint, o);
   clock.Stage("support normals");
   Support support = FindSupport(P, sample, viewpoint, derived, o, rng);
-  if (!support.status.ok()) return done(Status::Fail("modeling: " + support.status.message()));
+  if (!support.status.ok()) return no_scene(support.status.message());
   derived.noise_sigma_m = support.noise_sigma_m;
   derived.noise_sigma_by_range_m = support.sigma_by_range;
   derived.range_bin_m = kRangeBinM;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "freeform.h"
+#include "s2g/core/io.h"
 #include "nearest.h"
 #include "point_grid.h"
 #include "robust_stats.h"
@@ -43,6 +44,7 @@ core::TriangleMesh TriangulatePoints(const OrientedPoints& points, const std::ve
   const double median = Median(std::move(spacing));
   const std::vector<int> kept = stride > 1 && median > 0 ? Thinned(points.p, idx, stride * median) : idx;
   if (kept.size() < 3) return mesh;
+  core::SilencePclConsole();
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   cloud->reserve(kept.size());
   for (int i : kept) {

@@ -185,6 +185,7 @@ Status WriteWorldModel(const fs::path& dir_given, const WorldModel& model, const
                   {"noise_sigma_by_range_m", model.derived.noise_sigma_by_range_m},
                   {"range_bin_m", model.derived.range_bin_m},
                   {"inlier_threshold_m", model.derived.inlier_threshold_m}};
+  if (!model.empty_reason.empty()) j["empty_reason"] = model.empty_reason;
   j["support_planes"] = json::array();
   for (const auto& s : model.support_planes)
     j["support_planes"].push_back({{"label", s.label},
@@ -276,6 +277,10 @@ core::Result<WorldModel> ReadWorldModel(const fs::path& path) {
         }
         w.derived.range_bin_m = Num(d, "range_bin_m", "derived");
       }
+    }
+    if (j.contains("empty_reason")) {
+      if (!j["empty_reason"].is_string()) throw FieldError{"empty_reason: expected a string"};
+      w.empty_reason = j["empty_reason"].get<std::string>();
     }
     const json& sp = At(j, "support_planes", "world");
     for (std::size_t i = 0; i < sp.size(); ++i) {

@@ -120,7 +120,7 @@ ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
         if (stage == s) v = seconds;
       row.push_back(v ? Fixed(*v, 2) : "–");
     }
-    row.push_back(r.trial.status == "ok" ? "ok" : r.trial.message);
+    row.push_back(r.trial.message.empty() ? r.trial.status : r.trial.status + ": " + r.trial.message);
     t.rows.push_back(std::move(row));
   }
   return t;
@@ -332,7 +332,7 @@ Status WriteTrialPage(const fs::path& dir, const std::string& file, const TrialR
                NoiseLabel(r.trial.noise) + ", seed " +
                std::to_string(r.trial.seed) + ", " + r.trial.method + ", " + r.trial.gripper;
   page.links.push_back({"index.html", "← experiment report"});
-  page.summary = "Status: " + (r.trial.status == "ok" ? std::string("ok") : r.trial.status + ": " + r.trial.message) +
+  page.summary = "Status: " + (r.trial.message.empty() ? r.trial.status : r.trial.status + ": " + r.trial.message) +
                  ". Artifacts (scan, model, grasps, metrics): " + r.trial.artifacts + ", beside the results database.";
   std::vector<TrialRecord> one = {r};
   page.tables.push_back({"Objects", ObjectsTable(one)});

@@ -403,6 +403,16 @@ namespace {
 // Segments around a lathe's tubes (its body has 96).
 constexpr int kTubeSegments = 24;
 
+// "1 edge borders", "2 edges border", for messages.
+std::string Edges(std::size_t n) { return std::to_string(n) + (n == 1 ? " edge borders" : " edges border"); }
+
+// "(x, y, z)", for messages.
+std::string Point3(const Eigen::Vector3d& p) {
+  std::ostringstream o;
+  o << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return o.str();
+}
+
 // The object's mesh and primitive in its own frame.
 Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec& o) {
   switch (o.shape) {
@@ -446,6 +456,12 @@ Result<std::pair<core::TriangleMesh, Primitive>> ObjectGeometry(const ObjectSpec
       if (const double span = m.value().Bounds().sizes().maxCoeff(); span > kMaxSceneLengthM)
         return Status::Fail("mesh file '" + o.file.string() + "' spans " + std::to_string(span) + " m, more than " +
                             std::to_string(static_cast<int>(kMaxSceneLengthM)) + " m (units other than metres?)");
+      if (const core::SurfaceTopology t = core::CheckSurfaceTopology(m.value()); !t.closed())
+        return Status::Fail("mesh file '" + o.file.string() + "' " +
+                            (t.open_edges ? "is open: " + Edges(t.open_edges) + " one face only"
+                                          : "is not manifold: " + Edges(t.nonmanifold_edges) + " three faces or more") +
+                            " (one from " + Point3(t.example_a) + " to " + Point3(t.example_b) +
+                            "); an object must be the closed surface of a solid");
       return std::make_pair(std::move(m).value(), Primitive());
     }
   }
@@ -517,7 +533,7 @@ Status CheckObjectsApart(const Scene& scene) {
   std::vector<char> solid(n);
   std::vector<Eigen::AlignedBox3d> bounds(n);
   for (std::size_t i = 0; i < n; ++i) {
-    solid[i] = !IsSlab(scene.objects[i]) && scene.objects[i].mesh.IsWatertight();
+    solid[i] = !IsSlab(scene.objects[i]) && core::CheckSurfaceTopology(scene.objects[i].mesh).closed();  // STL files too
     if (solid[i]) bounds[i] = scene.objects[i].mesh.Bounds();
   }
   const auto tree_of = [&](std::size_t i) -> const core::AabbTree& {

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <csignal>
@@ -135,7 +136,11 @@ TEST_F(cli_EndToEnd, MalformedScenesGiveOneMessageWithFileLineAndKey) {
       {"  - {name: can, shape: cylinder, radius: 0.035, height: 0.11, position: [0.0, 0.0]}\n"
        "  - {name: box, shape: box, size: [0.1, 0.1, 0.1], position: [0.06, 0.0]}",
        "objects 'can' and 'box' interpenetrate by 25.0 mm"},
+      {"  - {name: can, shape: mesh, file: open.obj, position: [0.0, 0.0]}", "open.obj' is open: 3 edges border one face only"},
+      {"  - {name: can, shape: mesh, file: empty.obj, position: [0.0, 0.0]}", "empty.obj: empty file (0 bytes)"},
   };
+  Write("open.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  Write("empty.obj", "");
   for (const auto& c : cases) {
     Write("bad.yaml", SceneWith(c.line));
     const Ran r = S2g("scan bad.yaml -o scan.pcd");
@@ -143,7 +148,7 @@ TEST_F(cli_EndToEnd, MalformedScenesGiveOneMessageWithFileLineAndKey) {
     EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << r.err;
     EXPECT_EQ(Lines(r.err), 1) << r.err;
-    ExpectOnly({"bad.yaml"});
+    ExpectOnly({"bad.yaml", "open.obj", "empty.obj"});
   }
   // The line number is that of the offending object (line 4 of the file).
   Write("bad.yaml", SceneWith(cases[0].line));
@@ -370,24 +375,94 @@ TEST_F(cli_EndToEnd, ModelWithMlsAndJumpEdgeFilter) {
 
 // An empty cloud, one of NaNs only and one of a single point: exit 2, the file and what is missing
 // named, no model folder left.
-TEST_F(cli_EndToEnd, ModelOfDegenerateCloudsSaysWhatIsMissing) {
-  auto pcd = [](int n, const std::string& point) {
-    std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
-                    std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) + "\nDATA ascii\n";
-    for (int i = 0; i < n; ++i) s += point + "\n";
-    return s;
-  };
-  Write("empty.pcd", pcd(0, ""));
-  Write("nan.pcd", pcd(50, "nan nan nan"));
-  Write("one.pcd", pcd(1, "0.1 0.2 1.0"));
-  for (const char* name : {"empty.pcd", "nan.pcd", "one.pcd"}) {
-    const Ran r = S2g(std::string("model ") + name + " -o model");
-    EXPECT_EQ(r.status, 2) << name;
-    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("points with a return"), std::string::npos) << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+// An ascii PCD of n copies of `point` ("x y z"), with `fields`/`types` for other layouts.
+std::string AsciiPcd(int n, const std::string& point, const std::string& fields = "x y z", const std::string& types = "F F F",
+                     const std::string& viewpoint = "0 0 0 1 0 0 0") {
+  std::string size, count;
+  for (std::size_t k = 0, words = 1 + std::count(fields.begin(), fields.end(), ' '); k < words; ++k) size += " 4", count += " 1";
+  std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS " + fields + "\nSIZE" + size + "\nTYPE " + types + "\nCOUNT" + count +
+                  "\nWIDTH " + std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT " + viewpoint + "\nPOINTS " + std::to_string(n) + "\nDATA ascii\n";
+  for (int i = 0; i < n; ++i) s += point + "\n";
+  return s;
+}
+
+// Valid clouds that hold no scene (issue 10): an empty model with the reason, exit 0, and nothing on
+// stderr (no library's console lines); the empty model reads back, and grasping it plans nothing.
+TEST_F(cli_EndToEnd, ModelOfACloudWithNoSceneIsEmptyWithTheReason) {
+  Write("empty.pcd", AsciiPcd(0, ""));
+  Write("nan.pcd", AsciiPcd(50, "nan nan nan"));
+  Write("one.pcd", AsciiPcd(1, "0.1 0.2 1.0"));
+  Write("same.pcd", AsciiPcd(500, "0.1 0.2 1.0"));  // 500 duplicates of one point
+  const std::pair<const char*, const char*> cases[] = {
+      {"empty.pcd", "the scan has only 0 points with a return (at least 100 are needed)"},
+      {"nan.pcd", "the scan has only 0 points with a return (at least 100 are needed)"},
+      {"one.pcd", "the scan has only 1 point with a return (at least 100 are needed)"},
+      {"same.pcd", "no plane holds 5% of the points, so up cannot be detected (give --up)"},
+      {"same.pcd --up 0 0 1", "no support plane within 15 deg of up (given) holds 5% of the points"}};
+  for (const auto& [args, reason] : cases) {
+    const Ran r = S2g(std::string("model ") + args + " -o model");
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    EXPECT_EQ(r.err, "") << args;
+    EXPECT_NE(r.out.find(std::string(": empty, ") + reason), std::string::npos) << r.out;
+    const std::string world = Slurp(dir_ / "model" / "world.json");
+    EXPECT_NE(world.find(std::string("\"empty_reason\": \"") + reason), std::string::npos) << world;
+    EXPECT_NE(world.find("\"objects\": []"), std::string::npos) << world;
+    EXPECT_NE(Slurp(dir_ / "model" / "segments.pcd").find("\nPOINTS "), std::string::npos);
   }
-  ExpectOnly({"empty.pcd", "nan.pcd", "one.pcd"});
+  ASSERT_EQ(S2g("model empty.pcd -o model").status, 0);
+  const Ran g = S2g("grasp model/world.json --scene tabletop/box_can -o grasps.json");
+  EXPECT_EQ(g.status, 0) << g.err;
+  EXPECT_EQ(g.err, "");
+}
+
+// Bad seed files (issue 10): unknown keys with the nearest valid one, wrong YAML types, collinear or
+// coincident seeds; one line with file, line and field, exit 2, no model.
+TEST_F(cli_EndToEnd, BadSeedFilesNameFileLineAndField) {
+  Write("scan.pcd", AsciiPcd(200, "0.1 0.2 1.0"));
+  const std::pair<const char*, const char*> cases[] = {
+      {"operations:\n  - {op: plane, id: f, sead: [0, 0, 1]}\n", "seeds.yaml:2: operations[0] (plane 'f'): unknown key 'sead' (did you mean 'seed'?"},
+      {"operations:\n  - {op: plane, id: f, seed: 5}\n", "seeds.yaml:2: operations[0] (plane 'f').seed: expected a list of 3 numbers"},
+      {"operations: {op: plane}\n", "seeds.yaml:1: operations"},
+      {"operations:\n  - {op: plane, id: f, seeds: [[0, 0, 1], [0.1, 0, 1], [0.2, 0, 1]]}\n", "collinear"},
+      {"operations:\n  - {op: plane, id: f, seeds: [[0, 0, 1], [0, 0, 1], [0, 0.1, 1]]}\n", "coincide"},
+      {"operations:\n  - {op: cylinder, id: c, seeds: [[0, 0, 1], [0, 0, 1.1], [0, 0, 1.05], [0, 0, 1.07]]}\n", "collinear"}};
+  for (const auto& [yaml, says] : cases) {
+    Write("seeds.yaml", yaml);
+    const Ran r = S2g("model scan.pcd --seeds seeds.yaml -o model");
+    EXPECT_EQ(r.status, 2) << yaml;
+    EXPECT_NE(r.err.find(says), std::string::npos) << "expected '" << says << "' in: " << r.err;
+    EXPECT_NE(r.err.find("seeds.yaml:"), std::string::npos) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    ExpectOnly({"scan.pcd", "seeds.yaml"});
+  }
+}
+
+// Clouds that cannot be scans (issue 10): one line naming the file, the point and the field and the
+// rule, exit 2, no model folder.
+TEST_F(cli_EndToEnd, ImpossibleCloudValuesNameThePointAndField) {
+  struct Case {
+    std::string pcd, says;
+  };
+  const Case cases[] = {
+      {AsciiPcd(3, "0.1 inf 1"), "point 0 at line 12: y = inf; a coordinate must be finite and within 1000 m of the origin, or NaN for no return"},
+      {AsciiPcd(3, "-inf 0 1"), "point 0 at line 12: x = -inf; a coordinate must be finite"},
+      {AsciiPcd(3, "0 0 1e6"), "point 0 at line 12: z = 1e+06; a coordinate must be finite and within 1000 m"},
+      {AsciiPcd(3, "1 2 3", "x y z", "U F F"), "PCD field 'x' is of type U4; coordinates must be floating point (TYPE F, SIZE 4 or 8)"},
+      {AsciiPcd(3, "0 0 1 -1", "x y z view", "F F F I"), "point 0 at line 12: view = -1; a view must be a whole number from 0 to 4294967295"},
+      {AsciiPcd(3, "0 0 1 1.5", "x y z part", "F F F F"), "point 0 at line 12: part = 1.5; a part must be a whole number"},
+      {AsciiPcd(3, "0 0 1 0 5 0", "x y z normal_x normal_y normal_z", "F F F F F F"),
+       "point 0 at line 12: normal_y = 5; a normal's component must be within [-1, 1], or NaN"},
+      {AsciiPcd(3, "0 0 1", "x y z", "F F F", "0 0 inf 1 0 0 0"), "VIEWPOINT must be a position within 1000 m of the origin and a unit quaternion"},
+      {AsciiPcd(3, "0 0 1", "x y z", "F F F", "0 0 0 0 0 0 0"), "VIEWPOINT must be a position within 1000 m of the origin and a unit quaternion"},
+      {"", "empty file (0 bytes)"}};
+  for (const Case& c : cases) {
+    Write("bad.pcd", c.pcd);
+    const Ran r = S2g("model bad.pcd -o model");
+    EXPECT_EQ(r.status, 2) << c.says;
+    EXPECT_NE(r.err.find("bad.pcd: " + c.says), std::string::npos) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    ExpectOnly({"bad.pcd"});
+  }
 }
 
 // Noise multipliers: the sensor's noise magnitudes scaled (the sidecar says so, the other parameters

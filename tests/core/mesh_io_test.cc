@@ -71,7 +71,8 @@ TEST_F(core_MeshIo, ObjRoundTripKeepsVerticesAndFaces) {
   }
 }
 
-// STL stores a triangle soup: each facet has its own three corners, in order.
+// STL stores a triangle soup, each facet its own three corners, in order: read back, the corners at
+// one position are one vertex again, so a closed mesh is closed.
 TEST_F(core_MeshIo, StlRoundTripKeepsEveryFacet) {
   for (const TriangleMesh& m : {TestBox(), TestCylinder()}) {
     const fs::path path = dir_ / "m.stl";
@@ -81,7 +82,9 @@ TEST_F(core_MeshIo, StlRoundTripKeepsEveryFacet) {
     ASSERT_TRUE(r.ok()) << r.status().message();
     const TriangleMesh& s = r.value();
     ASSERT_EQ(s.num_faces(), m.num_faces());
-    ASSERT_EQ(s.num_vertices(), 3 * m.num_faces());
+    ASSERT_EQ(s.num_vertices(), m.num_vertices());
+    EXPECT_TRUE(m.IsWatertight());
+    EXPECT_TRUE(s.IsWatertight());
     double max_err = 0.0;
     for (Eigen::Index f = 0; f < m.faces.cols(); ++f)
       for (int k = 0; k < 3; ++k)

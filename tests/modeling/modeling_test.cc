@@ -511,5 +511,27 @@ TEST(modeling_Pipeline, SameSeedSameWorld) {
   EXPECT_EQ(a.segments.label, b.segments.label);
 }
 
+// Every point twice (issue 10's duplicate points: a cloud merged with itself): the same objects, of
+// the same types, in the same places, and no NaN anywhere.
+TEST(modeling_Pipeline, DuplicatedPointsGiveTheSameObjects) {
+  const scenes::Scene scene = testing::BuiltInScene("tabletop/box_can");
+  const core::PointCloud once = testing::Unorganized(testing::KinectScan(scene, 1));
+  std::vector<int> twice;
+  for (int i = 0; i < static_cast<int>(once.size()); ++i) twice.insert(twice.end(), {i, i});
+  AutonomousOptions o;
+  o.seed = 1;
+  const ModelingResult a = ModelScan(once, o), b = ModelScan(once.Select(twice), o);
+  ASSERT_TRUE(a.status.ok() && b.status.ok()) << b.status.message();
+  ASSERT_EQ(a.world.objects.size(), 2u);
+  ASSERT_EQ(b.world.objects.size(), a.world.objects.size());
+  for (const ModeledObject& x : a.world.objects) {
+    const ModeledObject* y = MatchByCentre(b.world, x.mesh.Bounds().center());
+    ASSERT_NE(y, nullptr);
+    EXPECT_EQ(y->type(), x.type());
+    EXPECT_TRUE(y->mesh.vertices.allFinite());
+    EXPECT_LT((y->mesh.Bounds().sizes() - x.mesh.Bounds().sizes()).cwiseAbs().maxCoeff(), 0.003) << x.type();
+  }
+}
+
 }  // namespace
 }  // namespace s2g::modeling

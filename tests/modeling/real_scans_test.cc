@@ -185,9 +185,11 @@ TEST(modeling_DetectUp, CloudWithoutAPlaneSaysSo) {
   core::Rng rng(7, 0);
   for (Eigen::Index i = 0; i < c.xyz.cols(); ++i)  // points filling a 2 m cube: no plane holds 5% of them
     c.xyz.col(i) = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(1, 3)).cast<float>();
-  const ModelingResult r = ModelScan(c, AutonomousOptions{});
-  ASSERT_FALSE(r.status.ok());
-  EXPECT_NE(r.status.message().find("up cannot be detected"), std::string::npos) << r.status.message();
+  const ModelingResult r = ModelScan(c, AutonomousOptions{});  // a valid cloud, no scene: an empty model that says why
+  ASSERT_TRUE(r.status.ok()) << r.status.message();
+  EXPECT_TRUE(r.world.objects.empty());
+  EXPECT_TRUE(r.world.support_planes.empty());
+  EXPECT_NE(r.world.empty_reason.find("up cannot be detected"), std::string::npos) << r.world.empty_reason;
 }
 
 }  // namespace

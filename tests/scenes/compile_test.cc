@@ -456,20 +456,48 @@ TEST(scenes_ImpossibleObjects, InterpenetratingObjectsAreRefusedNamingBothAndThe
   EXPECT_TRUE(CompileScene(LoadSceneSpec("industrial/vermiculite_pit").value()).ok());
 }
 
-// A mesh file with no surface (its one face of zero area) or of another unit (a 150 m span: the
-// file is in millimetres) is refused as an object, naming the file (issue 10).
+// A mesh file with no surface (its one face of zero area), of another unit (a 150 m span: the file
+// is in millimetres), open, not manifold, with a vertex at NaN or empty is refused as an object,
+// naming the file (issue 10).
 TEST(scenes_ImpossibleObjects, MeshFilesWithoutASurfaceOrOfAbsurdSizeAreRefused) {
   TempDir dir("badmesh");
   Spit(dir / "flat.obj", "v 0 0 0\nv 0.1 0 0\nv 0.2 0 0\nf 1 2 3\n");
   Spit(dir / "mm.obj", "v 0 0 0\nv 150 0 0\nv 0 150 0\nv 0 0 150\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  // A tetrahedron of 10 cm; without its last face (open); two of them sharing an edge (4 faces on it);
+  // a vertex 2 km away or at NaN; an empty file. As STL facets (every vertex repeated), the tetrahedron is closed.
+  const std::string v = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n", f = "f 1 3 2\nf 1 2 4\nf 1 4 3\n";
+  Spit(dir / "open.obj", v + f);
+  Spit(dir / "bowtie.obj", v + f + "f 2 3 4\nv 0 -0.1 0\nv 0 0 -0.1\nf 1 5 2\nf 1 2 6\nf 1 6 5\nf 2 5 6\n");
+  Spit(dir / "far.obj", "v 0 0 0\nv 0.1 0 0\nv 0 2000 0\nv 0 0 0.1\n" + f + "f 2 3 4\n");
+  std::string nan_stl(80, ' ');  // a binary STL of one facet whose first vertex is (0, NaN, 0)
+  const std::uint32_t facets = 1;
+  const float facet[12] = {0, 0, 1, 0, std::nanf(""), 0, 0.1f, 0, 0, 0, 0.1f, 0};
+  nan_stl.append(reinterpret_cast<const char*>(&facets), 4).append(reinterpret_cast<const char*>(facet), 48).append(2, '\0');
+  Spit(dir / "nan.stl", nan_stl);
+  Spit(dir / "empty.obj", "");
+  std::string stl = "solid t\n";
+  for (const char* facet : {"0 0 0  0 0.1 0  0.1 0 0", "0 0 0  0.1 0 0  0 0 0.1", "0 0 0  0 0 0.1  0 0.1 0", "0.1 0 0  0 0.1 0  0 0 0.1"})
+    stl += std::string("facet normal 0 0 0\nouter loop\n") + "vertex " + facet + "\nendloop\nendfacet\n";
+  for (std::size_t at = stl.find("  "); at != std::string::npos; at = stl.find("  ", at)) stl.replace(at, 2, "\nvertex ");
+  Spit(dir / "tet.stl", stl + "endsolid t\n");
   for (const auto& [file, expected] :
-       {std::pair{"flat.obj", "' has no surface: its 1 faces have zero area"}, std::pair{"mm.obj", "' spans 150.000000 m, more than 100 m"}}) {
+       {std::pair{"flat.obj", "' has no surface: its 1 faces have zero area"}, std::pair{"mm.obj", "' spans 150.000000 m, more than 100 m"},
+        std::pair{"open.obj", "' is open: 3 edges border one face only (one from (0.1, 0, 0) to (0, 0.1, 0)); an object must be the closed surface of a solid"},
+        std::pair{"bowtie.obj", "' is not manifold: 1 edge borders three faces or more (one from (0, 0, 0) to (0.1, 0, 0)); an object must be the closed surface of a solid"},
+        std::pair{"far.obj", ": vertex 2 is (0, 2000, 0); a vertex must be finite and within 1000 m of the origin"},
+        std::pair{"nan.stl", ": vertex 0 is (0, nan, 0); a vertex must be finite and within 1000 m of the origin"},
+        std::pair{"empty.obj", ": empty file (0 bytes)"}, std::pair{"tet.stl", ""}}) {
     auto spec = ParseSceneSpec(std::string("name: t\nobjects:\n  - {name: m, shape: mesh, file: ") + file + ", pose: {position: [0, 0, 1]}}\n",
                                "mesh.yaml", dir.path());
     ASSERT_TRUE(spec.ok()) << spec.status().message();
     const auto scene = CompileScene(spec.value());
+    if (std::string(expected).empty()) {
+      EXPECT_TRUE(scene.ok()) << file << ": " << scene.status().message();
+      continue;
+    }
     ASSERT_FALSE(scene.ok()) << file;
-    EXPECT_NE(scene.status().message().find("mesh.yaml: object 'm': mesh file '" + (dir / file).string() + expected), std::string::npos)
+    const std::string named = expected[0] == '\'' ? "mesh file '" + (dir / file).string() : (dir / file).string();
+    EXPECT_NE(scene.status().message().find("mesh.yaml: object 'm': " + named + expected), std::string::npos)
         << scene.status().message();
   }
 }

@@ -242,7 +242,7 @@ TEST(scenes_Settle, AnOpenMeshInTheFolderFailsNamingIt) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("generated/settled-1: object 'sheet_"), std::string::npos)
       << r.status().message();
-  EXPECT_NE(r.status().message().find("sheet.obj): mesh volume is not positive"), std::string::npos)
+  EXPECT_NE(r.status().message().find("sheet.obj' is open: 3 edges border one face only"), std::string::npos)
       << r.status().message();
 }
 

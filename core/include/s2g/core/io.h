@@ -13,8 +13,15 @@ namespace s2g::core {
 
 enum class PcdEncoding { kAscii, kBinary, kBinaryCompressed };
 
+/// PCL prints its warnings and errors on the console, beside ours and without the file's name; the
+/// testbed reports failures itself. Every user of PCL calls this first: from then on PCL prints
+/// nothing (idempotent, thread-safe).
+void SilencePclConsole();
+
 /// Reads a PCD file: fields x y z (required), label (any integer type, optional; also read from a
 /// field named "label"), view and part (optional), normal_x/y/z (optional); WIDTH/HEIGHT/VIEWPOINT kept.
+/// Refused, naming the point and field: a coordinate that is infinite or beyond kMaxCoordinateM (NaN
+/// is no return), coordinates not of floating type, a view or part that is no whole number >= 0.
 Result<PointCloud> ReadPcd(const std::filesystem::path& path);
 /// Writes fields x y z [label] [view] [part] [normal_x normal_y normal_z] with the cloud's width, height and
 /// VIEWPOINT (= X_WS). Labels are 4-byte unsigned ("U 4").

@@ -32,6 +32,16 @@ TriangleMesh MakeTubeMesh(const std::vector<Eigen::Vector3d>& path, const std::v
 /// into `faces` when given.
 Eigen::Matrix3Xd SampleSurface(const TriangleMesh& mesh, std::size_t n, Rng& rng, std::vector<int>* faces = nullptr);
 
+/// Whether a mesh bounds a solid: its edges, with vertices at the same position taken as one (STL
+/// files repeat them per facet) and faces that collapse to a line or point left out.
+struct SurfaceTopology {
+  std::size_t open_edges = 0;         ///< edges of one face only (a hole's rim)
+  std::size_t nonmanifold_edges = 0;  ///< edges of three faces or more
+  Eigen::Vector3d example_a = Eigen::Vector3d::Zero(), example_b = Eigen::Vector3d::Zero();  ///< one such edge
+  bool closed() const { return open_edges == 0 && nonmanifold_edges == 0; }
+};
+SurfaceTopology CheckSurfaceTopology(const TriangleMesh& mesh);
+
 /// Mass properties of a closed triangle mesh of uniform density.
 struct MassProperties {
   double volume = 0.0;                                            ///< m³

@@ -14,6 +14,10 @@ using Pose = Eigen::Isometry3d;
 constexpr std::uint32_t kLabelNone = 0;     ///< no return or background
 constexpr std::uint32_t kLabelSupport = 1;  ///< the support surface
 constexpr std::uint32_t kFirstObjectLabel = 2;
+/// Every coordinate the testbed reads (a scan's points and viewpoint, a scene file's positions) lies
+/// within this of the origin, 1000 m: over 30 times the longest range of the sensor presets (the
+/// UTM-30LX's 30 m). Farther values are another unit or a corrupt file.
+constexpr double kMaxCoordinateM = 1000.0;
 
 /// A point cloud as a struct of arrays. Organized clouds (cameras, scanners) have height > 1 and
 /// width * height points in row-major order, with NaN coordinates for cells without a return.

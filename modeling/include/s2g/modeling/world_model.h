@@ -121,6 +121,10 @@ struct WorldModel {
   Derived derived;
   std::vector<SupportPlane> support_planes;
   std::vector<ModeledObject> objects;
+  /// Why the model holds nothing, when a valid scan holds no scene to model (too few returns, no
+  /// dominant plane to take up from, no support plane); "" for a model of a scene. world.json's
+  /// optional `empty_reason`.
+  std::string empty_reason;
   /// The whole scene as one mesh: support planes (as polygons) and all objects.
   core::TriangleMesh SceneMesh() const;
   const ModeledObject* FindObject(std::uint32_t label) const;

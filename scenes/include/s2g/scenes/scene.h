@@ -66,8 +66,8 @@ constexpr double kDefaultDensityKgM3 = 500.0;  ///< wood/cardboard-like househol
 /// 30 m). Larger numbers are typing errors, not scenes a range sensor can scan.
 constexpr double kMaxSceneLengthM = 100.0;
 /// Every coordinate a scene file gives (positions, profiles, paths, the sensor's pose) lies within
-/// this of the origin.
-constexpr double kMaxSceneCoordinateM = 1000.0;
+/// this of the origin (core's bound for every coordinate read).
+constexpr double kMaxSceneCoordinateM = core::kMaxCoordinateM;
 
 struct SupportSpec {
   Eigen::Vector3d size = Eigen::Vector3d(1.2, 0.8, 0.05);  ///< table top box, metres
