@@ -27,7 +27,7 @@ void AddBenchCommand(CLI::App& app) {
       "and scene");
   struct Args {
     std::vector<std::string> scenes, sensors;
-    int repetitions = 15, threads = 0;
+    int repetitions = 15;
   };
   static Args a;
   scan->add_option(
@@ -39,11 +39,10 @@ void AddBenchCommand(CLI::App& app) {
   scan->add_option("--sensor", a.sensors, "sensor preset (repeatable; default: every preset)");
   scan->add_option("--repetitions", a.repetitions, "timed repetitions (medians are reported)")
       ->default_val(15);
-  scan->add_option("--threads", a.threads, "TBB threads (0 = all cores)")->default_val(0);
-  scan->callback([] {
+  OnRun(scan, [] {
     sim::ScanBenchOptions options;
     options.repetitions = a.repetitions;
-    options.threads = a.threads;
+    options.threads = Threads();
     Check(options.Validate());
     std::vector<std::string> sensors = a.sensors;
     if (sensors.empty()) sensors = sim::SensorNames();
@@ -69,7 +68,7 @@ void AddBenchCommand(CLI::App& app) {
   fit->add_option("--points", f.points, "points per view")->default_val(f.points);
   fit->add_option("--sigma", f.sigma_m, "noise along the rays, metres")->default_val(f.sigma_m);
   fit->add_option("--seed", f.seed, "seed of the views")->default_val(f.seed);
-  fit->callback([] {
+  OnRun(fit, [] {
     Check(f.Validate());
     const auto rows = bench::BenchFitCylinder(f);
     for (const auto& r : rows) std::cout << r.Line() << std::endl;
@@ -89,9 +88,9 @@ void AddBenchCommand(CLI::App& app) {
   chamfer->add_option("--points", c.points, "samples per set")->default_val(c.points);
   chamfer->add_option("--shift", c.shift_m, "the second set's move along x, metres")->default_val(c.shift_m);
   chamfer->add_option("--repetitions", c.repetitions, "timed runs of each (medians are reported)")->default_val(c.repetitions);
-  chamfer->add_option("--threads", c.threads, "TBB threads (0 = all cores)")->default_val(c.threads);
   chamfer->add_option("--seed", c.seed, "seed of the samples")->default_val(c.seed);
-  chamfer->callback([] {
+  OnRun(chamfer, [] {
+    c.threads = Threads();
     Check(c.Validate());
     if (!c.mesh.empty()) Take(core::ReadMesh(c.mesh));  // an unreadable mesh fails before any work
     std::cout << bench::BenchChamfer(c).Line() << std::endl;
@@ -107,10 +106,10 @@ void AddBenchCommand(CLI::App& app) {
   grasp->add_option("MESH", grasp_mesh, "object mesh (.obj, .ply, .stl; e.g. a YCB mesh); default: a can-sized cylinder");
   grasp->add_option("--pairs", g.contact_pairs, "two-contact grasps to evaluate")->default_val(g.contact_pairs);
   grasp->add_option("--trials", g.trials, "Bullet trials")->default_val(g.trials);
-  grasp->add_option("--threads", g.threads, "TBB threads for the trials (0 = all cores)")->default_val(g.threads);
   grasp->add_option("--mass", g.object_mass_kg, "object mass, kg")->default_val(g.object_mass_kg);
   grasp->add_option("--seed", g.seed, "seed")->default_val(g.seed);
-  grasp->callback([] {
+  OnRun(grasp, [] {
+    g.threads = Threads();
     Check(g.Validate());
     std::cout << grasp::BenchGrasp(grasp_mesh, g).Line() << std::endl;
   });
@@ -131,7 +130,7 @@ void AddBenchCommand(CLI::App& app) {
   transfer->add_option("--method", t.method, "modeling method of the model planner (autonomous, supervised)")->default_val(t.method);
   transfer->add_option("--sensor", t.sensor, "sensor preset")->default_val(t.sensor);
   transfer->add_option("--gripper", t.gripper, "gripper: built-in name or gripper file")->default_val(t.gripper);
-  transfer->callback([] {
+  OnRun(transfer, [] {
     Check(t.Validate());
     Take(scenes::LoadSceneSpec(transfer_scene));  // an unknown scene fails before any work
     Take(grasp::LoadGripper(t.gripper));

@@ -1,6 +1,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,12 @@ T Take(core::Result<T>&& r, int code = kExitBadInput) {
   Check(r.status(), code);
   return std::move(r).value();
 }
+
+/// Sets what a subcommand does. main() runs it after parsing, in one TBB arena of the thread count
+/// that `s2g --threads N` gives (every command's parallel work runs there).
+void OnRun(CLI::App* cmd, std::function<void()> action);
+/// The thread count of `s2g --threads N` (0: all cores), for the benchmarks that print it.
+int Threads();
 
 void AddScenesCommand(CLI::App& app);
 void AddScanCommand(CLI::App& app);

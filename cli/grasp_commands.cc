@@ -12,7 +12,7 @@ void AddGraspCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("grasp", "Plan grasps on a world model and run the best on the ground truth in Bullet, in the whole ground-truth scene");
   struct Args {
     std::string world, scene, out, gripper = "panda";
-    int trials = 2, threads = 0;
+    int trials = 2;
     std::uint64_t seed = 0;
   };
   static Args a;
@@ -20,19 +20,17 @@ void AddGraspCommand(CLI::App& app) {
   cmd->add_option("--scene", a.scene, "the ground-truth scene (built-in name or scene file)")->required();
   cmd->add_option("--trials", a.trials, "best grasps per object to execute in Bullet")->default_val(2)->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a.seed, "seed of grasp sampling and trials")->default_val(0);
-  cmd->add_option("--threads", a.threads, "threads of the Bullet trials (0 = all cores; the results do not depend on it)")->default_val(0)->check(CLI::NonNegativeNumber);
   std::string builtin;
   for (const std::string& n : grasp::BuiltinGripperNames()) builtin += (builtin.empty() ? "" : ", ") + n;
   cmd->add_option("--gripper", a.gripper, "gripper: built-in name (" + builtin + ") or gripper file (YAML)")->default_val("panda");
   cmd->add_option("-o,--output", a.out, "output grasps JSON")->required();
-  cmd->callback([] {
+  OnRun(cmd, [] {
     const grasp::GripperModel gripper = Take(grasp::LoadGripper(a.gripper));
     const auto world = Take(modeling::ReadWorldModel(a.world));
     const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
     eval::GraspRunOptions o;
     o.gripper = gripper;
     o.grasps_per_object = a.trials;
-    o.threads = a.threads;
     o.seed = a.seed;
     const auto run = eval::PlanAndRunGrasps(scene, world, o);
     Check(core::WriteTextFile(a.out, eval::GraspRunToJson(run)));

@@ -75,7 +75,7 @@ void AddModelCommand(CLI::App& app) {
                   "mesh density of triangulated surfaces (unexplained objects, handles, spouts): every n-th pixel (at least 1)")
       ->default_val(a.freeform_stride)
       ->check(CLI::Range(1, 64));
-  cmd->callback([] {
+  OnRun(cmd, [] {
     const auto cloud = Take(core::ReadPcd(a.scan));
     if (!a.seeds.empty()) return ModelSupervised(cloud, a.scan, a.seeds, a.out, a.mesh_segments);
     modeling::AutonomousOptions o;
@@ -138,7 +138,7 @@ void AddEvalCommand(CLI::App& app) {
                   "seed of the distances' surface sampling (default: the scan's seed, from its JSON sidecar, as `s2g run` "
                   "samples with the trial's seed; 0 without --scan)");
   cmd->add_option("-o,--output", a.out, "output metrics JSON")->required();
-  cmd->callback([] {
+  OnRun(cmd, [] {
     const auto scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
     const auto world = Take(modeling::ReadWorldModel(a.model));
     eval::SceneEvalOptions o;

@@ -97,7 +97,6 @@ void AddRunCommand(CLI::App& app) {
       "run", "Run an experiment: scan -> model -> grasp -> eval for every scene x sensor x seed x method, into a results database and an HTML report");
   struct Args {
     std::string experiment, out = "out", shard = "0/1";
-    int threads = 0;
     bool no_report = false;
   };
   static Args a;
@@ -105,14 +104,11 @@ void AddRunCommand(CLI::App& app) {
                   "experiment file (YAML: name, scenes, sensors, noise, seeds, methods, views, grippers, grasps_per_object, grasp, metric_samples, sensor_page_scene; the README's Experiments section); default: the three built-in scenes x seeds 1-3");
   cmd->add_option("-o,--output", a.out, "output folder (results.sqlite, trials/, report/)")->default_val("out");
   cmd->add_option("--shard", a.shard, "run only the slice i/N of the sweep (trials whose index mod N is i), for s2g merge")->default_val("0/1");
-  cmd->add_option("--threads", a.threads, "trials run at once (0 = all cores); the results do not depend on it")
-      ->default_val(0)->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-report", a.no_report, "write no report (a shard's; report the merged database with s2g report)");
-  cmd->callback([] {
+  OnRun(cmd, [] {
     const eval::ExperimentSpec spec = a.experiment.empty() ? eval::DefaultExperiment() : Take(eval::LoadExperiment(a.experiment));
     eval::RunOptions ro;
     ro.shard = Take(eval::ParseShard(a.shard));
-    ro.threads = a.threads;
     std::cout << "experiment " << spec.name << ": " << spec.Trials().size() << " trials"
               << (ro.shard.count > 1 ? ", shard " + a.shard : "") << " -> " << a.out << "\n";
     Progress progress;
@@ -142,7 +138,7 @@ void AddResultsCommands(CLI::App& app) {
     cmd->add_option("-o,--output", a.out, "report folder (index.html, summary.md, img/)")->required();
     cmd->add_option("--run", a.run, "run id (default: the database's latest run)");
     cmd->add_flag("--no-sensor-page", a.no_sensor_page, "skip the sensor page (it scans a scene with every sensor preset)");
-    cmd->callback([] {
+    OnRun(cmd, [] {
       reports::ExperimentReportOptions o;
       o.sensor_page = !a.no_sensor_page;
       Check(reports::WriteRunReport(a.out, Database(a.database), a.run, o));
@@ -158,7 +154,7 @@ void AddResultsCommands(CLI::App& app) {
     static Args a;
     cmd->add_option("INPUTS", a.inputs, "results databases or their folders (s2g run -o ... --shard i/N)")->required();
     cmd->add_option("-o,--output", a.out, "new folder for the merged results.sqlite and trials/")->required();
-    cmd->callback([] {
+    OnRun(cmd, [] {
       std::vector<fs::path> inputs(a.inputs.begin(), a.inputs.end());
       Check(eval::MergeResults(inputs, a.out));
       std::cout << "merged " << inputs.size() << " databases: " << (fs::path(a.out) / "results.sqlite").string() << "\n";
@@ -181,7 +177,7 @@ void AddResultsCommands(CLI::App& app) {
     cmd->add_flag("--trials", a.trials, "one row per trial (trial metrics) instead of per object");
     cmd->add_option("--sql", a.sql, "instead, run this read-only SQL statement (tables: runs, trials, objects, measurements, timings, grasps)");
     cmd->add_flag("--csv", a.csv, "print CSV");
-    cmd->callback([] {
+    OnRun(cmd, [] {
       const fs::path db = Database(a.database);
       if (!fs::is_regular_file(db)) throw Failure(db.string() + ": no results database there");
       auto store = Take(eval::ResultsStore::Open(db.string()));

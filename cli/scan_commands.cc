@@ -12,7 +12,7 @@ namespace s2g::cli {
 void AddScenesCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("scenes", "List or show the built-in scenes (any generated/tabletop-<seed> or generated/settled-<seed> too)");
   cmd->require_subcommand(1);
-  cmd->add_subcommand("list", "List built-in scene names (generated tabletops, not listed, load as generated/tabletop-<seed>)")->callback([] {
+  OnRun(cmd->add_subcommand("list", "List built-in scene names (generated tabletops, not listed, load as generated/tabletop-<seed>)"), [] {
     for (const auto& n : scenes::BuiltinSceneNames()) std::cout << n << "\n";
   });
   auto* show = cmd->add_subcommand("show", "Show a scene: its objects, labels and ground-truth parameters");
@@ -20,7 +20,7 @@ void AddScenesCommand(CLI::App& app) {
   static bool yaml = false;
   show->add_option("SCENE", name, "built-in scene name, generated/tabletop-<seed>, generated/settled-<seed>[-n<N>], or scene file")->required();
   show->add_flag("--yaml", yaml, "print the scene as a scene file instead (e.g. a generated scene, to keep or edit)");
-  show->callback([] {
+  OnRun(show, [] {
     const auto spec = Take(scenes::LoadSceneSpec(name));
     const auto scene = Take(scenes::CompileScene(spec));
     if (yaml) {
@@ -118,7 +118,7 @@ void AddScanCommand(CLI::App& app) {
                       "multi-view: sigma of each axis of a view's rotation error about its sensor, "
                       "degrees (assumed default; --no-noise leaves it on, set 0 for none)")
           ->default_val(sim::kDefaultRegistrationSigmaDeg);
-  cmd->callback([views, arc, sigma_mm, sigma_deg] {
+  OnRun(cmd, [views, arc, sigma_mm, sigma_deg] {
     if (a.list) {
       for (const auto& p : sim::SensorPresets())
         std::cout << p.name << "  kind=" << p.kind << "  " << p.summary << "  (" << p.file.string() << ")\n";

@@ -40,7 +40,7 @@ void AddSuperviseCommand(CLI::App& app) {
   cmd->add_option("--seed", a.seed, "seed of the pick errors")->default_val(0);
   cmd->add_option("--min-points", a.min_points, "a surface gets seeds with at least this many scan points")->default_val(a.min_points);
   cmd->add_flag("--no-build", a.no_build, "only the primitives: no corners, intersections, cylinders on planes or boxes from planes");
-  cmd->callback([serve] {
+  OnRun(cmd, [serve] {
     if (serve->count()) {
       if (a.scene.empty() || !a.scan.empty()) throw Failure("supervise --serve takes one input, the scan: s2g supervise SCAN --serve [PORT] [-o seeds.yaml]");
       return ServeSupervisor(a.scene, a.port, a.out);

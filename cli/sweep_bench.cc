@@ -18,15 +18,14 @@ void AddSweepBench(CLI::App& bench) {
       "sweep", "Runs an experiment of N trials (one scene, seeds 1..N, the default settings) and prints trials per minute, "
                "then times `s2g report` of it");
   struct Args {
-    int trials = 100, threads = 0;
+    int trials = 100;
     std::string scene = "tabletop/box_can", out;
   };
   static Args a;
   cmd->add_option("--trials", a.trials, "trials (seeds 1..N)")->default_val(100)->check(CLI::PositiveNumber);
   cmd->add_option("--scene", a.scene, "the scene (built-in name or file)")->default_val("tabletop/box_can");
-  cmd->add_option("--threads", a.threads, "trials at once (0 = all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
   cmd->add_option("-o,--output", a.out, "folder for the run (default: a fresh one under the system's temp folder, removed after)");
-  cmd->callback([] {
+  OnRun(cmd, [] {
     namespace fs = std::filesystem;
     using Clock = std::chrono::steady_clock;
     eval::ExperimentSpec spec;
@@ -39,12 +38,10 @@ void AddSweepBench(CLI::App& bench) {
     const bool temporary = a.out.empty();
     const fs::path dir = temporary ? fs::temp_directory_path() / ("s2g_bench_sweep_" + std::to_string(::getpid())) : fs::path(a.out);
     if (fs::exists(dir / "results.sqlite")) throw Failure(dir.string() + ": holds a results database already; give a new folder");
-    eval::RunOptions ro;
-    ro.threads = a.threads;
     const auto t0 = Clock::now();
     const auto result = eval::RunExperiment(spec, dir, [](std::size_t i, std::size_t n, const eval::TrialOutcome&) {
       if ((i + 1) % 10 == 0 || i + 1 == n) std::fprintf(stderr, "  %zu/%zu trials\n", i + 1, n);
-    }, ro);
+    });
     Check(result.status, 1);
     const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto t1 = Clock::now();
