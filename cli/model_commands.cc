@@ -154,6 +154,7 @@ void AddEvalCommand(CLI::App& app) {
     m.timing_s = {{"eval", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     Check(m.status);
     Check(core::WriteTextFile(a.out, eval::MetricsToJson(m)));
+    Check(core::WriteTextFile(eval::TimingsPath(a.out), eval::TimingsToJson(m.timing_s)));
     for (const auto& obj : m.objects) {
       std::cout << "  " << obj.name << " (" << obj.gt_type << ") -> " << obj.model_type;
       if (obj.distances)

@@ -175,7 +175,7 @@ void AddResultsCommands(CLI::App& app) {
     cmd->add_option("--metric", a.metrics, "metrics to show as columns (names as in the README's metrics section)")
         ->default_val(std::vector<std::string>{"chamfer", "fscore", "iou"});
     cmd->add_flag("--trials", a.trials, "one row per trial (trial metrics) instead of per object");
-    cmd->add_option("--sql", a.sql, "instead, run this read-only SQL statement (tables: runs, trials, objects, measurements, timings, grasps)");
+    cmd->add_option("--sql", a.sql, "instead, run this read-only SQL statement (tables: runs, trials, objects, measurements, grasps; the timings file's timings, run_times)");
     cmd->add_flag("--csv", a.csv, "print CSV");
     OnRun(cmd, [] {
       const fs::path db = Database(a.database);

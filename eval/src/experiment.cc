@@ -499,7 +499,8 @@ Status WriteTrialArtifacts(const fs::path& dir, const TrialOutcome& o) {
   if (!o.model.status.ok()) return Status::Ok();
   if (Status s = modeling::WriteWorldModel(dir / "model", o.model.world, o.model.segments); !s) return s;
   if (Status s = core::WriteTextFile(dir / "grasps.json", GraspRunToJson(o.grasps)); !s) return s;
-  return core::WriteTextFile(dir / "metrics.json", MetricsToJson(o.metrics));
+  if (Status s = core::WriteTextFile(dir / "metrics.json", MetricsToJson(o.metrics)); !s) return s;
+  return core::WriteTextFile(TimingsPath(dir / "metrics.json"), TimingsToJson(o.metrics.timing_s));
 }
 
 void AddGraspResults(const GraspRun& run, SceneMetrics& metrics) {
@@ -607,16 +608,15 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
   }
   res.resumed = done.size();
   if (res.run_id.empty()) {
-    res.run_id = spec.name + "-" + CurrentUtcTimestamp();
-    const std::string stamp = res.run_id;
-    for (int k = 2;; ++k) {
-      auto taken = store.value().HasRun(res.run_id);
+    // <name>-<k>, the first k free: no clock in the results (the start time goes with the timings).
+    for (int k = 1; res.run_id.empty(); ++k) {
+      const std::string id = spec.name + "-" + std::to_string(k);
+      auto taken = store.value().HasRun(id);
       if (!taken.ok()) {
         res.status = taken.status();
         return res;
       }
-      if (!taken.value()) break;
-      res.run_id = stamp + "-" + std::to_string(k);
+      if (!taken.value()) res.run_id = id;
     }
     if (Status s = store.value().InsertRun({res.run_id, CurrentUtcTimestamp(), spec.name, S2G_GIT_REVISION, config, ConfigHash(config)});
         !s) {
@@ -627,10 +627,15 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
   std::vector<std::size_t> todo;
   for (std::size_t i : mine)
     if (!done.count(static_cast<std::int64_t>(i))) todo.push_back(i);
-  // Trials in parallel; each is written (artifacts, then its record in one transaction) as it ends.
+  // Trials in parallel; each writes its artifacts as it ends, and the records go into the database
+  // in sweep order (a trial's once every earlier one's is in, each in one transaction), so the
+  // database is the same whatever the number of threads. A run stopped part-way reruns the trials
+  // whose records were not in yet.
   std::mutex mutex;
-  std::size_t finished = res.resumed;
-  const auto run_one = [&](std::size_t i) {
+  std::size_t finished = res.resumed, next_record = 0;
+  std::map<std::size_t, TrialRecord> waiting;  // finished trials' records by their place in `todo`
+  const auto run_one = [&](std::size_t k) {
+    const std::size_t i = todo[k];
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (!res.status.ok()) return;
@@ -638,8 +643,12 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     TrialOutcome o = RunTrial(sweep[i], spec);
     const fs::path rel = TrialDir(sweep[i], o.scan.sensor.name);
     Status s = WriteTrialArtifacts(out_dir / rel, o);
-    if (s) s = store.value().InsertTrial(MakeTrialRecord(o, res.run_id, static_cast<std::int64_t>(i), rel.generic_string()));
     std::lock_guard<std::mutex> lock(mutex);
+    if (s) waiting.emplace(k, MakeTrialRecord(o, res.run_id, static_cast<std::int64_t>(i), rel.generic_string()));
+    for (auto next = waiting.find(next_record); s && next != waiting.end(); next = waiting.find(++next_record)) {
+      s = store.value().InsertTrial(next->second);
+      waiting.erase(next);
+    }
     if (!s) {
       if (res.status.ok()) res.status = s;
       return;
@@ -651,7 +660,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) run_one(todo[k]);
+      for (std::size_t k = r.begin(); k != r.end(); ++k) run_one(k);
     });
   });
   res.seconds = Since(t0);

@@ -172,16 +172,26 @@ std::string MetricsToJson(const SceneMetrics& m) {
       if (!x.object.empty() && m.objects[i].name == x.object) target = &objects[i];
     (*target)[MeasurementKey(x.metric, x.unit)] = x.value;
   }
-  json j = {{"format", "s2g-metrics/2"},
+  const json j = {{"format", "s2g-metrics/3"},
             {"scene", m.scene},
             {"samples", m.samples},
             {"seed", m.seed},
             {"fscore_threshold_mm", m.fscore_threshold_m * kMm},
             {"objects", objects},
             {"trial", trial}};
-  j["timing_s"] = json::object();
-  for (const auto& [stage, seconds] : m.timing_s) j["timing_s"][stage] = seconds;
   return j.dump(2) + "\n";
+}
+
+std::string TimingsToJson(const std::vector<std::pair<std::string, double>>& seconds) {
+  using json = nlohmann::ordered_json;
+  json stages = json::object();
+  for (const auto& [stage, s] : seconds) stages[stage] = s;
+  return json({{"format", "s2g-timings/1"}, {"seconds", stages}}).dump(2) + "\n";
+}
+
+std::filesystem::path TimingsPath(const std::filesystem::path& results) {
+  std::filesystem::path p = results;
+  return p.replace_filename(results.stem().string() + ".timings" + results.extension().string());
 }
 
 }  // namespace s2g::eval

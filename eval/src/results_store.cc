@@ -14,13 +14,17 @@ namespace s2g::eval {
 namespace {
 
 // 2: object_metrics.profile_rms_mm; 3: grasp transfer figures; 4: runs.config_hash; 5: the trial
-// record (objects, measurements, timings; trials.artifacts, trials.noise); 6: trials.gripper.
-constexpr int kSchemaVersion = 6;
+// record (objects, measurements, timings; trials.artifacts, trials.noise); 6: trials.gripper; 7: the
+// timings and the runs' start times apart, in their own file.
+constexpr int kSchemaVersion = 7;
+
+// The timings' database, attached to the results' under this name: wall-clock values live apart
+// from the results, which a seed reproduces byte for byte (TimingsPath).
+#define S2G_TIMING "timing"
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS runs(
   run_id TEXT PRIMARY KEY,
-  started_utc TEXT NOT NULL,
   experiment TEXT NOT NULL,
   git_describe TEXT NOT NULL,
   config_json TEXT NOT NULL,
@@ -56,13 +60,15 @@ CREATE TABLE IF NOT EXISTS measurements(
   value REAL,
   PRIMARY KEY(run_id, trial_id, object, metric),
   FOREIGN KEY(run_id, trial_id) REFERENCES trials(run_id, trial_id));
-CREATE TABLE IF NOT EXISTS timings(
+CREATE TABLE IF NOT EXISTS )sql" S2G_TIMING R"sql(.timings(
   run_id TEXT NOT NULL,
   trial_id INTEGER NOT NULL,
   stage TEXT NOT NULL,
   seconds REAL,
-  PRIMARY KEY(run_id, trial_id, stage),
-  FOREIGN KEY(run_id, trial_id) REFERENCES trials(run_id, trial_id));
+  PRIMARY KEY(run_id, trial_id, stage));
+CREATE TABLE IF NOT EXISTS )sql" S2G_TIMING R"sql(.run_times(
+  run_id TEXT PRIMARY KEY,
+  started_utc TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS grasps(
   run_id TEXT NOT NULL,
   trial_id INTEGER NOT NULL,
@@ -79,8 +85,8 @@ CREATE TABLE IF NOT EXISTS grasps(
 )sql";
 
 constexpr const char* kInsertRun =
-    "INSERT INTO runs(run_id, started_utc, experiment, git_describe, config_json, config_hash) "
-    "VALUES(?, ?, ?, ?, ?, ?)";
+    "INSERT INTO runs(run_id, experiment, git_describe, config_json, config_hash) VALUES(?, ?, ?, ?, ?)";
+constexpr const char* kInsertRunTime = "INSERT OR REPLACE INTO " S2G_TIMING ".run_times(run_id, started_utc) VALUES(?, ?)";
 constexpr const char* kInsertTrial =
     "INSERT INTO trials(run_id, trial_id, scene, sensor, seed, method, gripper, noise, status, message, artifacts) "
     "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
@@ -88,7 +94,9 @@ constexpr const char* kInsertObject =
     "INSERT INTO objects(run_id, trial_id, object, gt_type, model_type) VALUES(?, ?, ?, ?, ?)";
 constexpr const char* kInsertMeasurement =
     "INSERT INTO measurements(run_id, trial_id, object, metric, unit, value) VALUES(?, ?, ?, ?, ?, ?)";
-constexpr const char* kInsertTiming = "INSERT INTO timings(run_id, trial_id, stage, seconds) VALUES(?, ?, ?, ?)";
+// OR REPLACE: the two files commit apart, so a trial rerun after a crash may find its timings.
+constexpr const char* kInsertTiming =
+    "INSERT OR REPLACE INTO " S2G_TIMING ".timings(run_id, trial_id, stage, seconds) VALUES(?, ?, ?, ?)";
 constexpr const char* kInsertGrasp =
     "INSERT INTO grasps(run_id, trial_id, object, grasp_index, epsilon, success, "
     "lift_m, epsilon_on_gt, contact_error_mm, outcome) "
@@ -183,11 +191,11 @@ struct ResultsStore::Impl {
   std::string path;
   sqlite3* db = nullptr;
   mutable std::mutex mutex;
-  Statement insert_run, insert_trial, insert_object, insert_measurement, insert_timing, insert_grasp;
+  Statement insert_run, insert_run_time, insert_trial, insert_object, insert_measurement, insert_timing, insert_grasp;
 
   ~Impl() {
     // Statements must be finalised before the connection closes.
-    for (Statement* st : {&insert_run, &insert_trial, &insert_object, &insert_measurement, &insert_timing, &insert_grasp})
+    for (Statement* st : {&insert_run, &insert_run_time, &insert_trial, &insert_object, &insert_measurement, &insert_timing, &insert_grasp})
       st->Finalize();
     sqlite3_close(db);
   }
@@ -327,8 +335,14 @@ core::Result<ResultsStore> ResultsStore::Open(const std::string& path) {
                               " is older than this program's (" + std::to_string(kSchemaVersion) +
                               "); write the run to another folder, or rerun it there");
   }
-  // WAL lets readers (reports) run while a run writes; where the file system cannot do WAL, SQLite
-  // keeps its rollback journal, which is also fine.
+  {
+    Statement attach;
+    if (attach.Prepare(impl->db, "ATTACH DATABASE ? AS " S2G_TIMING) != SQLITE_OK) return impl->Fail("attach the timings");
+    attach.Bind(TimingsPath(path).string());
+    if (attach.Step() != SQLITE_DONE) return impl->Fail("attach the timings " + TimingsPath(path).string());
+  }
+  // WAL (both files) lets readers (reports) run while a run writes; where the file system cannot do
+  // WAL, SQLite keeps its rollback journal, which is also fine.
   if (auto s = impl->Exec("PRAGMA journal_mode=WAL", "set journal mode"); !s.ok()) return s;
   if (auto s = impl->Exec("PRAGMA foreign_keys=ON", "enable foreign keys"); !s.ok()) return s;
   const std::string set_version = "PRAGMA user_version=" + std::to_string(kSchemaVersion);
@@ -339,6 +353,7 @@ core::Result<ResultsStore> ResultsStore::Open(const std::string& path) {
   if (!created.ok()) return created;
 
   if (impl->insert_run.Prepare(impl->db, kInsertRun) != SQLITE_OK ||
+      impl->insert_run_time.Prepare(impl->db, kInsertRunTime) != SQLITE_OK ||
       impl->insert_trial.Prepare(impl->db, kInsertTrial) != SQLITE_OK ||
       impl->insert_object.Prepare(impl->db, kInsertObject) != SQLITE_OK ||
       impl->insert_measurement.Prepare(impl->db, kInsertMeasurement) != SQLITE_OK ||
@@ -380,12 +395,16 @@ core::Status ResultsStore::InsertRun(const RunRow& run) {
     Statement& st = im.insert_run;
     st.Reset();
     st.Bind(run.run_id);
-    st.Bind(run.started_utc);
     st.Bind(run.experiment);
     st.Bind(run.git_describe);
     st.Bind(run.config_json);
     st.Bind(run.config_hash);
-    return im.StepDone(st, "insert run '" + run.run_id + "'");
+    if (auto s = im.StepDone(st, "insert run '" + run.run_id + "'"); !s) return s;
+    Statement& time = im.insert_run_time;
+    time.Reset();
+    time.Bind(run.run_id);
+    time.Bind(run.started_utc);
+    return im.StepDone(time, "insert the start of run '" + run.run_id + "'");
   });
 }
 
@@ -411,7 +430,8 @@ core::Result<std::vector<RunRow>> ResultsStore::Runs() const {
   std::lock_guard<std::mutex> lock(im.mutex);
   std::vector<RunRow> rows;
   const core::Status s = im.Query(
-      "SELECT run_id, started_utc, experiment, git_describe, config_json, config_hash FROM runs ORDER BY rowid",
+      "SELECT r.run_id, COALESCE(t.started_utc, ''), r.experiment, r.git_describe, r.config_json, r.config_hash FROM runs r "
+      "LEFT JOIN " S2G_TIMING ".run_times t ON t.run_id = r.run_id ORDER BY r.rowid",
       "read runs", [](Statement&) {},
       [&](Statement& st) {
         rows.push_back({st.Text(0), st.Text(1), st.Text(2), st.Text(3), st.Text(4), st.Text(5)});
@@ -492,7 +512,7 @@ core::Result<std::vector<TrialRecord>> ResultsStore::Records(const std::string& 
                         [&](Statement& st) { record(st).measurements.push_back({st.Text(1), st.Text(2), st.Text(3), st.Real(4)}); });
       !s)
     return s;
-  if (auto s = im.Query("SELECT trial_id, stage, seconds FROM timings WHERE run_id = ? ORDER BY trial_id, rowid",
+  if (auto s = im.Query("SELECT trial_id, stage, seconds FROM " S2G_TIMING ".timings WHERE run_id = ? ORDER BY trial_id, rowid",
                         "read timings of run '" + run_id + "'", bind,
                         [&](Statement& st) { record(st).timings.emplace_back(st.Text(1), st.Real(2)); });
       !s)

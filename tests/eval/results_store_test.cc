@@ -142,7 +142,7 @@ TEST_F(eval_ResultsStore, RecordsSurviveReopening) {
 // the version in the file header's user_version (offset 60, big-endian).
 TEST_F(eval_ResultsStore, OtherSchemaVersionsAreRefused) {
   ASSERT_TRUE(ResultsStore::Open(path_).ok());  // closed again: the WAL is checkpointed into the file
-  for (const int version : {5, 99}) {
+  for (const int version : {6, 99}) {
     {
       std::fstream f(path_, std::ios::in | std::ios::out | std::ios::binary);
       f.seekp(60);
@@ -153,7 +153,7 @@ TEST_F(eval_ResultsStore, OtherSchemaVersionsAreRefused) {
     ASSERT_FALSE(opened.ok());
     const std::string& m = opened.status().message();
     EXPECT_NE(m.find(path_), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version " + std::to_string(version) + " is " + (version == 5 ? "older" : "newer") + " than this program's (6)"),
+    EXPECT_NE(m.find("schema version " + std::to_string(version) + " is " + (version == 6 ? "older" : "newer") + " than this program's (7)"),
               std::string::npos)
         << m;
   }

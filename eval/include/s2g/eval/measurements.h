@@ -3,8 +3,9 @@
 /// `{object, metric, unit, value}`. The metrics JSON, the results database's `measurements` table
 /// and the report's tables are all generated from this one list (DESIGN.md), and the metrics are
 /// registered in one place (measurements.cc): a new metric is one function plus one entry there.
-/// Timings are kept apart (SceneMetrics::timing_s): they are not reproducible, the rest is, byte for
-/// byte, for a seed.
+/// Timings are kept apart (SceneMetrics::timing_s, written to their own file, TimingsPath): they are
+/// not reproducible, the rest is, byte for byte, for a seed.
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -43,9 +44,16 @@ std::string MeasurementKey(const std::string& metric, const std::string& unit);
 /// metric that applies, then every trial metric that applies (object "").
 std::vector<Measurement> Measure(const SceneMetrics& metrics);
 
-/// The metrics JSON of DESIGN.md (`s2g eval`, a trial's metrics.json), format s2g-metrics/2: per
+/// The metrics JSON of DESIGN.md (`s2g eval`, a trial's metrics.json), format s2g-metrics/3: per
 /// ground-truth object its name, labels and types and one key (MeasurementKey) per measurement; the
-/// trial's measurements under "trial"; the timings apart under "timing_s". Lengths in mm.
+/// trial's measurements under "trial". Lengths in mm. No timings (TimingsToJson).
 std::string MetricsToJson(const SceneMetrics& metrics);
+
+/// The timings that go with a results file, format s2g-timings/1: `seconds` per stage, in order.
+std::string TimingsToJson(const std::vector<std::pair<std::string, double>>& seconds);
+
+/// Where the timings of the results file `results` live: beside it, `<stem>.timings<extension>`
+/// (metrics.json: metrics.timings.json; results.sqlite: results.timings.sqlite).
+std::filesystem::path TimingsPath(const std::filesystem::path& results);
 
 }  // namespace s2g::eval

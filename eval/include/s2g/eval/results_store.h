@@ -2,8 +2,11 @@
 /// The results database of experiments (SQLite, WAL). Tables: `runs` (one per invocation of an
 /// experiment), `trials` (a scene × sensor × seed × method run), `objects` (a trial's ground-truth
 /// objects and their model types), `measurements` (the long table of the trial record:
-/// run_id, trial_id, object, metric, unit, value; measurements.h), `timings` (seconds per stage) and
-/// `grasps` (one per executed grasp).
+/// run_id, trial_id, object, metric, unit, value; measurements.h) and `grasps` (one per executed
+/// grasp). The wall-clock values live apart, in the timings database beside it (TimingsPath:
+/// results.timings.sqlite), attached as `timing`: `timings` (seconds per trial and stage) and
+/// `run_times` (each run's start), so the results file is the same, byte for byte, for a seed.
+/// Queries (Select) see both files' tables.
 /// Conventions: lengths are in millimetres where the column name says `_mm`, metres where it says
 /// `_m`, and as the unit column says in `measurements`; a NaN double is stored as NULL and read back
 /// as NaN; an empty std::optional is stored as NULL. Seeds are stored as the 64-bit two's-complement
@@ -21,8 +24,8 @@ namespace s2g::eval {
 
 /// One experiment run (an invocation of an experiment file).
 struct RunRow {
-  std::string run_id;        ///< unique name of the run
-  std::string started_utc;   ///< ISO 8601 UTC, e.g. from CurrentUtcTimestamp()
+  std::string run_id;        ///< unique name of the run (RunExperiment: `<experiment>-<k>`)
+  std::string started_utc;   ///< ISO 8601 UTC, e.g. from CurrentUtcTimestamp() (kept with the timings)
   std::string experiment;    ///< experiment name or file
   std::string git_describe;  ///< `git describe --always --dirty --tags` of the code that ran (at its build)
   std::string config_json;   ///< the resolved experiment configuration
