@@ -526,7 +526,9 @@ TEST_F(cli_EndToEnd, KilledRunResumesWithNothingLostOrDuplicated) {
             count("SELECT CAST(SUM(value) AS INTEGER) FROM measurements WHERE metric = 'grasp_trials'"));
   EXPECT_GT(count("SELECT COUNT(*) FROM grasps"), 0);
   EXPECT_EQ(count("SELECT COUNT(DISTINCT trial_id) FROM measurements"), 4);
-  EXPECT_EQ(count("SELECT COUNT(*) FROM timings"), 16);  // four stages each
+  // Four stages each, in the timings' own file beside the results.
+  EXPECT_EQ(SqlInt(dir_ / "out" / "results.timings.sqlite", "SELECT COUNT(*) FROM timings"), 16);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM sqlite_master WHERE name = 'timings'"), 0);
   // Run to the end, the same command starts a new run.
   const Ran third = S2g("run exp.yaml -o out");
   ASSERT_EQ(third.status, 0) << third.err;
@@ -566,7 +568,10 @@ TEST_F(cli_EndToEnd, ShardsMergeIntoTheOneProcessRun) {
   EXPECT_EQ(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM measurements"),
             SqlInt(dir_ / "whole" / "results.sqlite", "SELECT COUNT(*) FROM measurements"));
   EXPECT_GT(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM measurements"), 100);
-  EXPECT_EQ(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM timings"), 12);
+  EXPECT_EQ(SqlInt(dir_ / "merged" / "results.timings.sqlite", "SELECT COUNT(*) FROM timings"), 12);
+  // ... which queries of the results database see (attached).
+  const Ran timings = S2g("results query merged --csv --sql 'SELECT COUNT(*) AS n FROM timings'");
+  EXPECT_EQ(timings.out, "n\n12\n") << timings.err;
   // The merged run reported from the database and the copied artifacts alone.
   const Ran rep = S2g("report merged -o rep --no-sensor-page");
   ASSERT_EQ(rep.status, 0) << rep.err;
