@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -100,26 +101,20 @@ std::string NoiseLabel(double k) {
   return s.str();
 }
 
+// The columns that name a trial, and a trial's cells under them.
+const std::vector<std::string> kTrialColumns = {"scene", "sensor", "noise", "seed", "method", "gripper"};
+std::vector<std::string> TrialCells(const TrialRecord& r) {
+  return {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method, r.trial.gripper};
+}
+
 ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
   const auto metrics = PresentMetrics(trials, false);
-  ReportTable t{{"scene", "sensor", "noise", "seed", "method", "gripper"}, {}};
+  ReportTable t{kTrialColumns, {}};
   for (const auto* d : metrics) t.columns.push_back(Header(*d));
-  std::vector<std::string> stages;
-  for (const TrialRecord& r : trials)
-    for (const auto& [stage, s] : r.timings)
-      if (std::find(stages.begin(), stages.end(), stage) == stages.end()) stages.push_back(stage);
-  for (const auto& s : stages) t.columns.push_back(s + " s");
   t.columns.push_back("status");
   for (const TrialRecord& r : trials) {
-    std::vector<std::string> row = {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method,
-                                    r.trial.gripper};
+    std::vector<std::string> row = TrialCells(r);
     for (const auto* d : metrics) row.push_back(Cell(r.Value("", d->name), d->unit));
-    for (const auto& s : stages) {
-      std::optional<double> v;
-      for (const auto& [stage, seconds] : r.timings)
-        if (stage == s) v = seconds;
-      row.push_back(v ? Fixed(*v, 2) : "–");
-    }
     row.push_back(r.trial.status == "ok" ? "ok" : r.trial.message);
     t.rows.push_back(std::move(row));
   }
@@ -128,12 +123,13 @@ ReportTable TrialsTable(const std::vector<TrialRecord>& trials) {
 
 ReportTable ObjectsTable(const std::vector<TrialRecord>& trials) {
   const auto metrics = PresentMetrics(trials, true);
-  ReportTable t{{"scene", "sensor", "noise", "seed", "method", "gripper", "object", "gt type", "model type"}, {}};
+  ReportTable t{kTrialColumns, {}};
+  for (const char* c : {"object", "gt type", "model type"}) t.columns.push_back(c);
   for (const auto* d : metrics) t.columns.push_back(Header(*d));
   for (const TrialRecord& r : trials)
     for (const eval::ObjectRow& o : r.objects) {
-      std::vector<std::string> row = {r.trial.scene, r.trial.sensor, NoiseLabel(r.trial.noise), std::to_string(r.trial.seed), r.trial.method,
-                                      r.trial.gripper, o.object_name, o.gt_type, o.model_type};
+      std::vector<std::string> row = TrialCells(r);
+      for (const std::string& c : {o.object_name, o.gt_type, o.model_type}) row.push_back(c);
       for (const auto* d : metrics) row.push_back(Cell(r.Value(o.object_name, d->name), d->unit));
       t.rows.push_back(std::move(row));
     }
@@ -249,12 +245,18 @@ BarChart SuccessByMethod(const std::vector<TrialRecord>& trials, const std::vect
   return c;
 }
 
-// Mean seconds per stage, one series per method.
-BarChart TimePerStage(const std::vector<TrialRecord>& trials, const std::vector<std::string>& methods) {
-  BarChart c{"Time per stage (mean over trials)", "seconds", {}, {}, std::nullopt};
+// The stages the trials timed, in the order they first appear.
+std::vector<std::string> Stages(const std::vector<TrialRecord>& trials) {
+  std::vector<std::string> stages;
   for (const TrialRecord& t : trials)
     for (const auto& [stage, seconds] : t.timings)
-      if (std::find(c.categories.begin(), c.categories.end(), stage) == c.categories.end()) c.categories.push_back(stage);
+      if (std::find(stages.begin(), stages.end(), stage) == stages.end()) stages.push_back(stage);
+  return stages;
+}
+
+// Mean seconds per stage, one series per method.
+BarChart TimePerStage(const std::vector<TrialRecord>& trials, const std::vector<std::string>& methods) {
+  BarChart c{"Time per stage (mean over trials)", "seconds", Stages(trials), {}, std::nullopt};
   for (const std::string& m : methods) {
     BarSeries b{m, {}, {}, {}};
     for (const std::string& stage : c.categories) {
@@ -323,8 +325,8 @@ BarChart ErrorPlot(const std::vector<TrialRecord>& trials, const std::vector<std
   return c;
 }
 
-// The page of one trial: its measurements (per object and for the trial), timings, grasps and its
-// gallery images (the last `images` entries of the gallery).
+// The page of one trial: its measurements (per object and for the trial), grasps and its gallery
+// images (the last `images` entries of the gallery). Its timings are on the timings page.
 Status WriteTrialPage(const fs::path& dir, const std::string& file, const TrialRecord& r, const std::vector<GalleryEntry>& images,
                       const std::vector<ColourScale>& scales) {
   Report page;
@@ -340,9 +342,6 @@ Status WriteTrialPage(const fs::path& dir, const std::string& file, const TrialR
   for (const eval::Measurement& m : r.measurements)
     if (m.object.empty()) trial.rows.push_back({m.metric, m.unit, Cell(m.value, m.unit), eval::FindMetric(m.metric) ? eval::FindMetric(m.metric)->definition : ""});
   page.tables.push_back({"The trial", trial});
-  ReportTable timings{{"stage", "seconds"}, {}};
-  for (const auto& [stage, seconds] : r.timings) timings.rows.push_back({stage, Fixed(seconds, 3)});
-  page.tables.push_back({"Timings", timings});
   ReportTable grasps{{"object", "grasp", "ε planned", "ε on ground truth", "contact error mm", "lift m", "outcome"}, {}};
   for (const eval::GraspRow& g : r.grasps)
     grasps.rows.push_back({g.object_name, std::to_string(g.grasp_index), Fixed(g.epsilon, 4), g.epsilon_on_gt ? Fixed(*g.epsilon_on_gt, 4) : "–",
@@ -359,6 +358,49 @@ Status WriteTrialPage(const fs::path& dir, const std::string& file, const TrialR
 std::string TrialStem(const TrialRecord& r) {
   const fs::path a(r.trial.artifacts);
   return a.parent_path().filename().string() + "_" + a.filename().string();
+}
+
+// The timings page: every wall-clock figure of the report, kept apart from the results, which a
+// seed reproduces byte for byte: the run's start, seconds per trial and stage and their means per
+// method, and the sensor page's build and scan times.
+Status WriteTimingsPage(const fs::path& dir, const LoadedRun& run, const std::vector<std::string>& methods,
+                        const std::optional<SensorPage>& sensors) {
+  Report page;
+  page.title = "Timings of run " + run.run.run_id;
+  page.links.push_back({"index.html", "← experiment report"});
+  double seconds = 0;
+  for (const TrialRecord& t : run.trials)
+    for (const auto& [stage, s] : t.timings) seconds += std::isfinite(s) ? s : 0.0;
+  std::ostringstream sum;
+  sum << "Run " << run.run.run_id << " started " << (run.run.started_utc.empty() ? "at a time not recorded" : run.run.started_utc) << ": "
+      << Fixed(seconds, 1) << " s of trial stages (wall clock, summed over trials that ran at once).";
+  if (sensors) sum << " The sensor page was built in " << Fixed(sensors->seconds, 1) << " s.";
+  sum << "\n\nThese figures change from run to run and with the number of threads; the rest of the report does not.";
+  page.summary = sum.str();
+  const char* const plot = "plot_time_per_stage.svg";
+  const BarChart chart = TimePerStage(run.trials, methods);
+  if (Status s = core::WriteTextFile(dir / "img" / plot, BarChartSvg(chart)); !s) return s;
+  page.figures.push_back({std::string("img/") + plot, chart.title, ""});
+  const std::vector<std::string> stages = Stages(run.trials);
+  ReportTable trials{kTrialColumns, {}};
+  for (const std::string& s : stages) trials.columns.push_back(s + " s");
+  for (const TrialRecord& r : run.trials) {
+    std::vector<std::string> row = TrialCells(r);
+    for (const std::string& s : stages) {
+      std::optional<double> v;
+      for (const auto& [stage, sec] : r.timings)
+        if (stage == s) v = sec;
+      row.push_back(v ? Fixed(*v, 3) : "–");
+    }
+    trials.rows.push_back(std::move(row));
+  }
+  page.tables.push_back({"Seconds per trial and stage", trials});
+  if (sensors) {
+    ReportTable scans{{"sensor", "scan ms"}, {}};
+    for (const SensorPageRow& r : sensors->rows) scans.rows.push_back({r.sensor, r.status.ok() ? Fixed(r.scan_ms, 0) : "–"});
+    page.tables.push_back({"Sensor page: the noisy scan of each preset", scans});
+  }
+  return WriteHtmlReport(dir / kTimingsPageFile, page);
 }
 
 std::string MarkdownTable(const ReportTable& t) {
@@ -388,12 +430,11 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
   const std::string name = run.config.value("name", run.run.experiment);
   rep.title = "scan2grasp: experiment " + name;
   int failed = 0;
-  double grasps = 0, held = 0, seconds = 0;
+  double grasps = 0, held = 0;
   for (const TrialRecord& t : run.trials) {
     failed += t.trial.status != "ok";
     grasps += t.Value("", "grasp_trials").value_or(0.0);
     held += t.Value("", "grasp_successes").value_or(0.0);
-    for (const auto& [stage, s] : t.timings) seconds += std::isfinite(s) ? s : 0.0;
   }
   const std::vector<std::string> methods = run.config.value("methods", std::vector<std::string>{});
   std::vector<std::string> run_methods = methods, grippers;
@@ -404,9 +445,8 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
   std::string gripper_names;
   for (const std::string& g : grippers) gripper_names += (gripper_names.empty() ? "" : ", ") + g;
   std::ostringstream sum;
-  sum << "Run " << run.run.run_id << " (started " << run.run.started_utc << ", code " << run.run.git_describe << ", configuration "
-      << run.run.config_hash << "): " << run.trials.size() << " trials, " << failed << " failed, " << Fixed(seconds, 1)
-      << " s of trial stages. Scenes: " << ConfigList(run.config, "scenes") << ". Sensors: " << ConfigList(run.config, "sensors")
+  sum << "Run " << run.run.run_id << " (code " << run.run.git_describe << ", configuration " << run.run.config_hash
+      << "): " << run.trials.size() << " trials, " << failed << " failed. Scenes: " << ConfigList(run.config, "scenes") << ". Sensors: " << ConfigList(run.config, "sensors")
       << ". Noise multipliers: " << ConfigList(run.config, "noise") << ". Seeds: " << ConfigList(run.config, "seeds") << ". Methods: " << ConfigList(run.config, "methods") << ".\n\n"
       << "Every trial scans the ground-truth scene with the simulated sensor, models the scan, plans "
       << gripper_names << " grasps on the model and executes the best "
@@ -453,12 +493,12 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
   }
   // The plots, as SVG files beside the page.
   const std::pair<const char*, BarChart> plots[] = {{"plot_error.svg", ErrorPlot(run.trials, run_methods)},
-                                                    {"plot_success_by_method.svg", SuccessByMethod(run.trials, run_methods, grippers)},
-                                                    {"plot_time_per_stage.svg", TimePerStage(run.trials, run_methods)}};
+                                                    {"plot_success_by_method.svg", SuccessByMethod(run.trials, run_methods, grippers)}};
   for (const auto& [file, chart] : plots) {
     if (Status s = core::WriteTextFile(dir / "img" / file, BarChartSvg(chart)); !s) return s;
     rep.figures.push_back({std::string("img/") + file, chart.title, ""});
   }
+  std::optional<SensorPage> sensors;
   if (o.sensor_page) {
     SensorPageOptions po;
     po.scene = run.config.value("sensor_page_scene", std::string("tabletop/mixed"));
@@ -467,9 +507,13 @@ Status WriteRunReport(const fs::path& dir, const fs::path& database, const std::
     po.back_link = "index.html";
     auto page = WriteSensorPage(dir, po);
     if (!page.ok()) return page.status();
-    rep.links.push_back({kSensorPageFile, "Sensor page: scene " + page.value().scene + " scanned by every sensor preset (" +
-                                              std::to_string(page.value().rows.size()) + ")"});
+    sensors = std::move(page).value();
+    rep.links.push_back({kSensorPageFile, "Sensor page: scene " + sensors->scene + " scanned by every sensor preset (" +
+                                              std::to_string(sensors->rows.size()) + ")"});
   }
+  if (Status s = WriteTimingsPage(dir, run, run_methods, sensors); !s) return s;
+  rep.links.push_back({kTimingsPageFile, "Timings: the run's start, seconds per trial and stage" +
+                                             std::string(sensors ? ", the sensor page's scans" : "")});
   std::string md = "# " + rep.title + "\n\n" + rep.summary + "\n";
   for (std::size_t i = 0; i + 2 < rep.tables.size(); ++i)  // all but the long Trials and Objects tables
     md += "\n## " + rep.tables[i].first + "\n\n" + MarkdownTable(rep.tables[i].second);

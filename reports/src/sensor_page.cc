@@ -371,20 +371,18 @@ Report PageReport(const SensorPage& page, const scenes::Scene& scene, const Sens
          "dropouts, mixed "
          "pixels or artifacts; the same sampling pattern, range limits and shadows) has but this "
          "scan lacks; "
-         "the median range error; off-surface: returns on rays that meet no surface; the wall time "
-         "of the "
-         "scan. Page built in "
-      << Fixed(page.seconds, 1) << " s.";
+         "the median range error; off-surface: returns on rays that meet no surface. The "
+         "scans' wall times are apart, on the report's timings page.";
   for (const SensorPageRow& r : page.rows)
     if (!r.status.ok())
       sum << "\n\nPreset " << r.sensor << " could not be scanned: " << r.status.message();
   rep.summary = sum.str();
   ReportTable table{{"sensor", "kind", "resolution", "returns", "with return", "dropped",
-                     "median |error| mm", "off-surface", "scan ms"},
+                     "median |error| mm", "off-surface"},
                     {}};
   for (const SensorPageRow& r : page.rows) {
     if (!r.status.ok()) {
-      table.rows.push_back({r.sensor, r.kind, "failed", "–", "–", "–", "–", "–", "–"});
+      table.rows.push_back({r.sensor, r.kind, "failed", "–", "–", "–", "–", "–"});
       continue;
     }
     table.rows.push_back({r.sensor, r.kind,
@@ -392,7 +390,7 @@ Report PageReport(const SensorPage& page, const scenes::Scene& scene, const Sens
                           std::to_string(r.returns), Fixed(100.0 * r.return_fraction, 1) + "%",
                           Fixed(100.0 * r.dropped_fraction, 1) + "%",
                           r.median_error_mm ? Fixed(*r.median_error_mm, 2) : "–",
-                          std::to_string(r.off_surface_returns), Fixed(r.scan_ms, 0)});
+                          std::to_string(r.off_surface_returns)});
   }
   rep.tables.push_back({"Sensors", table});
   rep.gallery_heading = "Scans";

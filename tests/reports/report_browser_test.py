@@ -2,7 +2,7 @@
 """The report in headless Chromium (issue 9, Must show: the browser test).
 
 Runs a small experiment (tabletop/box_can, seed 4, both methods) with `s2g run`, opens its report
-(index.html, every trial page and the sensor page) from the file system in Debian's headless
+(index.html, every trial page, the sensor page and the timings page) from the file system in Debian's headless
 Chromium, scrolls every image into view and checks that each loaded (complete, with a natural
 size), that every resource the pages asked for is a local file, and that the console holds no
 errors; then takes a screenshot of the index and checks it is not blank.
@@ -60,9 +60,9 @@ def main():
         if run.returncode != 0:
             fail("s2g run exited %d: %s" % (run.returncode, run.stderr))
         report = tmp / "out" / "report"
-        pages = ["index.html", "sensors.html"] + sorted(p.name for p in report.glob("trial_*.html"))
-        if len(pages) != 4:
-            fail("expected the index, the sensor page and two trial pages, found %s" % pages)
+        pages = ["index.html", "sensors.html", "timings.html"] + sorted(p.name for p in report.glob("trial_*.html"))
+        if len(pages) != 5:
+            fail("expected the index, the sensor page, the timings page and two trial pages, found %s" % pages)
 
         options = webdriver.ChromeOptions()
         options.binary_location = CHROMIUM
@@ -86,13 +86,14 @@ def main():
                 if errors:
                     fail(page + ": console errors: %s" % errors)
                 total += count
-            # The index: its plots (three SVGs) and each trial's two views (linking to the trial pages).
+            # The index: its plots (two SVGs; the third, time per stage, is on the timings page) and each
+            # trial's two views (linking to the trial pages).
             driver.get((report / "index.html").as_uri())
             svgs = driver.execute_script("return Array.from(document.images).filter(i => i.src.endsWith('.svg')).length")
             links = driver.execute_script(
                 "return Array.from(document.querySelectorAll('figure a')).filter(a => /trial_\\d+\\.html$/.test(a.href)).length")
-            if svgs != 3:
-                fail("expected 3 plots on the index, found %d" % svgs)
+            if svgs != 2:
+                fail("expected 2 plots on the index, found %d" % svgs)
             if links != 4:
                 fail("expected 4 gallery images linking to the trial pages, found %d" % links)
             shot = os.environ.get("S2G_REPORT_SCREENSHOT") or str(tmp / "index.png")

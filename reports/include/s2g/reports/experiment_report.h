@@ -11,6 +11,10 @@
 
 namespace s2g::reports {
 
+/// The report's page of wall-clock figures (the run's start, seconds per trial and stage, the
+/// sensor page's scans), beside index.html: the rest of the report a seed reproduces byte for byte.
+inline constexpr const char* kTimingsPageFile = "timings.html";
+
 struct ExperimentReportOptions {
   int image_width = 640, image_height = 480;
   /// Also write the sensor page (sensors.html, see sensor_page.h) for the experiment's
@@ -18,7 +22,8 @@ struct ExperimentReportOptions {
   bool sensor_page = true;
 };
 
-/// Writes `dir`/index.html, `dir`/summary.md and `dir`/img/*.png for the run `run_id` of the results
+/// Writes `dir`/index.html, `dir`/summary.md, `dir`/timings.html (kTimingsPageFile, with
+/// img/plot_time_per_stage.svg) and `dir`/img/*.png for the run `run_id` of the results
 /// database `database` (empty: its latest run), whose trials' artifacts lie in the database's
 /// folder; and the sensor page beside them when options.sensor_page is set. The pages are
 /// self-contained. Fails naming the database and the run when there is no such run, and naming a

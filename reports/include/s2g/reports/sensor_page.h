@@ -47,7 +47,7 @@ struct SensorPageRow {
   std::optional<double> median_error_mm;
   std::size_t off_surface_returns = 0;  ///< returns whose ray meets no surface
   double dropped_fraction = 0.0;        ///< ideal scan's returns that the scan lacks, as a fraction
-  double scan_ms = 0.0;                 ///< wall time of the (noisy) scan
+  double scan_ms = 0.0;                 ///< wall time of the (noisy) scan (not on the page: a timing)
   std::string common_image, sensor_image;  ///< relative to the page; empty when not rendered
   core::Status status;                     ///< ok, or why the preset could not be made or scanned
 };
@@ -55,7 +55,7 @@ struct SensorPageRow {
 struct SensorPage {
   std::string scene;                ///< the scene's name
   std::vector<SensorPageRow> rows;  ///< one per preset of sim::SensorPresets(), in its order
-  double seconds = 0.0;             ///< wall time of building the page
+  double seconds = 0.0;             ///< wall time of building the page (not on it: a timing)
 };
 
 /// Scans options.scene with every preset of sim::SensorPresets() (each as shipped: the scene's
