@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -204,6 +205,69 @@ TEST_F(cli_EndToEnd, SameSeedGivesByteIdenticalScans) {
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// Every file below `dir` by its path relative to it, with its bytes.
+std::map<std::string, std::string> FilesBelow(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).generic_string()] = Slurp(e.path());
+  return files;
+}
+
+// The files that hold timings, kept apart from the results: `<stem>.timings.<ext>` beside a results
+// file, the report's timings page and its plot.
+bool IsTimings(const std::string& path) {
+  return path.find(".timings.") != std::string::npos || path == "out/report/timings.html" ||
+         path == "out/report/img/plot_time_per_stage.svg";
+}
+
+// Issue 10, item 4: scan (PCD and sidecar), model, grasp, eval and a small experiment (database,
+// artifacts, report) of the one-can scene give the same bytes with 1, 2 and 4 threads and in two
+// runs of each, every command a fresh process in a folder of its own (so an absolute path would
+// show too); only the timings files differ, and they are there.
+TEST_F(cli_EndToEnd, EveryCommandGivesTheSameBytesWithOneTwoAndFourThreads) {
+  const std::string commands[] = {
+      "scan scene.yaml --seed 3 -o scan.pcd",
+      "model scan.pcd -o model",
+      "grasp model/world.json --scene scene.yaml --trials 1 --seed 3 -o grasps.json",
+      "eval --scene scene.yaml --model model --scan scan.pcd --samples 2000 -o metrics.json",
+      "run exp.yaml -o out"};
+  std::map<std::string, std::string> first;
+  for (int threads : {1, 2, 4})
+    for (int run = 1; run <= 2; ++run) {
+      const fs::path dir = dir_ / ("threads" + std::to_string(threads) + "_run" + std::to_string(run));
+      fs::create_directories(dir);
+      std::ofstream(dir / "scene.yaml") << kGoodScene;
+      std::ofstream(dir / "exp.yaml") << "name: det\nscenes: [scene.yaml]\nseeds: [4]\ngrasps_per_object: 1\n"
+                                         "metric_samples: 2000\nsensor_page_scene: scene.yaml\n";
+      for (const std::string& c : commands) {
+        const Ran r = RunShell("'" + std::string(S2G_BINARY) + "' --threads " + std::to_string(threads) + " " + c, dir);
+        ASSERT_EQ(r.status, 0) << c << "\n" << r.err;
+      }
+      std::map<std::string, std::string> files = FilesBelow(dir);
+      for (const std::string timings : {"metrics.timings.json", "out/results.timings.sqlite", "out/report/timings.html",
+                                        "out/trials/scene_yaml/kinect_v1_seed4/metrics.timings.json"})
+        EXPECT_EQ(files.erase(timings), 1u) << timings;
+      for (auto it = files.begin(); it != files.end();) it = IsTimings(it->first) ? files.erase(it) : std::next(it);
+      if (first.empty()) {
+        first = std::move(files);
+        for (const std::string f : {"scan.pcd", "scan.json", "model/world.json", "model/model.ply", "model/segments.pcd",
+                                    "model/world.urdf", "grasps.json", "metrics.json", "out/results.sqlite", "out/report/index.html",
+                                    "out/report/summary.md", "out/report/sensors.html", "out/report/trial_0.html",
+                                    "out/trials/scene_yaml/kinect_v1_seed4/scan.pcd",
+                                    "out/trials/scene_yaml/kinect_v1_seed4/metrics.json"})
+          EXPECT_TRUE(first.count(f)) << f;
+        continue;
+      }
+      std::string names_first, names;
+      for (const auto& [name, bytes] : first) names_first += name + "\n";
+      for (const auto& [name, bytes] : files) names += name + "\n";
+      ASSERT_EQ(names, names_first) << threads << " threads, run " << run;
+      for (const auto& [name, bytes] : first)
+        EXPECT_TRUE(files[name] == bytes) << name << " differs with " << threads << " threads, run " << run;
+    }
+  EXPECT_GT(first.size(), 30u);
 }
 
 // The PCD header's value for `key` ("FIELDS", "HEIGHT", ...): the rest of its line.
