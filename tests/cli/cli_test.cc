@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -209,6 +210,69 @@ TEST_F(cli_EndToEnd, SameSeedGivesByteIdenticalScans) {
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// Every file below `dir` by its path relative to it, with its bytes.
+std::map<std::string, std::string> FilesBelow(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).generic_string()] = Slurp(e.path());
+  return files;
+}
+
+// The files that hold timings, kept apart from the results: `<stem>.timings.<ext>` beside a results
+// file, the report's timings page and its plot.
+bool IsTimings(const std::string& path) {
+  return path.find(".timings.") != std::string::npos || path == "out/report/timings.html" ||
+         path == "out/report/img/plot_time_per_stage.svg";
+}
+
+// Issue 10, item 4: scan (PCD and sidecar), model, grasp, eval and a small experiment (database,
+// artifacts, report) of the one-can scene give the same bytes with 1, 2 and 4 threads and in two
+// runs of each, every command a fresh process in a folder of its own (so an absolute path would
+// show too); only the timings files differ, and they are there.
+TEST_F(cli_EndToEnd, EveryCommandGivesTheSameBytesWithOneTwoAndFourThreads) {
+  const std::string commands[] = {
+      "scan scene.yaml --seed 3 -o scan.pcd",
+      "model scan.pcd -o model",
+      "grasp model/world.json --scene scene.yaml --trials 1 --seed 3 -o grasps.json",
+      "eval --scene scene.yaml --model model --scan scan.pcd --samples 2000 -o metrics.json",
+      "run exp.yaml -o out"};
+  std::map<std::string, std::string> first;
+  for (int threads : {1, 2, 4})
+    for (int run = 1; run <= 2; ++run) {
+      const fs::path dir = dir_ / ("threads" + std::to_string(threads) + "_run" + std::to_string(run));
+      fs::create_directories(dir);
+      std::ofstream(dir / "scene.yaml") << kGoodScene;
+      std::ofstream(dir / "exp.yaml") << "name: det\nscenes: [scene.yaml]\nseeds: [4]\ngrasps_per_object: 1\n"
+                                         "metric_samples: 2000\nsensor_page_scene: scene.yaml\n";
+      for (const std::string& c : commands) {
+        const Ran r = RunShell("'" + std::string(S2G_BINARY) + "' --threads " + std::to_string(threads) + " " + c, dir);
+        ASSERT_EQ(r.status, 0) << c << "\n" << r.err;
+      }
+      std::map<std::string, std::string> files = FilesBelow(dir);
+      for (const std::string timings : {"metrics.timings.json", "out/results.timings.sqlite", "out/report/timings.html",
+                                        "out/trials/scene_yaml/kinect_v1_seed4/metrics.timings.json"})
+        EXPECT_EQ(files.erase(timings), 1u) << timings;
+      for (auto it = files.begin(); it != files.end();) it = IsTimings(it->first) ? files.erase(it) : std::next(it);
+      if (first.empty()) {
+        first = std::move(files);
+        for (const std::string f : {"scan.pcd", "scan.json", "model/world.json", "model/model.ply", "model/segments.pcd",
+                                    "model/world.urdf", "grasps.json", "metrics.json", "out/results.sqlite", "out/report/index.html",
+                                    "out/report/summary.md", "out/report/sensors.html", "out/report/trial_0.html",
+                                    "out/trials/scene_yaml/kinect_v1_seed4/scan.pcd",
+                                    "out/trials/scene_yaml/kinect_v1_seed4/metrics.json"})
+          EXPECT_TRUE(first.count(f)) << f;
+        continue;
+      }
+      std::string names_first, names;
+      for (const auto& [name, bytes] : first) names_first += name + "\n";
+      for (const auto& [name, bytes] : files) names += name + "\n";
+      ASSERT_EQ(names, names_first) << threads << " threads, run " << run;
+      for (const auto& [name, bytes] : first)
+        EXPECT_TRUE(files[name] == bytes) << name << " differs with " << threads << " threads, run " << run;
+    }
+  EXPECT_GT(first.size(), 30u);
 }
 
 // The PCD header's value for `key` ("FIELDS", "HEIGHT", ...): the rest of its line.
@@ -601,7 +665,9 @@ TEST_F(cli_EndToEnd, KilledRunResumesWithNothingLostOrDuplicated) {
             count("SELECT CAST(SUM(value) AS INTEGER) FROM measurements WHERE metric = 'grasp_trials'"));
   EXPECT_GT(count("SELECT COUNT(*) FROM grasps"), 0);
   EXPECT_EQ(count("SELECT COUNT(DISTINCT trial_id) FROM measurements"), 4);
-  EXPECT_EQ(count("SELECT COUNT(*) FROM timings"), 16);  // four stages each
+  // Four stages each, in the timings' own file beside the results.
+  EXPECT_EQ(SqlInt(dir_ / "out" / "results.timings.sqlite", "SELECT COUNT(*) FROM timings"), 16);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM sqlite_master WHERE name = 'timings'"), 0);
   // Run to the end, the same command starts a new run.
   const Ran third = S2g("run exp.yaml -o out");
   ASSERT_EQ(third.status, 0) << third.err;
@@ -641,7 +707,10 @@ TEST_F(cli_EndToEnd, ShardsMergeIntoTheOneProcessRun) {
   EXPECT_EQ(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM measurements"),
             SqlInt(dir_ / "whole" / "results.sqlite", "SELECT COUNT(*) FROM measurements"));
   EXPECT_GT(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM measurements"), 100);
-  EXPECT_EQ(SqlInt(dir_ / "merged" / "results.sqlite", "SELECT COUNT(*) FROM timings"), 12);
+  EXPECT_EQ(SqlInt(dir_ / "merged" / "results.timings.sqlite", "SELECT COUNT(*) FROM timings"), 12);
+  // ... which queries of the results database see (attached).
+  const Ran timings = S2g("results query merged --csv --sql 'SELECT COUNT(*) AS n FROM timings'");
+  EXPECT_EQ(timings.out, "n\n12\n") << timings.err;
   // The merged run reported from the database and the copied artifacts alone.
   const Ran rep = S2g("report merged -o rep --no-sensor-page");
   ASSERT_EQ(rep.status, 0) << rep.err;
