@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "least_squares.h"
 #include "robust_stats.h"
@@ -229,7 +230,9 @@ Eigen::Vector3d NearestAxisPoint(const OrientedPoints& lines, const Eigen::Vecto
 
 Axis FitRevolutionAxis(const OrientedPoints& lines, const Axis& start, int iterations) {
   const Eigen::Vector3d u0 = start.direction.normalized();
-  const auto [e1, e2] = Basis(u0);
+  // Plain variables, not a structured binding: lambdas may not capture bindings before C++20 (clang).
+  Eigen::Vector3d e1, e2;
+  std::tie(e1, e2) = Basis(u0);
   const std::vector<Eigen::Index> use = UsableLines(lines, u0);
   if (use.size() < 4) return start;
   auto apply = [&](const Eigen::Vector4d& x) {

@@ -115,7 +115,7 @@ TEST(core_Status, ResultAndStatusBehaveAsDocumented) {
   EXPECT_FALSE(f.ok());
   EXPECT_FALSE(static_cast<bool>(f));
   EXPECT_EQ(f.message(), "x.pcd: broken");
-  EXPECT_THROW(Result<int>(Status::Ok()), Error);
+  EXPECT_THROW((void)Result<int>(Status::Ok()), Error);
   Result<int> bad(f);
   EXPECT_FALSE(bad.ok());
   EXPECT_NE(ThrownMessage([&] { (void)bad.value(); }).find("x.pcd: broken"), std::string::npos);
