@@ -179,6 +179,10 @@ Result<std::unique_ptr<Sensor>> MakeSensor(const std::string& name, const std::v
   std::error_code ec;
   if (name.empty() || name.find('/') != std::string::npos || !fs::exists(file, ec))
     return Status::Fail("unknown sensor '" + name + "' (valid: " + Join(SensorNames()) + ")");
+  return LoadSensor(file, overrides);
+}
+
+Result<std::unique_ptr<Sensor>> LoadSensor(const fs::path& file, const std::vector<scenes::SensorParam>& overrides) {
   auto preset = LoadPreset(file);
   if (!preset.ok()) return preset.status();
   const Preset& p = preset.value();
@@ -194,7 +198,7 @@ Result<std::unique_ptr<Sensor>> MakeSensor(const std::string& name, const std::v
   for (const auto& set : {std::cref(p.params), std::cref(overrides)})
     for (const auto& o : set.get())
       if (Status s = sensor->params().Set(o.key, o.value, o.where); !s) return s;
-  if (Status s = sensor->Validate(); !s) return Status::Fail("sensor '" + name + "': " + s.message());
+  if (Status s = sensor->Validate(); !s) return Status::Fail("sensor '" + p.name + "': " + s.message());
   return sensor;
 }
 

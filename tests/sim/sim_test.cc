@@ -120,5 +120,30 @@ TEST(sim_Sensors, EveryPresetSameSeedSameBytesAnyThreadCount) {
   std::filesystem::remove_all(dir);
 }
 
+// A sensor file of one's own (sim::LoadSensor, the fuzz target fuzz_sensor's entry): a preset's text
+// with one parameter changed loads with that value, and a wrong kind is named with the file.
+TEST(sim_SensorFile, LoadsAPresetFormatFileByPath) {
+  const s2g::testing::TempDir dir("sensor_file");
+  std::string text = Slurp(SensorPresetDir() / "kinect_v1.yaml");
+  const std::string baseline = "baseline_m: 0.075";
+  ASSERT_NE(text.find(baseline), std::string::npos);
+  text.replace(text.find(baseline), baseline.size(), "baseline_m: 0.09");
+  s2g::testing::Spit(dir / "mine.yaml", text);
+  auto s = LoadSensor(dir / "mine.yaml", {{"width", "320", "--set width"}});
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(s.value()->name(), "kinect_v1");
+  std::map<std::string, std::string> values;
+  for (const auto& v : s.value()->Info().params) values[v.key] = v.text;
+  EXPECT_EQ(values["baseline_m"], "0.089999999999999997");
+  EXPECT_EQ(values["width"], "320");
+
+  s2g::testing::Spit(dir / "bad.yaml", "name: x\nkind: sonar\n");
+  auto bad = LoadSensor(dir / "bad.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(), (dir / "bad.yaml").string() +
+                                        ": unknown sensor kind 'sonar' (valid: structured_light, "
+                                        "scanning_laser, time_of_flight, stereo)");
+}
+
 }  // namespace
 }  // namespace s2g::sim

@@ -136,6 +136,10 @@ const std::vector<SensorKind>& SensorKinds();
 /// and listing the valid ones), or a value that does not validate.
 core::Result<std::unique_ptr<Sensor>> MakeSensor(const std::string& name,
                                                  const std::vector<scenes::SensorParam>& overrides = {});
+/// The sensor from a sensor file (a preset's format: `name`, `kind` and that kind's parameters) with
+/// `overrides` applied in order; fails as MakeSensor does, naming the file and line.
+core::Result<std::unique_ptr<Sensor>> LoadSensor(const std::filesystem::path& preset_file,
+                                                 const std::vector<scenes::SensorParam>& overrides = {});
 /// The scene's sensor: its model (or `model_override` when non-empty) with the scene's parameters,
 /// then `overrides` (e.g. from the command line).
 core::Result<std::unique_ptr<Sensor>> MakeSceneSensor(const scenes::Scene& scene, const std::string& model_override,
