@@ -17,6 +17,24 @@ endif()
 
 option(S2G_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(S2G_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# Sanitizer build (`make test SANITIZE=address,undefined`, README): every target of ours built with
+# these sanitizers, any finding fatal (-fno-sanitize-recover), so it fails its test.
+set(S2G_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for our code, e.g. address,undefined")
+# libFuzzer targets under tests/fuzz (clang only): our libraries carry libFuzzer's coverage
+# instrumentation (-fsanitize=fuzzer-no-link), the targets link libFuzzer's main.
+option(S2G_FUZZ "Build the libFuzzer targets (tests/fuzz; clang only)" OFF)
+if(S2G_SANITIZE)
+  # Line tables are all a sanitizer report needs (file:line per frame); full -g makes the build slower.
+  add_compile_options(-fsanitize=${S2G_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -gline-tables-only)
+  add_link_options(-fsanitize=${S2G_SANITIZE})
+endif()
+if(S2G_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "S2G_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(MPI COMPONENTS C)

@@ -1,10 +1,19 @@
 # scan2grasp: `make run` runs the default experiment, `make test` the test suite, `make bench` the benchmarks.
-BUILD_DIR ?= build
+# `make test SANITIZE=address,undefined`: the suite built with clang, ASan+UBSan (fatal) and
+# libFuzzer's coverage instrumentation in its own dir; that one build also holds the fuzz targets
+# (`make fuzz`). README: "Sanitizers and fuzzing".
+SANITIZE ?=
+SANITIZE_DIR ?= build-sanitize
+BUILD_DIR ?= $(if $(SANITIZE),$(SANITIZE_DIR),build)
 RELEASE_DIR ?= build-release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+ifneq ($(SANITIZE),)
+CMAKE_FLAGS += -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DS2G_SANITIZE=$(SANITIZE) \
+  -DS2G_FUZZ=ON -DS2G_BUILD_BENCH=OFF
+endif
 
-.PHONY: deps build run test bench release clean
+.PHONY: deps build run test bench release clean fuzz
 
 deps:
 	@bash scripts/install-deps.sh
@@ -17,6 +26,13 @@ build: deps $(BUILD_DIR)/build.ninja
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Every fuzz target for FUZZ_SECONDS each (CI: 20), from the sanitizer build; findings and new inputs
+# under $(SANITIZE_DIR)/fuzz-out/ (tests/fuzz/run.sh).
+FUZZ_SECONDS ?= 300
+fuzz:
+	$(MAKE) build SANITIZE=address,undefined
+	bash tests/fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
 
 $(RELEASE_DIR)/build.ninja: | deps
 	cmake -S . -B $(RELEASE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DS2G_BUILD_TESTS=OFF -DS2G_BUILD_BENCH=OFF $(CMAKE_FLAGS)
@@ -40,4 +56,4 @@ bench: deps $(RELEASE_DIR)/build.ninja
 	$(RELEASE_DIR)/s2g bench sweep --trials 100
 
 clean:
-	rm -rf $(BUILD_DIR) $(RELEASE_DIR)
+	rm -rf $(BUILD_DIR) $(RELEASE_DIR) $(SANITIZE_DIR)

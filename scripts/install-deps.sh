@@ -14,7 +14,10 @@ PACKAGES=(
   libjs-three chromium chromium-driver python3-selenium
   slurmctld slurmd slurm-client munge
   meshlab xvfb xauth
+  clang libclang-rt-14-dev llvm
 )
+# clang, libclang-rt-14-dev (libclang_rt.fuzzer/asan/ubsan) and llvm (llvm-symbolizer, for the file:line
+# of sanitizer reports): the sanitizer and fuzzing build (`make test SANITIZE=...`, `make fuzz`).
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,6 +1,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The sanitizer build (S2G_SANITIZE): every test runs with these options, so a finding fails it and
+# the suppression files (third-party code only, tests/sanitize/) are found whatever the cwd. The
+# s2g processes that tests spawn inherit them.
+set(S2G_SANITIZER_ENV)
+if(S2G_SANITIZE)
+  set(supp ${CMAKE_CURRENT_SOURCE_DIR}/sanitize)
+  set(S2G_SANITIZER_ENV
+    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=${supp}/ubsan.supp"
+    "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0")
+  # The same for scripts run outside ctest (tests/fuzz/run.sh, `make fuzz`): `source` this file.
+  list(TRANSFORM S2G_SANITIZER_ENV PREPEND "export " OUTPUT_VARIABLE exports)
+  list(JOIN exports "\n" exports)
+  file(WRITE ${CMAKE_BINARY_DIR}/sanitizer.env "${exports}\n")
+endif()
+# s2g_sanitizer_env(TEST...): the sanitizer options on tests that add_test registers.
+function(s2g_sanitizer_env)
+  if(S2G_SANITIZER_ENV)
+    set_tests_properties(${ARGN} PROPERTIES ENVIRONMENT "${S2G_SANITIZER_ENV}")
+  endif()
+endfunction()
+
 # s2g_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests registered with CTest.
 function(s2g_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -11,6 +33,11 @@ function(s2g_test name)
     S2G_SOURCE_DIR="${S2G_SOURCE_DIR}" S2G_SHARED_DIR="${S2G_SHARED_DIR}"
     S2G_BINARY="${CMAKE_BINARY_DIR}/s2g")
   s2g_warnings(${name})
+  if(S2G_SANITIZER_ENV)
+    # Discovery (at build time) and each discovered test run through `cmake -E env` with the options.
+    set_target_properties(${name} PROPERTIES
+      CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;${S2G_SANITIZER_ENV}")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -20,7 +47,12 @@ foreach(module core scenes sim modeling grasp eval reports cli)
   endif()
 endforeach()
 
+if(S2G_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The Slurm test: a real single-node Slurm runs a sharded experiment (tests/slurm/slurm_test.sh);
 # it skips, saying why, where Slurm cannot start.
 add_test(NAME s2g_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh ${CMAKE_BINARY_DIR}/s2g)
 set_tests_properties(s2g_slurm PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)
+s2g_sanitizer_env(s2g_slurm)

@@ -11,3 +11,4 @@ s2g_test(s2g_reports_sensor_page_test
 # python3-selenium): every image loads, nothing comes from outside, the console has no errors.
 add_test(NAME s2g_report_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py ${CMAKE_BINARY_DIR}/s2g)
 set_tests_properties(s2g_report_browser PROPERTIES TIMEOUT 180)
+s2g_sanitizer_env(s2g_report_browser)

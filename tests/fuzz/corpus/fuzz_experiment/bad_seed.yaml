@@ -1,0 +1,3 @@
+name: bad
+scenes: [tabletop/box_can]
+seeds: [-1, 18446744073709551616]

@@ -1,0 +1,3 @@
+gripper: panda
+grippers: [panda]
+grasp: {frictoin: 1}

@@ -1,0 +1,3 @@
+name: k
+kind: structured_light
+widht: 640
