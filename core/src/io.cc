@@ -4,13 +4,17 @@
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
@@ -81,26 +85,120 @@ std::string LzfError(const std::vector<unsigned char>& in, std::size_t out_size)
   return "";
 }
 
+// A PCD header line's tokens, split as PCL 1.13 splits them (at spaces, tabs and carriage returns).
+std::vector<std::string> PcdTokens(const std::string& line) {
+  std::vector<std::string> tokens;
+  std::size_t i = 0;
+  while (true) {
+    i = line.find_first_not_of(" \t\r", i);
+    if (i == std::string::npos) return tokens;
+    const std::size_t end = std::min(line.find_first_of(" \t\r", i), line.size());
+    tokens.push_back(line.substr(i, end - i));
+    i = end;
+  }
+}
+
+// A header count: decimal digits only, at most `max`.
+std::optional<std::uint64_t> HeaderCount(const std::string& text, std::uint64_t max) {
+  if (text.empty() || text.size() > 19 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  const std::uint64_t v = std::stoull(text);
+  return v <= max ? std::optional<std::uint64_t>(v) : std::nullopt;
+}
+
+// PCL 1.13 trusts a PCD header: a SIZE line before FIELDS crashes its reader, a POINTS count beyond
+// the data makes it allocate for points that are not there (both found by fuzz_pcd). So the header
+// is checked first: the lines PCL reads, each once, SIZE/TYPE/COUNT after FIELDS with one entry per
+// field, sizes that fit their types (PCL 1.13: F 4 or 8, I and U 1, 2 or 4), WIDTH x HEIGHT =
+// POINTS, a 7-number VIEWPOINT, and data that can hold the points.
 Status CheckPcdBody(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
-  std::string line, data_kind;
-  std::size_t points = 0, point_bytes = 0;
-  std::vector<std::size_t> sizes, counts;
-  while (std::getline(f, line)) {
-    std::istringstream ss(line);
-    std::string key;
-    ss >> key;
-    if (key == "SIZE") { std::size_t v; while (ss >> v) sizes.push_back(v); }
-    if (key == "COUNT") { std::size_t v; while (ss >> v) counts.push_back(v); }
-    if (key == "POINTS") ss >> points;
-    if (key == "DATA") { ss >> data_kind; break; }
+  const auto fail = [&](const std::string& what) { return Status::Fail(Quote(path) + ": " + what); };
+  static const std::set<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                              "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  std::map<std::string, std::vector<std::string>> header;
+  std::string line;
+  while (!header.count("DATA") && std::getline(f, line)) {
+    const std::vector<std::string> tokens = PcdTokens(line);
+    if (tokens.empty() || tokens[0][0] == '#') continue;
+    const std::string& key = tokens[0];
+    if (!kKeys.count(key))
+      return fail("not a PCD file (header line '" + key.substr(0, 20) + "' is none of " + "VERSION FIELDS SIZE TYPE COUNT WIDTH HEIGHT VIEWPOINT POINTS DATA)");
+    if (header.count(key)) return fail("corrupt PCD header: " + key + " given twice");
+    if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && !header.count("FIELDS"))
+      return fail("corrupt PCD header: " + key + " before FIELDS");
+    header[key].assign(tokens.begin() + 1, tokens.end());
   }
-  if (data_kind.empty()) return Status::Fail(Quote(path) + ": not a PCD file (no DATA line in the header)");
-  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  if (!header.count("DATA")) return fail("not a PCD file (no DATA line in the header)");
+  // PCL reads on past DATA while lines are empty, comments or start with a header keyword: data
+  // whose first line reads as one would redefine the header under PCL's feet (fuzz_pcd: binary data
+  // starting 'COLUMNS' made it use freed memory).
+  const std::streamoff data_start = f.tellg();
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> tokens = PcdTokens(line);
+    const std::string first = tokens.empty() ? "" : tokens[0];
+    for (const char* k : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+      if (first.rfind(k, 0) == 0) return fail(std::string("corrupt PCD: the data after the header begins with '") + k + "', a header keyword");
+    break;
+  }
+  f.clear();
+  f.seekg(data_start);
+  for (const char* k : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS"})
+    if (!header.count(k)) return fail(std::string("corrupt PCD header: no ") + k + " line");
+  const std::size_t n = header["FIELDS"].size();
+  if (n == 0) return fail("corrupt PCD header: FIELDS names no field");
+  if (!header.count("COUNT")) header["COUNT"].assign(n, "1");
+  for (const char* k : {"SIZE", "TYPE", "COUNT"})
+    if (header[k].size() != n)
+      return fail("corrupt PCD header: " + std::to_string(header[k].size()) + " " + k + " entries for " + std::to_string(n) + " FIELDS");
+  // At most 2^16 values of a field and 1 MiB per point: far beyond any point type.
+  constexpr std::uint64_t kMaxCount = 1u << 16, kMaxPointBytes = 1u << 20;
+  std::uint64_t point_bytes = 0, values_per_point = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& type = header["TYPE"][i];
+    const auto size = HeaderCount(header["SIZE"][i], 8);
+    const auto count = HeaderCount(header["COUNT"][i], kMaxCount);
+    const bool fits = size && (type == "F" ? (*size == 4 || *size == 8)
+                                          : (type == "I" || type == "U") && (*size == 1 || *size == 2 || *size == 4));
+    if (!fits || !count || *count == 0)
+      return fail("corrupt PCD header: field '" + header["FIELDS"][i].substr(0, 20) + "' has SIZE " + header["SIZE"][i].substr(0, 20) +
+                  ", TYPE " + type.substr(0, 20) + ", COUNT " + header["COUNT"][i].substr(0, 20));
+    point_bytes += *size * *count;
+    values_per_point += *count;
+  }
+  if (point_bytes > kMaxPointBytes) return fail("corrupt PCD header: " + std::to_string(point_bytes) + " bytes per point");
+  std::uint64_t dims[3];
+  const char* dim_keys[3] = {"WIDTH", "HEIGHT", "POINTS"};
+  for (int k = 0; k < 3; ++k) {
+    const auto& v = header[dim_keys[k]];
+    const auto d = v.size() == 1 ? HeaderCount(v[0], 0xffffffffu) : std::nullopt;
+    if (!d) return fail(std::string("corrupt PCD header: ") + dim_keys[k] + " is not a count up to 4294967295");
+    dims[k] = *d;
+  }
+  if (dims[0] * dims[1] != dims[2])
+    return fail("corrupt PCD header: WIDTH " + std::to_string(dims[0]) + " x HEIGHT " + std::to_string(dims[1]) +
+                " is not POINTS " + std::to_string(dims[2]));
+  if (header.count("VIEWPOINT")) {
+    const auto& v = header["VIEWPOINT"];
+    const bool numbers = v.size() == 7 && std::all_of(v.begin(), v.end(), [](const std::string& t) {
+      char* end = nullptr;
+      std::strtod(t.c_str(), &end);
+      return end != t.c_str() && *end == '\0';
+    });
+    if (!numbers) return fail("corrupt PCD header: VIEWPOINT is not 7 numbers");
+  }
+  const std::uint64_t points = dims[2];
+  const std::string data_kind = header["DATA"].empty() ? "" : header["DATA"][0];
   const std::streamoff body_start = f.tellg();
   f.seekg(0, std::ios::end);
   const std::streamoff body = f.tellg() - body_start;
-  if (data_kind == "binary") {
+  if (data_kind == "ascii") {
+    // Each value takes at least a digit and a separator (the last one's may be missing).
+    if (points * values_per_point * 2 > static_cast<std::uint64_t>(body) + 1)
+      return fail("truncated PCD: header says " + std::to_string(points) + " points of " + std::to_string(values_per_point) +
+                  " values but the ascii data holds " + std::to_string(body) + " bytes");
+  } else if (data_kind == "binary") {
     if (static_cast<std::size_t>(body) < points * point_bytes)
       return Status::Fail(Quote(path) + ": truncated PCD: header says " + std::to_string(points) + " points (" +
                           std::to_string(points * point_bytes) + " bytes) but the binary data holds " +
@@ -123,8 +221,8 @@ Status CheckPcdBody(const fs::path& path) {
     f.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(compressed));
     if (const std::string e = LzfError(packed, unpacked); !e.empty())
       return Status::Fail(Quote(path) + ": corrupt PCD: binary_compressed data: " + e);
-  } else if (data_kind != "ascii") {
-    return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind + "'");
+  } else {
+    return Status::Fail(Quote(path) + ": unknown PCD DATA type '" + data_kind.substr(0, 20) + "'");
   }
   return Status::Ok();
 }
@@ -366,6 +464,20 @@ Result<TriangleMesh> ReadPly(const fs::path& path) {
     if (t == "double" || t == "float64") return 8;
     return 4;
   };
+  // The header's counts must fit the data that follows it (each value takes at least its size in
+  // binary, a digit and a separator in ASCII), so that a lying count (fuzz_ply) cannot make us loop
+  // or allocate for values that are not there.
+  const std::streamoff header_end = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto data_bytes = static_cast<std::uint64_t>(std::max<std::streamoff>(0, in.tellg() - header_end));
+  in.seekg(header_end);
+  for (const auto& e : elements) {
+    std::uint64_t min_bytes = 0;
+    for (const auto& [name, prop] : e.props) min_bytes += ascii ? 2 : type_size(prop.list ? prop.count_type : prop.type);
+    if (e.count > 0 && (min_bytes == 0 || e.count > data_bytes / min_bytes))
+      return Status::Fail(Quote(path) + ": PLY header declares " + std::to_string(e.count) + " '" + e.name +
+                          "' elements, more than its " + std::to_string(data_bytes) + " bytes of data hold");
+  }
   auto read_value = [&](const std::string& t, double& out) -> bool {
     if (ascii) return static_cast<bool>(in >> out);
     std::array<std::uint8_t, 8> b{};
@@ -390,10 +502,17 @@ Result<TriangleMesh> ReadPly(const fs::path& path) {
         if (prop.list) {
           if (!read_value(prop.count_type, val))
             return Status::Fail(Quote(path) + ": truncated PLY in element '" + e.name + "' " + std::to_string(i));
+          // A list longer than the data, or an entry that is not an int, is refused before it is used.
+          if (!(val >= 0 && val == std::floor(val) && val <= static_cast<double>(data_bytes)))
+            return Status::Fail(Quote(path) + ": PLY element '" + e.name + "' " + std::to_string(i) +
+                                " has a list of length " + std::to_string(val));
           std::vector<int> poly(static_cast<std::size_t>(val));
           for (auto& idx : poly) {
             if (!read_value(prop.type, val))
               return Status::Fail(Quote(path) + ": truncated PLY in element '" + e.name + "' " + std::to_string(i));
+            if (!(val >= std::numeric_limits<int>::min() && val <= std::numeric_limits<int>::max()))
+              return Status::Fail(Quote(path) + ": PLY element '" + e.name + "' " + std::to_string(i) +
+                                  " has list entry " + std::to_string(val) + ", not an index");
             idx = static_cast<int>(val);
           }
           if (e.name == "face" && (name == "vertex_indices" || name == "vertex_index")) {

@@ -191,6 +191,31 @@ TEST_F(core_MeshIo, BadFilesFailNamingTheFile) {
   EXPECT_NE(r.status().message().find(cut_stl.string()), std::string::npos) << r.status().message();
 }
 
+// Found by fuzz_ply (tests/fuzz/corpus/fuzz_ply/regression_*): a header whose counts the data cannot
+// hold made the reader loop 400 million times (timeout) or size a list from a negative count.
+TEST_F(core_MeshIo, PlyCountsBeyondTheDataAreRefusedBeforeReading) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex ";
+  const std::string props = "\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string faces = "element face 1\nproperty list char int vertex_indices\nend_header\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // 400 million vertices declared (no properties: the fuzzer's line 'pro\xf4pye frloat x'), 3 bytes given.
+      {head + "400000000\npro\xf4pye frloat x\nelement face 0\nend_header\n0 0 0\n",
+       "PLY header declares 400000000 'vertex' elements, more than its 6 bytes of data hold"},
+      {head + "400000000" + props + faces + "0 0 0\n",
+       "PLY header declares 400000000 'vertex' elements, more than its 6 bytes of data hold"},
+      {head + "3" + props + faces + "0 0 0\n1 0 0\n0 1 0\n-1 0 1 2\n", "has a list of length -1.000000"},
+      {head + "3" + props + faces + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n", "has list entry 1000000000000000019884624838656"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const fs::path path = dir_ / "lying.ply";
+    Spit(path, text);
+    const auto r = ReadMesh(path);
+    ASSERT_FALSE(r.ok()) << expected;
+    EXPECT_EQ(r.status().message().rfind(path.string() + ": ", 0), 0u) << r.status().message();
+    EXPECT_NE(r.status().message().find(expected), std::string::npos) << r.status().message();
+  }
+}
+
 TEST_F(core_MeshIo, WriteMeshRejectsUnknownExtensionAndLeavesNoFile) {
   const fs::path path = dir_ / "mesh.xyz";
   const Status s = WriteMesh(path, TestBox());

@@ -323,6 +323,47 @@ TEST(core_Pcd, CorruptCompressedDataIsNamedWithoutPclsConsoleLines) {
 
 // VIEWPOINT is stored in the header as text. A sensor pose with many significant digits (as any
 // computed pose has) should survive to well below a micrometre.
+// Found by fuzz_pcd (tests/fuzz/corpus/fuzz_pcd/regression_*): PCL 1.13 crashed on a SIZE line
+// before FIELDS (here FIELDS is misspelt), read freed memory when the data began with a header
+// keyword, and allocates for a POINTS count the data does not hold.
+// Each bad header is refused by name before PCL reads it.
+TEST(core_Pcd, BadHeadersAreRefusedBeforePclReadsThem) {
+  TempDir dir("pcd_header");
+  const fs::path path = dir / "bad.pcd";
+  const std::string tail = "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  const std::string good = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"VERSION 0.7\nF'IELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\n" + tail,
+       "not a PCD file (header line 'F'IELDS' is none of VERSION FIELDS"},
+      {"VERSION 0.7\nSIZE 4 4 4\nFIELDS x y z\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n" + tail, "corrupt PCD header: SIZE before FIELDS"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n" + tail, "corrupt PCD header: 2 SIZE entries for 3 FIELDS"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n" + tail,
+       "corrupt PCD header: field 'z' has SIZE 3, TYPE F, COUNT 1"},
+      {good + "WIDTH 2\n" + tail, "corrupt PCD header: WIDTH given twice"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\n" + tail,
+       "corrupt PCD header: WIDTH 3 x HEIGHT 1 is not POINTS 1"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -1\nHEIGHT 1\n" + tail,
+       "corrupt PCD header: WIDTH is not a count up to 4294967295"},
+      {good + "VIEWPOINT 0 0 0 1 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n", "corrupt PCD header: VIEWPOINT is not 7 numbers"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 40\nPOINTS 4000000000\nDATA ascii\n1 2 3\n",
+       "truncated PCD: header says 4000000000 points of 3 values but the ascii data holds 6 bytes"},
+      // PCL reads on past DATA: binary data starting 'COLUMNS' redefined the fields (use after free).
+      {good + "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\nCOLUMNS a b\n",
+       "corrupt PCD: the data after the header begins with 'COLUMNS', a header keyword"},
+  };
+  for (const auto& [text, expected] : cases) {
+    Spit(path, text);
+    const auto r = ReadPcd(path);
+    ASSERT_FALSE(r.ok()) << expected;
+    EXPECT_EQ(r.status().message().rfind(path.string() + ": ", 0), 0u) << r.status().message();
+    EXPECT_NE(r.status().message().find(expected), std::string::npos) << r.status().message();
+  }
+  Spit(path, good + tail);
+  const auto r = ReadPcd(path);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r.value().xyz.col(0), Eigen::Vector3f(1, 2, 3));
+}
+
 TEST(core_Pcd, ViewpointKeepsItsPrecision) {
   PointCloud c = OrganizedCloud();
   c.X_WS.translation() = Eigen::Vector3d(1.23456789, -0.987654321, 2.71828183);
