@@ -216,8 +216,8 @@ SceneMetrics EvaluateWorld(const scenes::Scene& scene, const modeling::WorldMode
       om.visible_fraction = best.visible_fraction;
       om.model_faces = static_cast<std::size_t>(best.mesh.faces.cols());
       om.model_vertices = static_cast<std::size_t>(best.mesh.vertices.cols());
-      om.scored_in_view = scenes::IsSlab(g) && om.distances->split.has_value();
       om.distances = compared.at({mi, gi});
+      om.scored_in_view = scenes::IsSlab(g) && om.distances->split.has_value();
       if (best.mesh.IsWatertight())
         om.iou = VolumetricIoU(best.mesh, g.mesh, options.distances.samples, options.distances.seed + g.label).iou;
       chamfer_sum += om.distances->chamfer_m;
