@@ -8,6 +8,8 @@ BUILD_DIR ?= $(if $(SANITIZE),$(SANITIZE_DIR),build)
 RELEASE_DIR ?= build-release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Extra ctest arguments, e.g. CTEST_FLAGS='-R ^core_' (CI's sanitizer run: .ci/run, README).
+CTEST_FLAGS ?=
 ifneq ($(SANITIZE),)
 CMAKE_FLAGS += -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DS2G_SANITIZE=$(SANITIZE) \
   -DS2G_FUZZ=ON -DS2G_BUILD_BENCH=OFF
@@ -25,7 +27,7 @@ build: deps $(BUILD_DIR)/build.ninja
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 test: build
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_FLAGS)
 
 # Every fuzz target for FUZZ_SECONDS each (CI: 20), from the sanitizer build; findings and new inputs
 # under $(SANITIZE_DIR)/fuzz-out/ (tests/fuzz/run.sh).
