@@ -56,6 +56,7 @@ bench: deps $(RELEASE_DIR)/build.ninja
 	$(RELEASE_DIR)/s2g bench grasp-transfer tabletop/mixed --seeds 3
 	$(RELEASE_DIR)/s2g bench chamfer $(wildcard ../shared/data/ycb/tomato_soup_can.obj)
 	$(RELEASE_DIR)/s2g bench sweep --trials 100
+	$(RELEASE_DIR)/s2g bench model-scale
 
 clean:
 	rm -rf $(BUILD_DIR) $(RELEASE_DIR) $(SANITIZE_DIR)

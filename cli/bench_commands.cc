@@ -20,6 +20,7 @@ void AddBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Benchmarks (speed is measured here, never in tests)");
   cmd->require_subcommand(1);
   AddSweepBench(*cmd);
+  AddModelScaleBench(*cmd);
   auto* scan = cmd->add_subcommand(
       "scan",
       "Pixels/s of full sensor scans (noise on) beside a per-pixel rtcIntersect1 loop and 4x4 "

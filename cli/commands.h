@@ -43,5 +43,6 @@ void AddResultsCommands(CLI::App& app);  // report, merge, results query
 void AddSuperviseCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddSweepBench(CLI::App& bench);  // s2g bench sweep (sweep_bench.cc)
+void AddModelScaleBench(CLI::App& bench);  // s2g bench model-scale (model_scale_bench.cc)
 
 }  // namespace s2g::cli

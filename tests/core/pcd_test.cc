@@ -344,7 +344,7 @@ TEST(core_Pcd, BadHeadersAreRefusedBeforePclReadsThem) {
        "corrupt PCD header: WIDTH 3 x HEIGHT 1 is not POINTS 1"},
       {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -1\nHEIGHT 1\n" + tail,
        "corrupt PCD header: WIDTH is not a count up to 4294967295"},
-      {good + "VIEWPOINT 0 0 0 1 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n", "corrupt PCD header: VIEWPOINT is not 7 numbers"},
+      {good + "VIEWPOINT 0 0 0 1 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n", "VIEWPOINT must be a position within 1000 m of the origin and a unit quaternion (w x y z), got '0 0 0 1 0 0'"},
       {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 40\nPOINTS 4000000000\nDATA ascii\n1 2 3\n",
        "truncated PCD: header says 4000000000 points of 3 values but the ascii data holds 6 bytes"},
       // PCL reads on past DATA: binary data starting 'COLUMNS' redefined the fields (use after free).
