@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <map>
 
 #include "s2g/core/mesh.h"
@@ -529,7 +530,9 @@ TEST(modeling_Pipeline, DuplicatedPointsGiveTheSameObjects) {
     ASSERT_NE(y, nullptr);
     EXPECT_EQ(y->type(), x.type());
     EXPECT_TRUE(y->mesh.vertices.allFinite());
-    EXPECT_LT((y->mesh.Bounds().sizes() - x.mesh.Bounds().sizes()).cwiseAbs().maxCoeff(), 0.003) << x.type();
+    const double off = (y->mesh.Bounds().sizes() - x.mesh.Bounds().sizes()).cwiseAbs().maxCoeff();
+    std::cout << x.type() << ": bounds differ by " << off * 1000 << " mm with every point twice\n";
+    EXPECT_LT(off, 0.0025) << x.type();  // measured: box 2.10 mm (its extent from the outlier removal), can 0.28 mm
   }
 }
 
