@@ -2,6 +2,11 @@
 # `make test SANITIZE=address,undefined`: the suite built with clang, ASan+UBSan (fatal) and
 # libFuzzer's coverage instrumentation in its own dir; that one build also holds the fuzz targets
 # (`make fuzz`). README: "Sanitizers and fuzzing".
+# ccache (CMakeLists.txt) keys on paths relative to the checkout, so a fresh clone anywhere reuses the
+# objects an earlier one compiled; room for the three build dirs (build, build-release, build-sanitize).
+export CCACHE_BASEDIR ?= $(CURDIR)
+export CCACHE_NOHASHDIR ?= 1
+export CCACHE_MAXSIZE ?= 20G
 SANITIZE ?=
 SANITIZE_DIR ?= build-sanitize
 BUILD_DIR ?= $(if $(SANITIZE),$(SANITIZE_DIR),build)

@@ -1,17 +1,34 @@
 // s2g bench sweep: sweep throughput in trials per minute, and the time to report the run (issue 9,
-// "Speed": a 100-trial report in at most 30 s).
+// "Speed": a 100-trial report in at most 30 s); the process's resident memory every 100 trials, which
+// must stay level however many trials run (issue 10, "a 1000-trial experiment runs in constant
+// memory": `s2g bench sweep --trials 1000`).
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "s2g/eval/experiment.h"
 #include "s2g/reports/experiment_report.h"
 
 namespace s2g::cli {
+namespace {
+// Trials between two readings of the resident memory.
+constexpr std::size_t kMemoryEvery = 100;
+
+// This process's resident set now, MiB (/proc/self/statm's second field, in pages).
+double ResidentMiB() {
+  std::ifstream statm("/proc/self/statm");
+  double size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+}  // namespace
 
 void AddSweepBench(CLI::App& bench) {
   auto* cmd = bench.add_subcommand(
@@ -39,11 +56,20 @@ void AddSweepBench(CLI::App& bench) {
     const fs::path dir = temporary ? fs::temp_directory_path() / ("s2g_bench_sweep_" + std::to_string(::getpid())) : fs::path(a.out);
     if (fs::exists(dir / "results.sqlite")) throw Failure(dir.string() + ": holds a results database already; give a new folder");
     const auto t0 = Clock::now();
-    const auto result = eval::RunExperiment(spec, dir, [](std::size_t i, std::size_t n, const eval::TrialOutcome&) {
+    std::vector<std::pair<std::size_t, double>> resident;  // (trials finished, MiB)
+    const auto result = eval::RunExperiment(spec, dir, [&](std::size_t i, std::size_t n, const eval::TrialOutcome&) {
       if ((i + 1) % 10 == 0 || i + 1 == n) std::fprintf(stderr, "  %zu/%zu trials\n", i + 1, n);
+      if ((i + 1) % kMemoryEvery == 0 || i + 1 == n) resident.emplace_back(i + 1, ResidentMiB());
     });
     Check(result.status, 1);
     const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("resident memory after");
+    for (const auto& [trials, mib] : resident) std::printf(" %zu: %.1f", trials, mib);
+    std::printf(" trials (MiB)");
+    if (resident.size() > 1)
+      std::printf("; from trial %zu to %zu it changed by %+.1f MiB", resident.front().first, resident.back().first,
+                  resident.back().second - resident.front().second);
+    std::printf("\n");
     const auto t1 = Clock::now();
     Check(reports::WriteRunReport(dir / "report", result.database, result.run_id), 1);
     const double report_s = std::chrono::duration<double>(Clock::now() - t1).count();

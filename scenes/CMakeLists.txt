@@ -3,5 +3,6 @@ s2g_module(scenes
   PUBLIC_DEPS s2g::core
   PRIVATE_DEPS yaml-cpp)
 s2g_link_bullet(s2g_scenes)  # settling (settle.cc)
-target_compile_definitions(s2g_scenes PRIVATE S2G_SCENE_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/library"
-  S2G_MESH_DIR="${S2G_SHARED_DIR}/data/ycb")
+# Absolute paths, on the sources that read them only (sim/CMakeLists.txt: ccache across clones).
+set_source_files_properties(src/scene.cc src/settle.cc PROPERTIES COMPILE_DEFINITIONS
+  "S2G_SCENE_LIBRARY=\"${CMAKE_CURRENT_SOURCE_DIR}/library\";S2G_MESH_DIR=\"${S2G_SHARED_DIR}/data/ycb\"")

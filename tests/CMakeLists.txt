@@ -16,6 +16,14 @@ if(S2G_SANITIZE)
   list(JOIN exports "\n" exports)
   file(WRITE ${CMAKE_BINARY_DIR}/sanitizer.env "${exports}\n")
 endif()
+# Per-test time limits, in seconds, and the factor the sanitizer build stretches them by: its tests
+# run 5-20 times slower (README "Sanitizers and fuzzing"), so the normal limits would fail them for
+# time alone.
+set(S2G_TIMEOUT_SCALE 1)
+if(S2G_SANITIZE)
+  set(S2G_TIMEOUT_SCALE 10)
+endif()
+math(EXPR S2G_TEST_TIMEOUT "600 * ${S2G_TIMEOUT_SCALE}")
 # s2g_sanitizer_env(TEST...): the sanitizer options on tests that add_test registers.
 function(s2g_sanitizer_env)
   if(S2G_SANITIZER_ENV)
@@ -23,22 +31,26 @@ function(s2g_sanitizer_env)
   endif()
 endfunction()
 
+# The absolute paths the tests read (S2G_SOURCE_DIR, S2G_SHARED_DIR, S2G_BINARY), in a generated
+# header that only the tests using them include: on every test's compile line they would make each
+# fresh clone recompile every test instead of reusing ccache's objects (Makefile: CCACHE_BASEDIR).
+set(S2G_BINARY_PATH ${CMAKE_BINARY_DIR}/s2g)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/test_paths.h @ONLY)
+
 # s2g_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests registered with CTest.
 function(s2g_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
-  target_compile_definitions(${name} PRIVATE
-    S2G_SOURCE_DIR="${S2G_SOURCE_DIR}" S2G_SHARED_DIR="${S2G_SHARED_DIR}"
-    S2G_BINARY="${CMAKE_BINARY_DIR}/s2g")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support
+                                             ${CMAKE_BINARY_DIR}/tests/generated)
   s2g_warnings(${name})
   if(S2G_SANITIZER_ENV)
     # Discovery (at build time) and each discovered test run through `cmake -E env` with the options.
     set_target_properties(${name} PROPERTIES
       CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;${S2G_SANITIZER_ENV}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${S2G_TEST_TIMEOUT})
 endfunction()
 
 foreach(module core scenes sim modeling grasp eval reports cli)
@@ -54,5 +66,6 @@ endif()
 # The Slurm test: a real single-node Slurm runs a sharded experiment (tests/slurm/slurm_test.sh);
 # it skips, saying why, where Slurm cannot start.
 add_test(NAME s2g_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh ${CMAKE_BINARY_DIR}/s2g)
-set_tests_properties(s2g_slurm PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)
+math(EXPR timeout "400 * ${S2G_TIMEOUT_SCALE}")
+set_tests_properties(s2g_slurm PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
 s2g_sanitizer_env(s2g_slurm)

@@ -217,7 +217,9 @@ VolumeOverlap VolumetricIoU(const core::TriangleMesh& a, const core::TriangleMes
     core::Rng rng(seed, k);
     const std::size_t end = std::min(samples, (k + 1) * kIouBlock);
     for (std::size_t i = k * kIouBlock; i < end; ++i) {
-      const Eigen::Vector3d p(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()), rng.Uniform(lo.z(), hi.z()));
+      // z first: GCC's order when the draws were the constructor's arguments (supervisor.cc).
+      const double z = rng.Uniform(lo.z(), hi.z()), y = rng.Uniform(lo.y(), hi.y()), x = rng.Uniform(lo.x(), hi.x());
+      const Eigen::Vector3d p(x, y, z);
       const bool in_a = InsideByVote(ta, p), in_b = InsideByVote(tb, p);
       counts[k][0] += in_a;
       counts[k][1] += in_b;

@@ -138,7 +138,10 @@ core::Result<Supervision> Supervise(const scenes::Scene& scene, const core::Poin
 
   core::Rng rng(o.seed, 0x5EED);
   auto pick_error = [&] {
-    return Eigen::Vector3d(rng.Normal(0, o.pick_error_m), rng.Normal(0, o.pick_error_m), rng.Normal(0, o.pick_error_m));
+    // z first: the order GCC evaluated the three draws in as the constructor's arguments (C++ leaves it
+    // unspecified; clang's is x first), kept so that each seed gives the picks it gave.
+    const double z = rng.Normal(0, o.pick_error_m), y = rng.Normal(0, o.pick_error_m), x = rng.Normal(0, o.pick_error_m);
+    return Eigen::Vector3d(x, y, z);
   };
   Supervision out;
   out.seeds.source = "the simulated supervisor";

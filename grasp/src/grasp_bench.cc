@@ -82,7 +82,8 @@ GraspBenchResult BenchGrasp(const std::string& mesh_file, const GraspBenchOption
     X.linear().col(0) = x;
     X.linear().col(1) = core::AnyOrthogonal(x);
     X.linear().col(2) = x.cross(X.linear().col(1));
-    X.translation() = mass.centroid + 0.01 * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    const double dz = rng.Normal(), dy = rng.Normal(), dx = rng.Normal();  // z first: GCC's order as arguments
+    X.translation() = mass.centroid + 0.01 * Eigen::Vector3d(dx, dy, dz);
     if (const auto c = CloseJaws(tree, X, panda.max_opening_m, plan_options.pad_contact_radius_m))
       pairs.push_back({(*c)[0], (*c)[1]});
   }

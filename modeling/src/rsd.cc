@@ -15,7 +15,10 @@
 //   one's, which biases the two radii down and up; PCL corrects by fixed factors (r_min * 1.1,
 //   r_max * 0.9, tuned for 5 intervals), which also move capped radii (planes) off the cap;
 // - a neighbour at the far end (d = radius) falls into the last interval;
-// - coincident points (d = 0) are skipped: they fit any radius.
+// - coincident points (d = 0) are skipped: they fit any radius;
+// - a cell of the neighbour grid holding more than kMaxCellNeighbours points offers only every s-th of
+//   them as a neighbour (s = ceil(points / kMaxCellNeighbours)), so that a point's neighbours stay
+//   bounded however dense the scan, and the cost linear in the points.
 
 namespace s2g::modeling {
 namespace {
@@ -24,6 +27,12 @@ using core::Status;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The interval lookup has distance_bins^2 + 1 entries; PCL's default is 5.
 constexpr int kMaxDistanceBins = 1000;
+// The most points of one grid cell (radius_m a side) that are all neighbours of the points around:
+// three times the most that any cell held in the modeling and evaluation tests' scans (687 of a 3 cm
+// cell, simulated and real Kinect views, measured 2026-12-25), so the paper's estimator is unchanged
+// at a Kinect's density; denser scans (`s2g bench model-scale`'s 1 and 10 million points) are
+// thinned to it (issue 10, "Memory and scale").
+constexpr std::size_t kMaxCellNeighbours = 2048;
 
 /// The neighbours of one distance interval with the largest and the smallest normal angle, each with
 /// its squared distance. Angles are kept as |cos alpha| (alpha = acos |cos alpha| falls as it rises),
@@ -74,6 +83,7 @@ struct CellOrdered {
       : usable(Usable(P, idx, normals)), grid(P, PointsOf(idx, usable), cell) {
     for (const auto& members : grid.members) {
       begin.push_back(at.size());
+      stride.push_back((members.size() + kMaxCellNeighbours - 1) / kMaxCellNeighbours);
       largest_cell = std::max(largest_cell, members.size());
       for (int m : members) {
         const std::size_t i = usable[static_cast<std::size_t>(m)];
@@ -90,11 +100,13 @@ struct CellOrdered {
   std::vector<double> x, y, z, nx, ny, nz;
   std::vector<std::size_t> at;     // per point its entry of idx
   std::vector<std::size_t> begin;  // per cell its first point, then one past the last
+  std::vector<std::size_t> stride;  // per cell: every stride-th member is a neighbour (1: all)
   std::size_t largest_cell = 0;    // members
 };
 
 /// Every point's intervals (distance_bins each, point after point), filled from the pairs of points
-/// within radius_m: each pair once, for both its points (the distance and angle are symmetric).
+/// within radius_m: each pair once, for both its points (the distance and angle are symmetric); with
+/// a thinned cell, each point with the neighbours that cell offers.
 class PairWalk {
  public:
   PairWalk(const CellOrdered& s, const RsdOptions& o)
@@ -109,8 +121,15 @@ class PairWalk {
 
   /// The pairs with one point in cell a and one in cell b (within a cell, each pair once).
   void AddCells(std::size_t a, std::size_t b) {
-    for (std::size_t p = s_.begin[a]; p < s_.begin[a + 1]; ++p)
-      AddPairs(p, Near(p, a == b ? p + 1 : s_.begin[b], s_.begin[b + 1]));
+    if (s_.stride[a] == 1 && s_.stride[b] == 1) {
+      for (std::size_t p = s_.begin[a]; p < s_.begin[a + 1]; ++p)
+        AddPairs<true>(p, Near(p, a == b ? p + 1 : s_.begin[b], s_.begin[b + 1], 1));
+      return;
+    }
+    // Thinned: each point of a with b's offered points, and (b another cell) each of b with a's.
+    for (std::size_t p = s_.begin[a]; p < s_.begin[a + 1]; ++p) AddPairs<false>(p, Near(p, s_.begin[b], s_.begin[b + 1], s_.stride[b]));
+    if (a != b)
+      for (std::size_t q = s_.begin[b]; q < s_.begin[b + 1]; ++q) AddPairs<false>(q, Near(q, s_.begin[a], s_.begin[a + 1], s_.stride[a]));
   }
 
   /// {r_min, r_max} of point p (NaN when it has no neighbour).
@@ -132,17 +151,17 @@ class PairWalk {
   }
 
  private:
-  /// Collects the points q in [q0, q1) within radius_m of p and their squared distances; returns how
-  /// many. Without a branch per point: about a third of the candidates are in, unpredictably. (A
+  /// Collects the points q in [q0, q1) (every stride-th) within radius_m of p and their squared
+  /// distances; returns how many. Without a branch per point: about a third of the candidates are in, unpredictably. (A
   /// single comparison: with a second one, GCC spilled the flag to the stack at -O2 or -O3, which
   /// halved the speed.)
-  std::size_t Near(std::size_t p, std::size_t q0, std::size_t q1) {
+  std::size_t Near(std::size_t p, std::size_t q0, std::size_t q1, std::size_t stride) {
     const double *x = s_.x.data(), *y = s_.y.data(), *z = s_.z.data();
     const double px = x[p], py = y[p], pz = z[p], r2 = r2_;
     std::size_t* near = near_.data();
     double* near_d2 = near_d2_.data();
     std::size_t n = 0;
-    for (std::size_t q = q0; q < q1; ++q) {
+    for (std::size_t q = q0; q < q1; q += stride) {
       const double dx = x[q] - px, dy = y[q] - py, dz = z[q] - pz;
       const double d2 = dx * dx + dy * dy + dz * dz;
       near[n] = q, near_d2[n] = d2;
@@ -150,7 +169,8 @@ class PairWalk {
     }
     return n;
   }
-  /// Adds the pairs of p and its n near points to both points' intervals.
+  /// Adds the pairs of p and its n near points to p's intervals, and to theirs when `both`.
+  template <bool both>
   void AddPairs(std::size_t p, std::size_t n) {
     const double *nx = s_.nx.data(), *ny = s_.ny.data(), *nz = s_.nz.data();
     const double npx = nx[p], npy = ny[p], npz = nz[p], scale = bin_scale_;
@@ -165,7 +185,7 @@ class PairWalk {
       const double c = std::abs(npx * nx[q] + npy * ny[q] + npz * nz[q]);
       const std::size_t k = bin_of[static_cast<std::size_t>(d2 * scale)];
       at_p[k].Add(c, d2);
-      intervals[q * bins + k].Add(c, d2);
+      if (both) intervals[q * bins + k].Add(c, d2);
     }
   }
 

@@ -74,6 +74,16 @@ SupportSpec Table() {
   return table;
 }
 
+// A lathed object of a drawn radius and height. The height is drawn first: the order GCC evaluated
+// the two draws in when they were Lathe's arguments (an order C++ leaves unspecified, and clang's was
+// the other, so the same seed gave another scene), kept so that each seed gives its scene as before.
+ObjectSpec DrawLathe(core::Rng& rng, const std::string& name, const std::vector<Eigen::Vector2d>& unit,
+                     const double (&radius_m)[2], const double (&height_m)[2], double wall_m) {
+  const double height = Draw(rng, height_m);
+  const double radius = Draw(rng, radius_m);
+  return Lathe(name, unit, radius, height, wall_m);
+}
+
 ObjectSpec DrawObject(core::Rng& rng, int index) {
   const std::string n = "_" + std::to_string(index);
   switch (rng.UniformInt(3)) {
@@ -96,10 +106,10 @@ ObjectSpec DrawObject(core::Rng& rng, int index) {
     }
     default:
       switch (rng.UniformInt(4)) {
-        case 0: return Lathe("bowl" + n, kBowlProfile, Draw(rng, kBowlRadiusM), Draw(rng, kBowlHeightM), kWallM);
-        case 1: return Lathe("mug" + n, kMugProfile, Draw(rng, kMugRadiusM), Draw(rng, kMugHeightM), kWallM);
-        case 2: return Lathe("vase" + n, kVaseProfile, Draw(rng, kVaseRadiusM), Draw(rng, kVaseHeightM), kWallM);
-        default: return Lathe("bottle" + n, kBottleProfile, Draw(rng, kBottleRadiusM), Draw(rng, kBottleHeightM), 0.0);
+        case 0: return DrawLathe(rng, "bowl" + n, kBowlProfile, kBowlRadiusM, kBowlHeightM, kWallM);
+        case 1: return DrawLathe(rng, "mug" + n, kMugProfile, kMugRadiusM, kMugHeightM, kWallM);
+        case 2: return DrawLathe(rng, "vase" + n, kVaseProfile, kVaseRadiusM, kVaseHeightM, kWallM);
+        default: return DrawLathe(rng, "bottle" + n, kBottleProfile, kBottleRadiusM, kBottleHeightM, 0.0);
       }
   }
 }
@@ -235,8 +245,10 @@ std::optional<SceneSpec> TryScene(const TabletopOptions& options, core::Rng& rng
     o.on_support = true;
     bool ok = false;
     for (int t = 0; t < kPlacementTries && !ok; ++t) {
-      o.position_xy = Eigen::Vector2d(rng.Uniform(-kTableLengthM / 2, kTableLengthM / 2),
-                                      rng.Uniform(-kTableDepthM / 2, kTableDepthM / 2));
+      // y before x: GCC's order when both were the constructor's arguments (DrawLathe).
+      const double y = rng.Uniform(-kTableDepthM / 2, kTableDepthM / 2);
+      const double x = rng.Uniform(-kTableLengthM / 2, kTableLengthM / 2);
+      o.position_xy = Eigen::Vector2d(x, y);
       o.yaw_deg = rng.Uniform(0.0, 360.0);
       const Footprint f = FootprintOf(o);
       ok = Placeable(f, view) &&

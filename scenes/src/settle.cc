@@ -394,8 +394,11 @@ Result<SceneSpec> GenerateSettledTabletop(const SettledTabletopOptions& options,
     const Eigen::Vector3d lo = hull_rot.rowwise().minCoeff(), hi = hull_rot.rowwise().maxCoeff();
     bool placed = false;
     for (int t = 0; t < kPlacementTries && !placed; ++t) {
-      const Eigen::Vector2d xy(rng.Uniform(-kTableLengthM / 2, kTableLengthM / 2),
-                               rng.Uniform(-kTableDepthM / 2, kTableDepthM / 2));
+      // y before x: the order GCC gave these draws as the constructor's arguments (generate.cc,
+      // DrawLathe), kept so that each seed settles the scene it did.
+      const double y = rng.Uniform(-kTableDepthM / 2, kTableDepthM / 2);
+      const double x = rng.Uniform(-kTableLengthM / 2, kTableLengthM / 2);
+      const Eigen::Vector2d xy(x, y);
       placed = true;
       for (Eigen::Index k = 0; k < hull_rot.cols() && placed; ++k) {
         const Eigen::Vector3d p(xy.x() + hull_rot(0, k), xy.y() + hull_rot(1, k),

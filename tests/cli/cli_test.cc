@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "temp_dir.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;

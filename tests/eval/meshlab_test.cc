@@ -18,6 +18,7 @@
 #include "s2g/core/mesh.h"
 #include "s2g/eval/mesh_metrics.h"
 #include "temp_dir.h"
+#include "test_paths.h"
 
 namespace s2g::eval {
 namespace {

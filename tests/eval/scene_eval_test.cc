@@ -13,6 +13,7 @@
 #include "s2g/eval/assignment.h"
 #include "s2g/eval/measurements.h"
 #include "s2g/eval/segmentation_iou.h"
+#include "test_paths.h"
 
 namespace s2g::eval {
 namespace {

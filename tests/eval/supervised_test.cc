@@ -16,6 +16,7 @@
 #include "s2g/eval/supervisor.h"
 #include "s2g/modeling/supervised.h"
 #include "s2g/sim/multi_view.h"
+#include "test_paths.h"
 
 namespace s2g::eval {
 namespace {

@@ -8,6 +8,7 @@
 #include "s2g/core/mesh.h"
 #include "s2g/grasp/planner.h"
 #include "s2g/grasp/trial.h"
+#include "test_paths.h"
 
 namespace s2g::grasp {
 namespace {

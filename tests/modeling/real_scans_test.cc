@@ -18,6 +18,7 @@
 #include "s2g/scenes/scene.h"
 #include "s2g/sim/sensor.h"
 #include "kinect_scan.h"
+#include "test_paths.h"
 
 namespace s2g::modeling {
 namespace {

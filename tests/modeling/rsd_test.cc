@@ -7,9 +7,11 @@
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 
@@ -431,6 +433,35 @@ TEST(modeling_rsd, SkipsCoincidentPoints) {
   const Rsd after = EstimateRsd(P, idx, N, kOptions);
   EXPECT_EQ(after.r_min[0], before.r_min[0]);
   EXPECT_EQ(after.r_max[0], before.r_max[0]);
+}
+
+/// The most points that one cell of the RSD's neighbour grid (radius_m a side, from the origin) holds.
+std::size_t FullestCell(const Eigen::Matrix3Xd& P, double cell) {
+  std::map<std::array<long, 3>, std::size_t> count;
+  std::size_t most = 0;
+  for (Eigen::Index i = 0; i < P.cols(); ++i) {
+    const Eigen::Vector3d k = (P.col(i) / cell).array().floor();
+    most = std::max(most, ++count[{static_cast<long>(k.x()), static_cast<long>(k.y()), static_cast<long>(k.z())}]);
+  }
+  return most;
+}
+
+// Denser than any scan of the tests (rsd.cc: at most 687 points in a 3 cm cell), the cells offer every
+// s-th point as neighbour, so the cost stays linear: the radii keep the accuracy the dense samples of
+// SphereWithExactNormals have: on 0.7 mm samples (up to 2 358 points a cell, the fullest thinned to
+// every second) both lie on the paper's regression, measured 5.5e-8 and 1.0e-7 m off.
+TEST(modeling_rsd, DenserThanAKinectTheNeighboursAreThinnedAndTheRadiiKeepTheirAccuracy) {
+  const double R = 0.05;
+  const Samples s = Sphere(R, 0.0007);
+  const std::size_t fullest = FullestCell(s.P, kOptions.radius_m);
+  std::cout << "sphere 5 cm at 0.7 mm: " << s.P.cols() << " points, at most " << fullest << " in a 3 cm cell\n";
+  ASSERT_GT(fullest, 2048u);  // the thinning's threshold (rsd.cc, kMaxCellNeighbours)
+  const Medians m = MediansOf(EstimateRsd(s.P, s.all(), s.N, kOptions), s.interior);
+  Print("sphere 5 cm at 0.7 mm, exact normals", "ours, thinned", m);
+  const double low = PaperRegression(R, FarEnds(kOptions)), high = PaperRegression(R, NearEnds(kOptions));
+  std::cout << "  off the paper's regression by " << m.r_min - low << ", " << m.r_max - high << " m\n";
+  EXPECT_NEAR(m.r_min, low, 1e-7);
+  EXPECT_NEAR(m.r_max, high, 2e-7);
 }
 
 }  // namespace

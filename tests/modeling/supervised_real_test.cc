@@ -19,6 +19,7 @@
 #include "s2g/modeling/fitting.h"
 #include "s2g/modeling/supervised.h"
 #include "s2g/eval/primitive_errors.h"
+#include "test_paths.h"
 
 namespace s2g::modeling {
 namespace {

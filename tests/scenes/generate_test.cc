@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -45,6 +46,22 @@ TEST(scenes_Generate, SameSeedSameSceneOtherSeedOtherScene) {
   }
   EXPECT_NE(a.sensor.position, c.sensor.position);
   EXPECT_NE(a.objects[0].position_xy, c.objects[0].position_xy);
+}
+
+// The same seed gives the same scene whatever compiler built the program: every draw is sequenced
+// (C++ leaves the order of a call's arguments unspecified; GCC and clang took two draws as one call's
+// arguments in opposite orders, so clang's builds generated and settled other scenes). Pinned to what
+// the GCC build gave before the draws were sequenced.
+TEST(scenes_Generate, EachSeedGivesItsSceneWhateverTheCompiler) {
+  const ObjectSpec& o = Generate(7).objects.at(0);
+  std::printf("seed 7: %s at (%.17g, %.17g), radius %.17g, height %.17g\n", o.name.c_str(), o.position_xy.x(), o.position_xy.y(),
+              o.profile.at(1).x(), o.profile.back().y());
+  ASSERT_EQ(o.name, "bottle_0");
+  // x and y drawn y first; the radius and height height first.
+  EXPECT_NEAR(o.position_xy.x(), -0.12512885354322745, 1e-15);
+  EXPECT_NEAR(o.position_xy.y(), -0.052200356489834399, 1e-15);
+  EXPECT_NEAR(o.profile.at(1).x(), 0.034088270709791958, 1e-15);
+  EXPECT_NEAR(o.profile.back().y(), 0.21083482323201524, 1e-15);
 }
 
 TEST(scenes_Generate, ObjectsApartOnTheTableInViewAndInRange) {

@@ -17,6 +17,7 @@
 #include "s2g/core/mesh.h"
 #include "s2g/core/rng.h"
 #include "temp_dir.h"
+#include "test_paths.h"
 
 namespace s2g::scenes {
 namespace {

@@ -19,6 +19,7 @@
 #include "s2g/core/rng.h"
 #include "s2g/sim/plane_noise_stats.h"
 #include "s2g/sim/sensor.h"
+#include "test_paths.h"
 
 namespace s2g::sim {
 namespace {

@@ -13,6 +13,7 @@
 
 #include "s2g/core/io.h"
 #include "s2g/core/rng.h"
+#include "test_paths.h"
 
 namespace s2g::sim {
 namespace {

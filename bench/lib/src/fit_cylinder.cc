@@ -54,7 +54,9 @@ View MakeView(const FitCylinderBenchOptions& o, core::Rng& rng) {
   // Standing roughly upright in a camera frame (y down), tilted up to 20 degrees, about 1 m away.
   const double tilt = rng.Uniform(0, 20) * M_PI / 180, az = rng.Uniform(0, 2 * M_PI);
   v.axis = Eigen::Vector3d(std::sin(tilt) * std::cos(az), -std::cos(tilt), std::sin(tilt) * std::sin(az)).normalized();
-  v.center = Eigen::Vector3d(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(0.9, 1.1));
+  // z first: the order GCC gave the three draws as the constructor's arguments (generate.cc, DrawLathe).
+  const double z = rng.Uniform(0.9, 1.1), y = rng.Uniform(-0.1, 0.1), x = rng.Uniform(-0.1, 0.1);
+  v.center = Eigen::Vector3d(x, y, z);
   const Eigen::Vector3d e1 = core::AnyOrthogonal(v.axis), e2 = v.axis.cross(e1);
   while (static_cast<int>(v.xyz->size()) < o.points) {
     const double phi = rng.Uniform(0, 2 * M_PI), h = rng.Uniform(-0.5, 0.5) * o.height_m;
