@@ -13,8 +13,17 @@ BUILD_DIR ?= $(if $(SANITIZE),$(SANITIZE_DIR),build)
 RELEASE_DIR ?= build-release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
-# Extra ctest arguments, e.g. CTEST_FLAGS='-R ^core_' (CI's sanitizer run: .ci/run, README).
+# Extra ctest arguments, e.g. CTEST_FLAGS='-R ^core_'.
 CTEST_FLAGS ?=
+# SANITIZE_PART=fast: the part of the sanitizer suite that CI runs (README "Sanitizers and fuzzing"):
+# the core_, sim_, scenes_, grasp_ and modeling_ tests and the fuzz corpus replays, but the modeling
+# tests that take over a minute each under ASan here (measured 2026-12-25).
+SANITIZE_PART ?=
+SANITIZE_FAST_TESTS := -R '^(core_|sim_|Sim|scenes_|grasp_|fuzz_)|modeling_' \
+  -E 'IssueSixGoals|UnorganizedCopiesAreModeledToo|EveryRealScanIsModeledWithoutUp|MosdSegmentsAgainstTheirLabels|modeling_Lathes\.|CornerPipesPiecesJoin|modeling_SupervisedRealScans'
+ifeq ($(SANITIZE_PART),fast)
+CTEST_FLAGS += $(SANITIZE_FAST_TESTS)
+endif
 ifneq ($(SANITIZE),)
 CMAKE_FLAGS += -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DS2G_SANITIZE=$(SANITIZE) \
   -DS2G_FUZZ=ON -DS2G_BUILD_BENCH=OFF
@@ -61,6 +70,7 @@ bench: deps $(RELEASE_DIR)/build.ninja
 	$(RELEASE_DIR)/s2g bench grasp-transfer tabletop/mixed --seeds 3
 	$(RELEASE_DIR)/s2g bench chamfer $(wildcard ../shared/data/ycb/tomato_soup_can.obj)
 	$(RELEASE_DIR)/s2g bench sweep --trials 100
+	$(RELEASE_DIR)/s2g bench sweep --trials 1000 --sensor sr4000
 	$(RELEASE_DIR)/s2g bench model-scale
 
 clean:

@@ -32,15 +32,16 @@ double ResidentMiB() {
 
 void AddSweepBench(CLI::App& bench) {
   auto* cmd = bench.add_subcommand(
-      "sweep", "Runs an experiment of N trials (one scene, seeds 1..N, the default settings) and prints trials per minute, "
+      "sweep", "Runs an experiment of N trials (one scene and sensor, seeds 1..N, the default settings) and prints trials per minute and the resident memory every 100 trials, "
                "then times `s2g report` of it");
   struct Args {
     int trials = 100;
-    std::string scene = "tabletop/box_can", out;
+    std::string scene = "tabletop/box_can", sensor = "kinect_v1", out;
   };
   static Args a;
   cmd->add_option("--trials", a.trials, "trials (seeds 1..N)")->default_val(100)->check(CLI::PositiveNumber);
   cmd->add_option("--scene", a.scene, "the scene (built-in name or file)")->default_val("tabletop/box_can");
+  cmd->add_option("--sensor", a.sensor, "the sensor (preset name or file)")->default_val("kinect_v1");
   cmd->add_option("-o,--output", a.out, "folder for the run (default: a fresh one under the system's temp folder, removed after)");
   OnRun(cmd, [] {
     namespace fs = std::filesystem;
@@ -48,6 +49,7 @@ void AddSweepBench(CLI::App& bench) {
     eval::ExperimentSpec spec;
     spec.name = "sweep_bench";
     spec.scenes = {a.scene};
+    spec.sensors = {a.sensor};
     spec.seeds.clear();
     for (int s = 1; s <= a.trials; ++s) spec.seeds.push_back(static_cast<std::uint64_t>(s));
     spec.sensor_page_scene = a.scene;
@@ -63,9 +65,8 @@ void AddSweepBench(CLI::App& bench) {
     });
     Check(result.status, 1);
     const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("resident memory after");
-    for (const auto& [trials, mib] : resident) std::printf(" %zu: %.1f", trials, mib);
-    std::printf(" trials (MiB)");
+    std::printf("resident memory (MiB) after trial");
+    for (std::size_t k = 0; k < resident.size(); ++k) std::printf("%s %zu: %.1f", k ? "," : "", resident[k].first, resident[k].second);
     if (resident.size() > 1)
       std::printf("; from trial %zu to %zu it changed by %+.1f MiB", resident.front().first, resident.back().first,
                   resident.back().second - resident.front().second);
@@ -78,8 +79,8 @@ void AddSweepBench(CLI::App& bench) {
     const auto t2 = Clock::now();
     Check(reports::WriteRunReport(dir / "report_tables", result.database, result.run_id, no_page), 1);
     const double report_nopage_s = std::chrono::duration<double>(Clock::now() - t2).count();
-    std::printf("sweep: %d trials of %s (default settings: %zu surface samples, %d grasps per object) in %.1f s: %.1f trials/min\n",
-                a.trials, a.scene.c_str(), spec.metric_samples, spec.grasps_per_object, run_s, 60.0 * a.trials / run_s);
+    std::printf("sweep: %d trials of %s by %s (default settings: %zu surface samples, %d grasps per object) in %.1f s: %.1f trials/min\n",
+                a.trials, a.scene.c_str(), a.sensor.c_str(), spec.metric_samples, spec.grasps_per_object, run_s, 60.0 * a.trials / run_s);
     std::printf("report of the %d trials: %.1f s with the sensor page, %.1f s without it (goal: at most 30 s)\n", a.trials, report_s,
                 report_nopage_s);
     if (temporary) fs::remove_all(dir);

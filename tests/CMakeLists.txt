@@ -5,10 +5,11 @@ include(GoogleTest)
 # the suppression files (third-party code only, tests/sanitize/) are found whatever the cwd. The
 # s2g processes that tests spawn inherit them.
 set(S2G_SANITIZER_ENV)
+set(S2G_ASAN_OPTIONS "detect_leaks=1:halt_on_error=1")
 if(S2G_SANITIZE)
   set(supp ${CMAKE_CURRENT_SOURCE_DIR}/sanitize)
   set(S2G_SANITIZER_ENV
-    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1"
+    "ASAN_OPTIONS=${S2G_ASAN_OPTIONS}"
     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=${supp}/ubsan.supp"
     "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0")
   # The same for scripts run outside ctest (tests/fuzz/run.sh, `make fuzz`): `source` this file.
@@ -37,9 +38,11 @@ endfunction()
 set(S2G_BINARY_PATH ${CMAKE_BINARY_DIR}/s2g)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/test_paths.h @ONLY)
 
-# s2g_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests registered with CTest.
+# s2g_test(NAME SOURCES... LIBS ... [ASAN_OPTIONS opt...]): one GoogleTest executable, its tests
+# registered with CTest; ASAN_OPTIONS adds to the sanitizer build's options for this executable only
+# (third-party findings that ASan cannot suppress by stack; each with its reason where it is used).
 function(s2g_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ASAN_OPTIONS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support
@@ -47,8 +50,12 @@ function(s2g_test name)
   s2g_warnings(${name})
   if(S2G_SANITIZER_ENV)
     # Discovery (at build time) and each discovered test run through `cmake -E env` with the options.
-    set_target_properties(${name} PROPERTIES
-      CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;${S2G_SANITIZER_ENV}")
+    set(env ${S2G_SANITIZER_ENV})
+    if(T_ASAN_OPTIONS)
+      list(JOIN T_ASAN_OPTIONS ":" extra)
+      list(TRANSFORM env REPLACE "^ASAN_OPTIONS=.*" "ASAN_OPTIONS=${S2G_ASAN_OPTIONS}:${extra}")
+    endif()
+    set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR "${CMAKE_COMMAND};-E;env;${env}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${S2G_TEST_TIMEOUT})
 endfunction()

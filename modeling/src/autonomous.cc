@@ -904,39 +904,30 @@ std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tole
   return pieces;
 }
 
-// Unclaimed points go to the owner of their nearest claimed point within kOwnerReach tolerances,
-// searched on a grid of kOwnerCellSpacings times the claimed points' spacing (at most the tolerance),
-// so that a search reads a few points however dense the scan. Assumed.
-constexpr double kOwnerReach = 8.0;
-constexpr double kOwnerCellSpacings = 2.0;
+// Unclaimed points go to the owner of their nearest claimed point, searched in cubes of 1, 2, 4 and
+// kOwnerReach cells of the tolerance around them, the first that holds one. Assumed.
+constexpr int kOwnerReach = 8;
 
 /// Sets owned[k] of each point with owned[k] < 0 to that of its nearest point with owned >= 0 (the
-/// points P.col(k)); those with none within kOwnerReach tolerances keep -1.
+/// points P.col(k)) in the first such cube; those with none keep -1.
 void OwnUnclaimed(const Eigen::Matrix3Xd& P, std::vector<int>& owned, double tolerance) {
   std::vector<int> claimed;
   for (std::size_t k = 0; k < owned.size(); ++k)
     if (owned[k] >= 0) claimed.push_back(static_cast<int>(k));
-  if (claimed.empty()) return;
-  const double cell = std::min(tolerance, kOwnerCellSpacings * internal::SurfaceSpacing(P, claimed));
-  const internal::PointGrid grid(P, claimed, cell);
-  const int max_reach = std::max(1, static_cast<int>(std::ceil(kOwnerReach * tolerance / cell)));
+  const internal::PointGrid grid(P, claimed, tolerance);
   for (std::size_t k = 0; k < owned.size(); ++k) {
     if (owned[k] >= 0) continue;
     const Eigen::Vector3d p = P.col(static_cast<Eigen::Index>(k));
     double best = std::numeric_limits<double>::infinity();
     int owner = -1;
-    // Every point outside the cube of reach R lies at least R cells from p: the nearest is found once
-    // the best lies within that.
-    for (int reach = 1;; reach = std::min(2 * reach, max_reach)) {
+    for (int reach = 1; !std::isfinite(best) && reach <= kOwnerReach; reach *= 2)
       grid.ForCube(grid.Key(p), reach, [&](int c) {
         for (int m : grid.members[static_cast<std::size_t>(c)]) {
           const auto at = static_cast<std::size_t>(claimed[static_cast<std::size_t>(m)]);
           const double d = (P.col(static_cast<Eigen::Index>(at)) - p).squaredNorm();
-          if (d < best || (d == best && owned[at] < owner)) best = d, owner = owned[at];
+          if (d < best) best = d, owner = owned[at];
         }
       });
-      if (best <= std::pow(reach * cell, 2) || reach == max_reach) break;
-    }
     owned[k] = owner;
   }
 }

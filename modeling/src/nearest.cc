@@ -62,15 +62,6 @@ struct Block {
 };
 }  // namespace
 
-double SurfaceSpacing(const Eigen::Matrix3Xd& P, const std::vector<int>& idx) {
-  if (idx.empty()) return 1e-6;  // no points: the extents' floor
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int i : idx) lo = lo.cwiseMin(P.col(i)), hi = hi.cwiseMax(P.col(i));
-  Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
-  std::sort(ext.data(), ext.data() + 3);
-  return std::sqrt(ext[1] * ext[2] / static_cast<double>(idx.size()));
-}
-
 KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k, bool sorted) {
   KNearest out;
   const auto n = idx.size();
@@ -82,7 +73,12 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   // Cells as large as the k-th neighbour's distance on a surface of the points' mean spacing (from
   // their bounding box's two largest extents), with a margin: then most points find their k nearest
   // in the 27 cells around their own. Any size gives the same result; this one keeps searches small.
-  const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * SurfaceSpacing(P, idx) * std::sqrt(static_cast<double>(kk) / M_PI)));
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int i : idx) lo = lo.cwiseMin(P.col(i)), hi = hi.cwiseMax(P.col(i));
+  Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
+  std::sort(ext.data(), ext.data() + 3);
+  const double spacing = std::sqrt(ext[1] * ext[2] / static_cast<double>(n));
+  const PointGrid grid(P, idx, std::max(1e-6, kCellFactor * spacing * std::sqrt(static_cast<double>(kk) / M_PI)));
   // The cells are shared out between two threads; each point's neighbours depend on it alone.
   auto run = [&](std::size_t first_cell, std::size_t last_cell) {
     // Only the members within the distance a searched cube is known to hold are candidates: if k of

@@ -29,10 +29,6 @@ void SplitInTwo(std::size_t n, bool parallel, F&& f) {
   other.join();
 }
 
-/// The mean distance between neighbours of the points P.col(idx[m]) were they spread evenly over the
-/// two largest extents of their bounding box (each at least 1e-6 m): a surface's sampling.
-double SurfaceSpacing(const Eigen::Matrix3Xd& P, const std::vector<int>& idx);
-
 /// The k nearest of each point P.col(idx[q]) among the points P.col(idx[m]) (itself included), nearest
 /// first when `sorted` (otherwise in no order); empty (k = 0) when fewer than 2 points are given.
 KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, int k, bool sorted = true);

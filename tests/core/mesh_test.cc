@@ -441,11 +441,13 @@ TEST(core_AabbTree, RaycastOnABoxMatchesTheAnalyticDistance) {
   int hits = 0;
   for (int i = 0; i < 400; ++i) {
     // From a random point on a sphere of radius 2 around the box, towards a random point inside it.
-    Eigen::Vector3d dir0(rng.Normal(), rng.Normal(), rng.Normal());
+  // Drawn z first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double dz = rng.Normal(), dy = rng.Normal(), dx = rng.Normal();
+    Eigen::Vector3d dir0(dx, dy, dz);
     const Eigen::Vector3d o = b.center + 2.0 * dir0.normalized();
-    const Eigen::Vector3d target =
-        b.center + b.rotation * Eigen::Vector3d(rng.Uniform(-0.45, 0.45) * b.size.x(),
-                                                rng.Uniform(-0.45, 0.45) * b.size.y(), rng.Uniform(-0.45, 0.45) * b.size.z());
+    const double tz = rng.Uniform(-0.45, 0.45) * b.size.z(), ty = rng.Uniform(-0.45, 0.45) * b.size.y(),
+                 tx = rng.Uniform(-0.45, 0.45) * b.size.x();
+    const Eigen::Vector3d target = b.center + b.rotation * Eigen::Vector3d(tx, ty, tz);
     const Eigen::Vector3d d = (target - o).normalized();
     const auto [t0, t1] = RayBoxSlabs(b, o, d);
     ASSERT_LT(t0, t1);
@@ -473,7 +475,8 @@ TEST(core_AabbTree, ContainsBoxPointsAndNotTheLatheCavity) {
   Rng rng(3);
   int inside = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector3d local(rng.Uniform(-0.8, 0.8), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.8, 0.8));
+    const double z = rng.Uniform(-0.8, 0.8), y = rng.Uniform(-0.8, 0.8), x = rng.Uniform(-0.8, 0.8);  // z first: as GCC drew them
+    const Eigen::Vector3d local(x, y, z);
     const Eigen::Vector3d margin = (local.cwiseAbs() - 0.5 * Eigen::Vector3d::Ones()).cwiseAbs();
     if (margin.minCoeff() < 1e-6) continue;  // too near a face to be a fair test
     const bool expect = local.cwiseAbs().maxCoeff() < 0.5;

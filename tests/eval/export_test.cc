@@ -37,7 +37,9 @@ TEST(eval_ExportRpy, RoundTripsEveryRotationIncludingTheGimbalLock) {
     rotations.push_back(RotationFromRpy({0.4, pitch, -2.5}));
   core::Rng rng(7);
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  // Drawn z first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double z = rng.Normal(), y = rng.Normal(), x = rng.Normal();
+    const Eigen::Vector3d axis(x, y, z);
     rotations.push_back(Eigen::AngleAxisd(rng.Uniform(-M_PI, M_PI), axis.normalized()).toRotationMatrix());
   }
   double worst = 0.0;

@@ -229,7 +229,8 @@ TEST(eval_VolumetricIoU, AHoleFoolsOneRayButNotTheVote) {
   core::Rng rng(4);
   int inside = 0, total = 0;
   while (total < 20000) {
-    const Eigen::Vector3d p = c + 0.05 * Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const double z = rng.Uniform(-1, 1), y = rng.Uniform(-1, 1), x = rng.Uniform(-1, 1);  // z first: as GCC drew them
+    const Eigen::Vector3d p = c + 0.05 * Eigen::Vector3d(x, y, z);
     if ((p - c).norm() >= 0.05) continue;
     ++total;
     int crossings = 0;

@@ -115,7 +115,9 @@ TEST_F(eval_BoxErrors, RotationIsTakenModuloAxisRelabelling) {
   core::Rng rng(3);
   double worst = 0.0;
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Quaterniond q(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+    // Drawn last first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double z = rng.Normal(), y = rng.Normal(), x = rng.Normal(), w = rng.Normal();
+    const Eigen::Quaterniond q(w, x, y, z);
     model.rotation = q.normalized().toRotationMatrix();
     worst = std::max(worst, CompareBoxes(model, gt_).rotation_deg);
   }

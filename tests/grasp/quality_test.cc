@@ -262,7 +262,9 @@ TEST(grasp_FerrariCannyL1, TwoSoftContactsClosedFormEqualsTheQhullHull) {
   // nearly antiparallel ones, ones outside the cone, and the centred pinch.
   core::Rng rng(3);
   auto unit = [&] {
-    Eigen::Vector3d v(rng.Normal(), rng.Normal(), rng.Normal());
+  // Drawn z first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double z = rng.Normal(), y = rng.Normal(), x = rng.Normal();
+    Eigen::Vector3d v(x, y, z);
     return Eigen::Vector3d(v.normalized());
   };
   int closed = 0, open = 0;

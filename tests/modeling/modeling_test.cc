@@ -278,11 +278,20 @@ std::pair<double, double> BoxYawErrorWithCurvedClutter(std::uint64_t seed) {
   std::vector<Eigen::Vector3d> p, n;
   auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
     p.push_back(point);
-    n.push_back((normal + Eigen::Vector3d(rng.Normal(0, 0.0175), rng.Normal(0, 0.0175), rng.Normal(0, 0.0175))).normalized());
+  // Drawn z first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double z = rng.Normal(0, 0.0175), y = rng.Normal(0, 0.0175), x = rng.Normal(0, 0.0175);
+    n.push_back((normal + Eigen::Vector3d(x, y, z)).normalized());
   };
   // Faces +x (8 x 15 cm) and +y (12 x 15 cm) of a 12 x 8 x 15 cm box at the origin, 3 mm apart.
-  for (int i = 0; i < 1333; ++i) add(R * Eigen::Vector3d(0.06, rng.Uniform(-0.04, 0.04), rng.Uniform(0, 0.15)), R.col(0));
-  for (int i = 0; i < 2000; ++i) add(R * Eigen::Vector3d(rng.Uniform(-0.06, 0.06), 0.04, rng.Uniform(0, 0.15)), R.col(1));
+  // Each point's z drawn first (GCC's order as arguments, unspecified in C++): the same under clang.
+  for (int i = 0; i < 1333; ++i) {
+    const double z = rng.Uniform(0, 0.15), y = rng.Uniform(-0.04, 0.04);
+    add(R * Eigen::Vector3d(0.06, y, z), R.col(0));
+  }
+  for (int i = 0; i < 2000; ++i) {
+    const double z = rng.Uniform(0, 0.15), x = rng.Uniform(-0.06, 0.06);
+    add(R * Eigen::Vector3d(x, 0.04, z), R.col(1));
+  }
   // The arc, beside the +x face, denser (nearer the sensor).
   const Eigen::Vector3d axis_at = R * Eigen::Vector3d(0.06, -0.1, 0);
   for (int i = 0; i < 1500; ++i) {

@@ -184,8 +184,10 @@ TEST(modeling_DetectUp, FindsTheTableInWorldAndCameraFrames) {
 TEST(modeling_DetectUp, CloudWithoutAPlaneSaysSo) {
   core::PointCloud c = core::PointCloud::Unorganized(3000);
   core::Rng rng(7, 0);
-  for (Eigen::Index i = 0; i < c.xyz.cols(); ++i)  // points filling a 2 m cube: no plane holds 5% of them
-    c.xyz.col(i) = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(1, 3)).cast<float>();
+  for (Eigen::Index i = 0; i < c.xyz.cols(); ++i) {  // points filling a 2 m cube: no plane holds 5% of them
+    const double z = rng.Uniform(1, 3), y = rng.Uniform(-1, 1), x = rng.Uniform(-1, 1);  // z first: as GCC drew them
+    c.xyz.col(i) = Eigen::Vector3d(x, y, z).cast<float>();
+  }
   const ModelingResult r = ModelScan(c, AutonomousOptions{});  // a valid cloud, no scene: an empty model that says why
   ASSERT_TRUE(r.status.ok()) << r.status.message();
   EXPECT_TRUE(r.world.objects.empty());

@@ -90,7 +90,9 @@ std::pair<double, double> MugAxisErrorWithHandle(std::uint64_t seed) {
   std::vector<Eigen::Vector3d> p, n;
   auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
     p.push_back(point + rng.Normal(0, 0.0005) * normal);
-    n.push_back((normal + Eigen::Vector3d(rng.Normal(0, 0.035), rng.Normal(0, 0.035), rng.Normal(0, 0.035))).normalized());
+  // Drawn z first (GCC's order as arguments, unspecified in C++): the same data under clang.
+    const double z = rng.Normal(0, 0.035), y = rng.Normal(0, 0.035), x = rng.Normal(0, 0.035);
+    n.push_back((normal + Eigen::Vector3d(x, y, z)).normalized());
   };
   for (int i = 0; i < 3000; ++i) {  // the body, seen from -y
     const double phi = -M_PI * rng.Uniform(), h = 0.1 * rng.Uniform();
@@ -198,7 +200,8 @@ TEST(modeling_Rotational, DistanceIsTheCylindersForAStraightProfile) {
   r.profile = {{c.radius, 0.0}, {c.radius, c.height}};
   core::Rng rng(5, 0);
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d p = c.center + 0.1 * Eigen::Vector3d(rng.Uniform() - 0.5, rng.Uniform() - 0.5, rng.Uniform() - 0.5);
+    const double z = rng.Uniform() - 0.5, y = rng.Uniform() - 0.5, x = rng.Uniform() - 0.5;  // z first: as GCC drew them
+    const Eigen::Vector3d p = c.center + 0.1 * Eigen::Vector3d(x, y, z);
     EXPECT_NEAR(DistanceToRotational(r, p), DistanceToCylinder(c, p), 1e-12);
   }
 }

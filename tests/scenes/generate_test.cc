@@ -53,7 +53,8 @@ TEST(scenes_Generate, SameSeedSameSceneOtherSeedOtherScene) {
 // arguments in opposite orders, so clang's builds generated and settled other scenes). Pinned to what
 // the GCC build gave before the draws were sequenced.
 TEST(scenes_Generate, EachSeedGivesItsSceneWhateverTheCompiler) {
-  const ObjectSpec& o = Generate(7).objects.at(0);
+  const SceneSpec spec = Generate(7);
+  const ObjectSpec& o = spec.objects.at(0);
   std::printf("seed 7: %s at (%.17g, %.17g), radius %.17g, height %.17g\n", o.name.c_str(), o.position_xy.x(), o.position_xy.y(),
               o.profile.at(1).x(), o.profile.back().y());
   ASSERT_EQ(o.name, "bottle_0");
