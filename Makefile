@@ -46,9 +46,11 @@ test: build
 # Every fuzz target for FUZZ_SECONDS each (CI: 20), from the sanitizer build; findings and new inputs
 # under $(SANITIZE_DIR)/fuzz-out/ (tests/fuzz/run.sh).
 FUZZ_SECONDS ?= 300
+# libFuzzer's -seed: 0 draws a new one each run; CI's is 1.
+FUZZ_SEED ?= 0
 fuzz:
 	$(MAKE) build SANITIZE=address,undefined
-	bash tests/fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
+	FUZZ_SEED=$(FUZZ_SEED) bash tests/fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
 
 $(RELEASE_DIR)/build.ninja: | deps
 	cmake -S . -B $(RELEASE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DS2G_BUILD_TESTS=OFF -DS2G_BUILD_BENCH=OFF $(CMAKE_FLAGS)

@@ -667,7 +667,9 @@ Result<TriangleMesh> ReadStl(const fs::path& path) {
     while (in >> tok) {
       if (tok == "vertex") { Eigen::Vector3d p; in >> p.x() >> p.y() >> p.z(); v.push_back(p); }
       if (tok == "endfacet") {
-        if (v.size() % 3 != 0) return Status::Fail(Quote(path) + ": ASCII STL facet without 3 vertices");
+        // Each facet brings exactly its 3 vertices (fuzz_stl found an `endfacet` with none before it).
+        if (v.size() != 3 * (faces.size() + 1))
+          return Status::Fail(Quote(path) + ": ASCII STL facet " + std::to_string(faces.size() + 1) + " without 3 vertices");
         const int b = static_cast<int>(v.size()) - 3;
         faces.emplace_back(b, b + 1, b + 2);
       }

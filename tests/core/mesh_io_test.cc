@@ -219,6 +219,26 @@ TEST_F(core_MeshIo, PlyCountsBeyondTheDataAreRefusedBeforeReading) {
   }
 }
 
+// Found by fuzz_stl (tests/fuzz/corpus/fuzz_stl/regression_endfacet_without_vertices.stl): an ASCII
+// facet whose `vertex` lines are broken ended with no vertex at all, and its indices were -3, -2, -1.
+TEST_F(core_MeshIo, AsciiStlFacetsWithoutTheirThreeVerticesAreRefused) {
+  const std::string facet = " facet normal 0 0 0\n  outer loop\n";
+  const std::string v = "   vertex 0 0 0\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"solid t\n" + facet + "  endloop\n endfacet\nendsolid t\n", "ASCII STL facet 1 without 3 vertices"},
+      {"solid t\n" + facet + v + v + "  endloop\n endfacet\nendsolid t\n", "ASCII STL facet 1 without 3 vertices"},
+      {"solid t\n" + facet + v + v + v + "  endloop\n endfacet\n" + facet + v + v + v + v + "  endloop\n endfacet\nendsolid t\n",
+       "ASCII STL facet 2 without 3 vertices"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const fs::path path = dir_ / "broken.stl";
+    Spit(path, text);
+    const auto r = ReadMesh(path);
+    ASSERT_FALSE(r.ok()) << expected;
+    EXPECT_EQ(r.status().message(), path.string() + ": " + expected);
+  }
+}
+
 TEST_F(core_MeshIo, WriteMeshRejectsUnknownExtensionAndLeavesNoFile) {
   const fs::path path = dir_ / "mesh.xyz";
   const Status s = WriteMesh(path, TestBox());

@@ -3,13 +3,15 @@
 # another, starting from its committed corpus (tests/fuzz/corpus/<target>/, read only). New
 # interesting inputs go to OUT/<target>/corpus, crashing, leaking or slow inputs to
 # OUT/<target>/findings/ (OUT: $FUZZ_OUT, default BUILD_DIR/fuzz-out). Exits 1 if any target found
-# something.
+# something. FUZZ_SEED: libFuzzer's -seed (default 0: a random one each run; CI gives 1, so that it
+# replays the same mutations on the same corpus and binary).
 # Usage: tests/fuzz/run.sh BUILD_DIR SECONDS [TARGET...]   (default: every target with a corpus)
 set -uo pipefail
 build=$(cd "$1" && pwd) seconds=$2
 shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 out=${FUZZ_OUT:-$build/fuzz-out}
+seed=${FUZZ_SEED:-0}
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   for d in "$here"/corpus/*/; do targets+=("$(basename "$d")"); done
@@ -21,7 +23,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$out/$t/corpus" "$out/$t/findings"
   echo "fuzz: $t for ${seconds}s (new inputs: $out/$t/corpus, findings: $out/$t/findings)"
   # -rss_limit_mb: a >2 GiB process (or single allocation) is a finding; -timeout: so is a 10 s input.
-  if ! "$build/fuzz/$t" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+  if ! "$build/fuzz/$t" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -seed="$seed" \
       -artifact_prefix="$out/$t/findings/" "$out/$t/corpus" "$here/corpus/$t" >"$out/$t/log.txt" 2>&1; then
     failed+=("$t")
     grep -E "ERROR|SUMMARY|runtime error|Test unit written" "$out/$t/log.txt" | head -20
