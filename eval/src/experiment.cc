@@ -185,7 +185,8 @@ core::Result<ExperimentSpec> LoadExperiment(const fs::path& path) {
     const char* gripper_key = root["gripper"] ? "gripper" : "grippers";
     for (std::string& g : e.grippers) {
       auto loaded = grasp::LoadGripper(g);
-      if (const fs::path beside = path.parent_path() / g; !loaded.ok() && fs::exists(beside)) {
+      std::error_code no_throw;  // a name the file system cannot take is not there (fuzz_experiment)
+      if (const fs::path beside = path.parent_path() / g; !loaded.ok() && fs::exists(beside, no_throw)) {
         g = beside.string();
         loaded = grasp::LoadGripper(g);
       }

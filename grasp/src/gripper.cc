@@ -87,8 +87,14 @@ std::vector<std::string> BuiltinGripperNames() {
 core::Result<GripperModel> LoadGripper(const std::string& name_or_path) {
   std::filesystem::path file = name_or_path;
   const std::filesystem::path builtin = BuiltinGripperDir() / (name_or_path + ".yaml");
-  if (!std::filesystem::exists(file) && std::filesystem::exists(builtin)) file = builtin;
-  if (!std::filesystem::exists(file)) {
+  // The non-throwing exists: a name the file system cannot take (too long, say) is just not there
+  // (fuzz_experiment found the throwing one's uncaught filesystem_error).
+  auto exists = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::exists(p, ec);
+  };
+  if (!exists(file) && exists(builtin)) file = builtin;
+  if (!exists(file)) {
     std::string list;
     for (const auto& n : BuiltinGripperNames()) list += (list.empty() ? "" : ", ") + n;
     return core::Status::Fail("gripper '" + name_or_path + "': no such file nor built-in gripper (built-in: " + list + ")");
