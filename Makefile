@@ -48,9 +48,11 @@ test: build
 FUZZ_SECONDS ?= 300
 # libFuzzer's -seed: 0 draws a new one each run; CI's is 1.
 FUZZ_SEED ?= 0
+# libFuzzer's -runs, inputs per target (empty: FUZZ_SECONDS alone ends a run); CI's is 20000.
+FUZZ_RUNS ?=
 fuzz:
 	$(MAKE) build SANITIZE=address,undefined
-	FUZZ_SEED=$(FUZZ_SEED) bash tests/fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
+	FUZZ_SEED=$(FUZZ_SEED) FUZZ_RUNS=$(FUZZ_RUNS) bash tests/fuzz/run.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
 
 $(RELEASE_DIR)/build.ninja: | deps
 	cmake -S . -B $(RELEASE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DS2G_BUILD_TESTS=OFF -DS2G_BUILD_BENCH=OFF $(CMAKE_FLAGS)

@@ -601,8 +601,8 @@ TEST_F(cli_EndToEnd, GrippersAreATrialDimensionWithTheExperimentsGraspSettings) 
 TEST_F(cli_EndToEnd, BadExperimentValuesNameFileLineAndField) {
   fs::create_directories(dir_ / "grippers");
   fs::copy_file(fs::path(S2G_SOURCE_DIR) / "grasp" / "grippers" / "panda.yaml", dir_ / "grippers" / "panda.yaml");
-  for (const auto& [yaml, expected] :
-       {std::pair{"grasp: {fricton: 0.8}\n", "bad.yaml:3: grasp: unknown key 'fricton' (did you mean 'friction'?"},
+  for (const auto& [yaml, expected] : std::vector<std::pair<std::string, std::string>>{
+       std::pair{"grasp: {fricton: 0.8}\n", "bad.yaml:3: grasp: unknown key 'fricton' (did you mean 'friction'?"},
         std::pair{"grasp: {friction: 3}\n", "bad.yaml:3: grasp: TrialOptions: friction must be in [0.1, 1] (got 3)"},
         std::pair{"grasp: [friction]\n", "bad.yaml:3: grasp: expected a mapping of keys"},
         std::pair{"grippers: [panda, grippers/panda.yaml]\n", "grippers 'panda' and 'grippers/panda.yaml' have one name, 'panda'"},
@@ -617,8 +617,10 @@ TEST_F(cli_EndToEnd, BadExperimentValuesNameFileLineAndField) {
         std::pair{"grasps_per_object: -1\n", "bad.yaml:3: grasps_per_object: must not be negative, got -1"},
         std::pair{"metric_samples: many\n", "bad.yaml:3: metric_samples: expected an integer, got 'many'"},
         std::pair{"sensors: [[kinect_v1]]\n", "bad.yaml:3: sensors[0]: expected a non-empty string"},
-        std::pair{"views: {a: 1}\n", "bad.yaml:3: views: expected a non-empty string"}}) {
-    Write("bad.yaml", std::string("name: bad\nscenes: [tabletop/box_can]\n") + yaml);
+        std::pair{"views: {a: 1}\n", "bad.yaml:3: views: expected a non-empty string"},
+        // A name longer than the file system takes (fuzz_experiment): not there, not a crash.
+        std::pair{"gripper: " + std::string(300, 'p') + "\n", "bad.yaml:3: gripper: gripper '" + std::string(300, 'p') + "': no such file nor built-in gripper"}}) {
+    Write("bad.yaml", "name: bad\nscenes: [tabletop/box_can]\n" + yaml);
     const Ran b = S2g("run bad.yaml -o out2");
     EXPECT_EQ(b.status, 2) << yaml;
     EXPECT_NE(b.err.find(expected), std::string::npos) << b.err;

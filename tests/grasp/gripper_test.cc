@@ -60,6 +60,11 @@ TEST(grasp_Gripper, BadFilesAreRejectedWithFileLineAndKey) {
   EXPECT_NE(narrow.status().message().find("must span the open fingers"), std::string::npos);
   EXPECT_FALSE(LoadGripper("no_such_gripper").ok());
   EXPECT_NE(LoadGripper("no_such_gripper").status().message().find("built-in: barrett_bh8, panda, robotiq_2f85"), std::string::npos);
+  // A name longer than the file system takes is not there either (fuzz_experiment found it thrown).
+  const auto too_long = LoadGripper(std::string(300, 'p'));
+  ASSERT_FALSE(too_long.ok());
+  EXPECT_NE(too_long.status().message().find("no such file nor built-in gripper"), std::string::npos)
+      << too_long.status().message();
 }
 
 // A bad hand file (flexing fingers) names the line and the field too.
