@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -76,7 +77,7 @@ void AddModelCommand(CLI::App& app) {
       ->default_val(a.freeform_stride)
       ->check(CLI::Range(1, 64));
   OnRun(cmd, [] {
-    const auto cloud = Take(core::ReadPcd(a.scan));
+    auto cloud = Take(core::ReadPcd(a.scan));
     if (!a.seeds.empty()) return ModelSupervised(cloud, a.scan, a.seeds, a.out, a.mesh_segments);
     modeling::AutonomousOptions o;
     o.mesh_segments = a.mesh_segments;
@@ -88,7 +89,7 @@ void AddModelCommand(CLI::App& app) {
     o.jump_edge_max_angle_deg = a.jump_edge_deg;
     if (!a.up.empty()) o.up = Eigen::Vector3d(a.up[0], a.up[1], a.up[2]);
     Check(o.Validate());
-    const auto r = modeling::ModelScan(cloud, o);
+    const auto r = modeling::ModelScan(std::move(cloud), o);
     Check(r.status.ok() ? r.status : core::Status::Fail(a.scan + ": " + r.status.message()));
     Check(modeling::WriteWorldModel(a.out, r.world, r.segments));
     if (!r.world.empty_reason.empty()) {

@@ -1,6 +1,9 @@
 // s2g bench model-scale: `s2g model` on one scene scanned at 0.1, 1 and 10 million points (issue 10,
 // "Memory and scale"). Each model runs in a fresh process, so its peak resident memory is its own
 // (wait4's ru_maxrss); its stages' times (`--timings`) are compared with n log n between sizes.
+// The children run with glibc's transparent huge pages (kHugePages) unless --no-huge-pages: on this
+// virtual machine a page fault costs about 20 us, so that a stage touching a fresh 0.3 GB (the valid
+// points at 10 million) is timed by its 4 KiB page faults, not its work.
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -30,6 +33,8 @@ constexpr double kPeakRssLimitGiB = 4.0;
 // A stage's growth between two sizes may exceed n log n's by this much before it is called worse:
 // the spread of repeated timings of the same stage on this 2-core machine (measured up to 0.05).
 constexpr double kGrowthSlack = 0.1;
+// glibc's tunable for malloc to ask for transparent huge pages (madvise) on the memory it maps.
+constexpr const char* kHugePages = "glibc.malloc.hugetlb=1";
 // Stages shorter than this at the larger size are too short to time their growth.
 constexpr double kMinTimedStageMs = 20.0;
 
@@ -50,10 +55,28 @@ struct Child {
   int status = -1;
   std::string out;
   double peak_rss_gib = 0.0, seconds = 0.0;
+  long page_faults = 0;  // minor: first touches of memory
 };
 
-// Runs this program with `args` in a fresh process: its stdout, exit status, peak RSS and wall time.
-Child RunSelf(const std::vector<std::string>& args) {
+// This process's environment, with `tunable` added to GLIBC_TUNABLES when not empty.
+std::vector<std::string> Environment(const std::string& tunable) {
+  std::vector<std::string> env;
+  bool added = tunable.empty();
+  for (char** e = environ; *e; ++e) {
+    std::string v = *e;
+    if (!added && v.rfind("GLIBC_TUNABLES=", 0) == 0) v += ":" + tunable, added = true;
+    env.push_back(v);
+  }
+  if (!added) env.push_back("GLIBC_TUNABLES=" + tunable);
+  return env;
+}
+
+// Runs this program with `args` in a fresh process with the environment `env`: its stdout, exit
+// status, peak RSS, page faults and wall time.
+Child RunSelf(const std::vector<std::string>& args, const std::vector<std::string>& env) {
+  std::vector<char*> envp;
+  for (const std::string& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<char*> argv{const_cast<char*>(self.c_str())};
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -66,7 +89,7 @@ Child RunSelf(const std::vector<std::string>& args) {
   posix_spawn_file_actions_addclose(&actions, out[0]);
   const auto t0 = std::chrono::steady_clock::now();
   pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
+  const int spawned = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(out[1]);
   Child c;
@@ -80,6 +103,7 @@ Child RunSelf(const std::vector<std::string>& args) {
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   c.peak_rss_gib = static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KiB
+  c.page_faults = usage.ru_minflt;
   return c;
 }
 
@@ -110,15 +134,18 @@ void AddModelScaleBench(CLI::App& bench) {
   auto* cmd = bench.add_subcommand(
       "model-scale",
       "`s2g model` of one scene scanned by the Kinect preset with its image scaled to about 0.1, 1 and 10 million "
-      "points, each in a fresh process: peak RSS (bound 4 GiB), wall time, and each stage's time and its growth "
-      "against n log n");
+      "points, each in a fresh process: peak RSS (bound 4 GiB), wall time, page faults, and each stage's time and its "
+      "growth against n log n");
   struct Args {
     std::string scene = "tabletop/box_can", dir;
     std::vector<double> millions{0.1, 1.0, 10.0};
+    bool no_huge_pages = false;
   };
   static Args a;
   cmd->add_option("--scene", a.scene, "the scene (built-in name or file)")->default_val(a.scene);
   cmd->add_option("--millions", a.millions, "points of each scan, in millions (ascending)")->default_val(a.millions);
+  cmd->add_flag("--no-huge-pages", a.no_huge_pages,
+                std::string("run `s2g model` without ") + kHugePages + " (the default environment: each 4 KiB page of fresh memory faults)");
   cmd->add_option("-o,--output", a.dir, "folder for the scans and models (default: a fresh one under the temp folder, removed after)");
   cmd->callback([] {
     const scenes::Scene scene = Take(scenes::CompileScene(Take(scenes::LoadSceneSpec(a.scene))));
@@ -146,11 +173,13 @@ void AddModelScaleBench(CLI::App& bench) {
         s.points = valid(cloud);
         Check(core::WritePcd(pcd, cloud));
       }
-      s.model = RunSelf({"model", pcd.string(), "--up", "0", "0", "1", "--timings", "-o", (dir / ("model_" + std::to_string(sizes.size()))).string()});
+      s.model = RunSelf({"model", pcd.string(), "--up", "0", "0", "1", "--timings", "-o", (dir / ("model_" + std::to_string(sizes.size()))).string()},
+                        Environment(a.no_huge_pages ? "" : kHugePages));
       if (s.model.status != 0) throw Failure("s2g bench model-scale: `s2g model` of " + pcd.string() + " failed:\n" + s.model.out, 1);
       s.stages = StageTimes(s.model.out);
-      std::printf("model-scale %s: %9zu points  peak RSS %6.3f GiB%s  wall %7.2f s\n", a.scene.c_str(), s.points,
-                  s.model.peak_rss_gib, s.model.peak_rss_gib <= kPeakRssLimitGiB ? " (within 4 GiB)" : " (OVER 4 GiB)", s.model.seconds);
+      std::printf("model-scale %s: %9zu points  peak RSS %6.3f GiB%s  wall %7.2f s  page faults %ld%s\n", a.scene.c_str(), s.points,
+                  s.model.peak_rss_gib, s.model.peak_rss_gib <= kPeakRssLimitGiB ? " (within 4 GiB)" : " (OVER 4 GiB)", s.model.seconds,
+                  s.model.page_faults, a.no_huge_pages ? "" : " (huge pages)");
       std::fflush(stdout);
       sizes.push_back(std::move(s));
     }

@@ -1,7 +1,9 @@
 // s2g bench sweep: sweep throughput in trials per minute, and the time to report the run (issue 9,
 // "Speed": a 100-trial report in at most 30 s); the process's resident memory every 100 trials, which
 // must stay level however many trials run (issue 10, "a 1000-trial experiment runs in constant
-// memory": `s2g bench sweep --trials 1000`).
+// memory": `s2g bench sweep --trials 1000`), and beside it the heap memory in use, which tells the
+// program's own growth from memory the allocator keeps.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -28,11 +30,23 @@ double ResidentMiB() {
   statm >> size >> resident;
   return resident * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
+
+// The heap memory in use now, MiB (glibc's mallinfo2: allocated chunks, mapped ones included), as
+// against the resident set: what the program holds, without what the allocator keeps free.
+double HeapInUseMiB() {
+  const struct mallinfo2 m = ::mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+}
+
+struct Reading {
+  std::size_t trials = 0;
+  double resident_mib = 0, heap_mib = 0;
+};
 }  // namespace
 
 void AddSweepBench(CLI::App& bench) {
   auto* cmd = bench.add_subcommand(
-      "sweep", "Runs an experiment of N trials (one scene and sensor, seeds 1..N, the default settings) and prints trials per minute and the resident memory every 100 trials, "
+      "sweep", "Runs an experiment of N trials (one scene and sensor, seeds 1..N, the default settings) and prints trials per minute and the resident memory and heap in use every 100 trials, "
                "then times `s2g report` of it");
   struct Args {
     int trials = 100;
@@ -58,18 +72,19 @@ void AddSweepBench(CLI::App& bench) {
     const fs::path dir = temporary ? fs::temp_directory_path() / ("s2g_bench_sweep_" + std::to_string(::getpid())) : fs::path(a.out);
     if (fs::exists(dir / "results.sqlite")) throw Failure(dir.string() + ": holds a results database already; give a new folder");
     const auto t0 = Clock::now();
-    std::vector<std::pair<std::size_t, double>> resident;  // (trials finished, MiB)
+    std::vector<Reading> readings;
     const auto result = eval::RunExperiment(spec, dir, [&](std::size_t i, std::size_t n, const eval::TrialOutcome&) {
       if ((i + 1) % 10 == 0 || i + 1 == n) std::fprintf(stderr, "  %zu/%zu trials\n", i + 1, n);
-      if ((i + 1) % kMemoryEvery == 0 || i + 1 == n) resident.emplace_back(i + 1, ResidentMiB());
+      if ((i + 1) % kMemoryEvery == 0 || i + 1 == n) readings.push_back({i + 1, ResidentMiB(), HeapInUseMiB()});
     });
     Check(result.status, 1);
     const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("resident memory (MiB) after trial");
-    for (std::size_t k = 0; k < resident.size(); ++k) std::printf("%s %zu: %.1f", k ? "," : "", resident[k].first, resident[k].second);
-    if (resident.size() > 1)
-      std::printf("; from trial %zu to %zu it changed by %+.1f MiB", resident.front().first, resident.back().first,
-                  resident.back().second - resident.front().second);
+    std::printf("memory (MiB) after trial: resident / heap in use");
+    for (std::size_t k = 0; k < readings.size(); ++k)
+      std::printf("%s %zu: %.1f / %.1f", k ? "," : "", readings[k].trials, readings[k].resident_mib, readings[k].heap_mib);
+    if (readings.size() > 1)
+      std::printf("; from trial %zu to %zu resident %+.1f MiB, heap in use %+.1f MiB", readings.front().trials, readings.back().trials,
+                  readings.back().resident_mib - readings.front().resident_mib, readings.back().heap_mib - readings.front().heap_mib);
     std::printf("\n");
     const auto t1 = Clock::now();
     Check(reports::WriteRunReport(dir / "report", result.database, result.run_id), 1);

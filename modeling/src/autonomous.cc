@@ -9,6 +9,8 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <tuple>
+#include <utility>
 #include <cmath>
 
 #include "candidates.h"
@@ -130,6 +132,7 @@ struct ValidPoints {
 // Stage "valid points": the points with a return, without the veiling points of an organized scan.
 ValidPoints Valid(const core::PointCloud& scan, double jump_edge_max_angle_deg) {
   ValidPoints v;
+  v.index.reserve(scan.size());
   const std::vector<bool> veil = jump_edge_max_angle_deg > 0 ? JumpEdgePoints(scan, jump_edge_max_angle_deg) : std::vector<bool>{};
   for (std::size_t i = 0; i < scan.size(); ++i)
     if (scan.valid(i) && (veil.empty() || !veil[i])) v.index.push_back(static_cast<int>(i));
@@ -909,26 +912,42 @@ std::vector<std::vector<int>> ConvexPieces(const OrientedPoints& op, double tole
 constexpr int kOwnerReach = 8;
 
 /// Sets owned[k] of each point with owned[k] < 0 to that of its nearest point with owned >= 0 (the
-/// points P.col(k)) in the first such cube; those with none keep -1.
+/// points P.col(k)) in the first such cube; those with none keep -1. Of equally near points, the first
+/// in the cube's order (its cells by offset, x slowest, then the points' order). The cubes are of
+/// cells of the tolerance; a k-d tree finds the nearest point in one: looking through the cells, a
+/// dense scan puts thousands of claimed points in each, and a point far from any has thousands of
+/// empty cells round it.
 void OwnUnclaimed(const Eigen::Matrix3Xd& P, std::vector<int>& owned, double tolerance) {
   std::vector<int> claimed;
   for (std::size_t k = 0; k < owned.size(); ++k)
     if (owned[k] >= 0) claimed.push_back(static_cast<int>(k));
-  const internal::PointGrid grid(P, claimed, tolerance);
+  const internal::PointGrid grid(P, {}, tolerance);  // its cells (Key)
+  const internal::PointTree tree(P, claimed);
+  std::vector<Eigen::Vector3i> key_of(claimed.size());
+  for (std::size_t m = 0; m < claimed.size(); ++m) key_of[m] = grid.Key(P.col(claimed[m]));
   for (std::size_t k = 0; k < owned.size(); ++k) {
     if (owned[k] >= 0) continue;
     const Eigen::Vector3d p = P.col(static_cast<Eigen::Index>(k));
-    double best = std::numeric_limits<double>::infinity();
-    int owner = -1;
-    for (int reach = 1; !std::isfinite(best) && reach <= kOwnerReach; reach *= 2)
-      grid.ForCube(grid.Key(p), reach, [&](int c) {
-        for (int m : grid.members[static_cast<std::size_t>(c)]) {
-          const auto at = static_cast<std::size_t>(claimed[static_cast<std::size_t>(m)]);
-          const double d = (P.col(static_cast<Eigen::Index>(at)) - p).squaredNorm();
-          if (d < best) best = d, owner = owned[at];
-        }
+    const Eigen::Vector3i key = grid.Key(p);
+    int nearest = -1;  // position into claimed
+    for (int reach = 1; nearest < 0 && reach <= kOwnerReach; reach *= 2) {
+      auto offset = [&](int m) -> Eigen::Vector3i { return key_of[static_cast<std::size_t>(m)] - key; };
+      auto earlier = [&](int a, int b) {
+        const Eigen::Vector3i oa = offset(a), ob = offset(b);
+        return std::tie(oa.x(), oa.y(), oa.z(), a) < std::tie(ob.x(), ob.y(), ob.z(), b);
+      };
+      // The cube's cells, a little larger for the rounding of the keys of points on its bounds.
+      const double slack = 1e-6 * tolerance + 64 * std::numeric_limits<double>::epsilon() * p.cwiseAbs().maxCoeff();
+      const Eigen::AlignedBox3d cube(((key.array() - reach).cast<double>() * tolerance - slack).matrix(),
+                                     ((key.array() + reach + 1).cast<double>() * tolerance + slack).matrix());
+      double best = std::numeric_limits<double>::infinity();
+      tree.Search(p, cube, [&](int m, double d2) {
+        if ((offset(m).array().abs() > reach).any()) return best;
+        if (d2 < best || (d2 == best && earlier(m, nearest))) best = d2, nearest = m;
+        return best;
       });
-    owned[k] = owner;
+    }
+    owned[k] = nearest < 0 ? -1 : owned[static_cast<std::size_t>(claimed[static_cast<std::size_t>(nearest)])];
   }
 }
 
@@ -1010,9 +1029,9 @@ Eigen::AlignedBox3d VerificationRegion(const Eigen::Matrix3Xd& P, const std::vec
 }
 }  // namespace
 
-ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& o) {
+ModelingResult ModelScan(core::PointCloud input, const AutonomousOptions& o) {
   if (Status s = o.Validate(); !s) throw core::Error(s.message());
-  scan.CheckConsistent();
+  input.CheckConsistent();
   const auto t0 = std::chrono::steady_clock::now();
   ModelingResult result;
   StageClock clock(result.timings);
@@ -1026,7 +1045,10 @@ ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& 
     result.world.empty_reason = reason;
     return done(Status::Ok());
   };
-  result.segments = scan;
+  // The scan becomes the segments: its points with the labels written by the stages, which read
+  // neither its labels nor its normals.
+  result.segments = std::move(input);
+  const core::PointCloud& scan = result.segments;
   result.segments.normals.resize(3, 0);
   result.segments.label.assign(scan.size(), core::kLabelNone);
   const ValidPoints valid = Valid(scan, o.jump_edge_max_angle_deg);

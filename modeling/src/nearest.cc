@@ -147,4 +147,32 @@ KNearest FindKNearest(const Eigen::Matrix3Xd& P, const std::vector<int>& idx, in
   return out;
 }
 
+PointTree::PointTree(const Eigen::Matrix3Xd& P, const std::vector<int>& idx) : P_(P), idx_(idx), order_(idx.size()) {
+  for (std::size_t m = 0; m < idx.size(); ++m) order_[m] = static_cast<int>(m);
+  if (!idx.empty()) Build(0, idx.size());
+}
+
+// The node of order_[first, last): split at the median of its box's longest extent.
+int PointTree::Build(std::size_t first, std::size_t last) {
+  const int at = static_cast<int>(nodes_.size());
+  nodes_.push_back({});
+  Eigen::AlignedBox3d box;
+  for (std::size_t k = first; k < last; ++k) box.extend(P_.col(idx_[static_cast<std::size_t>(order_[k])]));
+  int lower = -1, upper = -1;
+  if (last - first > kLeafPoints) {
+    Eigen::Index axis = 0;
+    box.sizes().maxCoeff(&axis);
+    const std::size_t middle = first + (last - first) / 2;
+    const auto begin = order_.begin();
+    std::nth_element(begin + static_cast<std::ptrdiff_t>(first), begin + static_cast<std::ptrdiff_t>(middle),
+                     begin + static_cast<std::ptrdiff_t>(last), [&](int i, int j) {
+                       return P_(axis, idx_[static_cast<std::size_t>(i)]) < P_(axis, idx_[static_cast<std::size_t>(j)]);
+                     });
+    lower = Build(first, middle);
+    upper = Build(middle, last);
+  }
+  nodes_[static_cast<std::size_t>(at)] = {box, first, last, lower, upper};
+  return at;
+}
+
 }  // namespace s2g::modeling::internal

@@ -9,6 +9,7 @@ s2g_test(s2g_modeling_real_scans_test SOURCES real_scans_test.cc LIBS s2g::model
 s2g_test(s2g_modeling_free_space_test SOURCES free_space_test.cc LIBS s2g::modeling s2g::sim)
 s2g_test(s2g_modeling_clusters_test SOURCES clusters_test.cc LIBS s2g::modeling s2g::sim pcl_common pcl_search pcl_segmentation)
 target_include_directories(s2g_modeling_clusters_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(s2g_modeling_clusters_test PRIVATE ${CMAKE_SOURCE_DIR}/modeling/src)  # nearest.h
 s2g_test(s2g_modeling_rotational_test SOURCES rotational_test.cc LIBS s2g::modeling s2g::sim s2g::eval)
 s2g_test(s2g_modeling_preprocess_test SOURCES preprocess_test.cc LIBS s2g::modeling)
 s2g_test(s2g_modeling_rsd_test SOURCES rsd_test.cc LIBS s2g::modeling pcl_common pcl_search pcl_kdtree pcl_features)

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <iostream>
 
+#include "nearest.h"  // internal: the k-d tree
+#include "s2g/core/rng.h"
 #include "s2g/modeling/clusters.h"
 #include "s2g/modeling/normals.h"
 #include "s2g/scenes/scene.h"
@@ -107,6 +109,86 @@ TEST(modeling_Clusters, SameAsPclEuclideanClusterExtraction) {
     EXPECT_EQ(our_sets, pcl_sets) << tolerance;
     for (std::size_t k = 1; k < ours.size(); ++k) EXPECT_GE(ours[k - 1].size(), ours[k].size());
   }
+}
+
+// Denser than a Kinect: two sheets of points 0.5 mm apart, each cell of the clustering holding
+// hundreds, so that cell pairs are searched by their boxes (CloseTest). They are one cluster exactly
+// when their least distance (pair by pair) is less than the tolerance: gaps just below and above it,
+// sheets square to an axis and diagonal to the cells.
+TEST(modeling_Clusters, DenseSheetsJoinExactlyWhenTheirGapIsLessThanTheTolerance) {
+  constexpr double kTolerance = 0.01, kSpacing = 0.0005;
+  constexpr int kSide = 100;
+  for (const bool diagonal : {false, true}) {
+    // The sheet's two directions and its normal.
+    const Eigen::Vector3d u = diagonal ? Eigen::Vector3d(1, -1, 0).normalized() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d v = Eigen::Vector3d::UnitZ() * (diagonal ? 1.0 : 0.0) + Eigen::Vector3d::UnitY() * (diagonal ? 0.0 : 1.0);
+    const Eigen::Vector3d n = u.cross(v).normalized();
+    for (const double gap : {0.0099, 0.00999999, 0.01000001, 0.0101}) {
+      Eigen::Matrix3Xd P(3, 2 * kSide * kSide);
+      Eigen::Index k = 0;
+      for (int sheet = 0; sheet < 2; ++sheet)
+        for (int i = 0; i < kSide; ++i)
+          for (int j = 0; j < kSide; ++j)
+            P.col(k++) = Eigen::Vector3d(0.0013, 0.0027, 0.0041) + i * kSpacing * u + j * kSpacing * v + sheet * gap * n;
+      std::vector<int> idx(static_cast<std::size_t>(P.cols()));
+      for (std::size_t m = 0; m < idx.size(); ++m) idx[m] = static_cast<int>(m);
+      const Eigen::Index half = kSide * kSide;
+      double least2 = std::numeric_limits<double>::infinity();
+      for (Eigen::Index a = 0; a < half; ++a)
+        least2 = std::min(least2, (P.rightCols(half).colwise() - P.col(a)).colwise().squaredNorm().minCoeff());
+      const auto clusters = EuclideanClusters(P, idx, kTolerance, 1, idx.size());
+      EXPECT_EQ(clusters.size(), least2 < kTolerance * kTolerance ? 1u : 2u)
+          << "gap " << gap << (diagonal ? " diagonal" : "") << ", least " << std::sqrt(least2);
+      // Both outcomes are tried: the gap's side of the tolerance decides.
+      EXPECT_EQ(least2 < kTolerance * kTolerance, gap < kTolerance) << gap;
+    }
+  }
+}
+
+// The k-d tree's nearest point within a box, against trying every point, on points with exact ties.
+TEST(modeling_PointTree, NearestInABoxIsTheOneFoundByTryingEveryPoint) {
+  core::Rng rng(5, 0);
+  Eigen::Matrix3Xd P(3, 4000);
+  for (Eigen::Index k = 0; k < P.cols(); ++k)
+    // On a 2 mm lattice, so that many points are equally near a query.
+    P.col(k) = Eigen::Vector3d(std::floor(rng.Uniform(0, 50)), std::floor(rng.Uniform(0, 50)), std::floor(rng.Uniform(0, 5))) * 0.002;
+  std::vector<int> idx;
+  for (int k = 0; k < P.cols(); k += 2) idx.push_back(k);  // every other point
+  const internal::PointTree tree(P, idx);
+  int found_in_box = 0, ties = 0;
+  for (int query = 0; query < 300; ++query) {
+    const Eigen::Vector3d q(rng.Uniform(-0.01, 0.11), rng.Uniform(-0.01, 0.11), rng.Uniform(-0.01, 0.02));
+    const Eigen::Vector3d half(rng.Uniform(0.001, 0.03), rng.Uniform(0.001, 0.03), rng.Uniform(0.001, 0.03));
+    const Eigen::AlignedBox3d box(q - half, q + half);
+    // Nearest in the box; of equal ones, the lowest position.
+    int brute = -1;
+    double best = std::numeric_limits<double>::infinity();
+    int equal = 0;
+    for (std::size_t m = 0; m < idx.size(); ++m) {
+      const Eigen::Vector3d p = P.col(idx[m]);
+      if (!box.contains(p)) continue;
+      const double d2 = (p - q).squaredNorm();
+      if (d2 < best) best = d2, brute = static_cast<int>(m), equal = 0;
+      else if (d2 == best) ++equal;
+    }
+    int nearest = -1;
+    double tree_best = std::numeric_limits<double>::infinity();
+    std::size_t visited = 0;
+    tree.Search(q, box, [&](int m, double d2) {
+      ++visited;
+      if (!box.contains(Eigen::Vector3d(P.col(idx[static_cast<std::size_t>(m)])))) return tree_best;
+      if (d2 < tree_best || (d2 == tree_best && m < nearest)) tree_best = d2, nearest = m;
+      return tree_best;
+    });
+    EXPECT_EQ(nearest, brute) << "query " << query;
+    found_in_box += brute >= 0;
+    ties += equal > 0;
+    EXPECT_LT(visited, idx.size() / 4) << "query " << query;  // the tree prunes
+  }
+  // The queries try both cases: boxes with points and without, nearest points with ties.
+  EXPECT_GT(found_in_box, 100);
+  EXPECT_LT(found_in_box, 300);
+  EXPECT_GT(ties, 10);
 }
 
 }  // namespace

@@ -99,7 +99,9 @@ struct ModelingResult {
   core::Status status;
 };
 
-/// Models a scan (organized or not, NaN = no return; up is `options.up`, or detected).
-ModelingResult ModelScan(const core::PointCloud& scan, const AutonomousOptions& options);
+/// Models a scan (organized or not, NaN = no return; up is `options.up`, or detected). The scan is
+/// taken by value, as it becomes the result's segments: a caller done with it moves it in (a
+/// 10-million-point scan is 1.5 s to copy on this machine).
+ModelingResult ModelScan(core::PointCloud scan, const AutonomousOptions& options);
 
 }  // namespace s2g::modeling
