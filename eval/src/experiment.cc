@@ -9,14 +9,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <mutex>
 #include <set>
+#include <thread>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "s2g/core/io.h"
@@ -665,13 +666,32 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const fs::path& out_d
     ++res.ran;
     if (progress) progress(finished++, mine.size(), o);
   };
+  // Each worker takes the next trial in sweep order, so that the trials running or waiting for an
+  // earlier one are about as many as the workers, and memory stays level however long the sweep. (A
+  // parallel_for over the trials gave each worker a half of them: the second half's records then
+  // waited in memory until the first half was done, 9 KiB a trial, and a worker waiting inside a
+  // trial could steal a whole range of others.) The workers are threads of their own, each holding a
+  // slot of the arena, whose tasks (the trials' own parallel loops) they alone run.
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) run_one(k);
-    });
-  });
+  std::atomic<std::size_t> next_trial{0};
+  std::exception_ptr failure;  // the first exception of a worker, rethrown here
+  tbb::task_arena arena(threads, static_cast<unsigned>(threads));
+  const auto work = [&] {
+    try {
+      arena.execute([&] {
+        for (std::size_t k; (k = next_trial++) < todo.size();) run_one(k);
+      });
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next_trial = todo.size();  // the others stop after their trial
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int w = 1; w < threads; ++w) workers.emplace_back(work);
+  work();
+  for (std::thread& t : workers) t.join();
+  if (failure) std::rethrow_exception(failure);
   res.seconds = Since(t0);
   return res;
 }

@@ -1,6 +1,7 @@
 s2g_test(s2g_eval_tests
   SOURCES
     aggregate_test.cc
+    experiment_runner_test.cc
     grasp_transfer_test.cc
     mesh_metrics_test.cc
     point_distances_test.cc

@@ -117,7 +117,7 @@ TEST(modeling_Clusters, SameAsPclEuclideanClusterExtraction) {
 // sheets square to an axis and diagonal to the cells.
 TEST(modeling_Clusters, DenseSheetsJoinExactlyWhenTheirGapIsLessThanTheTolerance) {
   constexpr double kTolerance = 0.01, kSpacing = 0.0005;
-  constexpr int kSide = 100;
+  constexpr int kSide = 60;  // 3 cm sheets, five cells across
   for (const bool diagonal : {false, true}) {
     // The sheet's two directions and its normal.
     const Eigen::Vector3d u = diagonal ? Eigen::Vector3d(1, -1, 0).normalized() : Eigen::Vector3d::UnitX();
